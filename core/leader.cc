@@ -1,0 +1,99 @@
+#include "core/leader.h"
+
+#include <cmath>
+
+namespace ringtune {
+
+const char* LeaderKindName(LeaderKind kind) {
+  switch (kind) {
+    case LeaderKind::kStraight:
+      return "straight";
+    case LeaderKind::kSturn:
+      return "sturn";
+    case LeaderKind::kTurn:
+      return "turn";
+  }
+  return "?";
+}
+
+LeaderModel::LeaderModel(const LeaderParams& params) : params_(params) {
+  if (params_.kind != LeaderKind::kSturn) return;
+  const double a = params_.amplitude;
+  terms_ = 1;
+  for (int n = 0; n < kMaxTerms; ++n) {
+    bessel_[n] = std::cyl_bessel_j(static_cast<double>(n), std::fabs(a));
+    // J_n(-A) = (-1)^n J_n(A).
+    if (a < 0.0 && (n % 2 == 1)) bessel_[n] = -bessel_[n];
+    if (n > std::fabs(a) + 2.0 && std::fabs(bessel_[n]) < 1e-18) break;
+    terms_ = n + 1;
+  }
+}
+
+LeaderState LeaderModel::Eval(double t) const {
+  const LeaderParams& lp = params_;
+  LeaderState s;
+  switch (lp.kind) {
+    case LeaderKind::kStraight: {
+      s.gamma = lp.gamma0;
+      s.chi = lp.chi0;
+      s.R = LeaderRotation(s.gamma, s.chi);
+      s.v = lp.speed * s.R.col(0);
+      s.p = lp.position + s.v * t;
+      s.a.setZero();
+      break;
+    }
+    case LeaderKind::kTurn: {
+      const double w = lp.turn_rate;
+      s.gamma = lp.gamma0;
+      s.chi = lp.chi0 + w * t;
+      s.R = LeaderRotation(s.gamma, s.chi);
+      s.v = lp.speed * s.R.col(0);
+      const double vh = lp.speed * std::cos(lp.gamma0);  // horizontal speed
+      const double cc = std::cos(s.chi), sc = std::sin(s.chi);
+      if (std::fabs(w) * (t > 1.0 ? t : 1.0) < 1e-9) {
+        // Degenerate rate: the circle is a line to machine precision.
+        s.p = lp.position + s.v * t;
+      } else {
+        s.p = lp.position + Vec3(vh * (sc - std::sin(lp.chi0)) / w,
+                                 vh * (std::cos(lp.chi0) - cc) / w, s.v.z() * t);
+      }
+      s.a = Vec3(-vh * w * sc, vh * w * cc, 0.0);
+      break;
+    }
+    case LeaderKind::kSturn: {
+      const double w = 2.0 * M_PI / lp.period;
+      const double th = w * t;
+      s.gamma = 0.0;
+      s.chi = lp.chi0 + lp.amplitude * std::sin(th);
+      const double chidot = lp.amplitude * w * std::cos(th);
+      s.R = LeaderRotation(0.0, s.chi);
+      const double cc = std::cos(s.chi), sc = std::sin(s.chi);
+      s.v = Vec3(lp.speed * cc, lp.speed * sc, 0.0);
+      s.a = Vec3(-lp.speed * sc * chidot, lp.speed * cc * chidot, 0.0);
+      // C(t) = int_0^t cos(A sin w tau) dtau, S(t) = int_0^t sin(A sin w tau) dtau.
+      double c_int = bessel_[0] * t;
+      double s_int = 0.0;
+      // sin(n th), cos(n th) by the Chebyshev recurrence.
+      const double c1 = std::cos(th), s1 = std::sin(th);
+      double cn = c1, sn = s1;  // n = 1
+      for (int n = 1; n < terms_; ++n) {
+        if (n % 2 == 0) {
+          c_int += 2.0 * bessel_[n] * sn / (n * w);
+        } else {
+          s_int += 2.0 * bessel_[n] * (1.0 - cn) / (n * w);
+        }
+        const double cn1 = cn * c1 - sn * s1;
+        const double sn1 = sn * c1 + cn * s1;
+        cn = cn1;
+        sn = sn1;
+      }
+      const double cc0 = std::cos(lp.chi0), sc0 = std::sin(lp.chi0);
+      // cos(chi0 + x) = cc0 cos x - sc0 sin x; sin(chi0 + x) = sc0 cos x + cc0 sin x.
+      s.p = lp.position + lp.speed * Vec3(cc0 * c_int - sc0 * s_int, sc0 * c_int + cc0 * s_int, 0.0);
+      break;
+    }
+  }
+  return s;
+}
+
+}  // namespace ringtune
