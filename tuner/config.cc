@@ -1,0 +1,315 @@
+#include "tuner/config.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace ringtune {
+
+// ---------------------------------------------------------------------------------------------
+// Section visitors: the one place where each field's name, default and rule are written.
+// Units are in the struct definitions (core/model.h, core/leader.h, core/ring.h, config.h).
+
+template <class A>
+void VisitLeader(A* a, LeaderParams* p) {
+  a->Enum("kind", &p->kind,
+          {{"straight", LeaderKind::kStraight},
+           {"sturn", LeaderKind::kSturn},
+           {"turn", LeaderKind::kTurn}});
+  a->Vector3("position", &p->position);
+  a->Number("speed", &p->speed, Rule::NonNegative());
+  a->Number("chi0", &p->chi0, Rule::Closed(-2 * M_PI, 2 * M_PI));
+  // Kind-specific fields are only accepted for their kind, so a misplaced one is reported.
+  if (p->kind != LeaderKind::kSturn) a->Number("gamma0", &p->gamma0, Rule::Closed(-1.5, 1.5));
+  if (p->kind == LeaderKind::kSturn) {
+    a->Number("amplitude", &p->amplitude, Rule::Closed(-M_PI, M_PI));
+    a->Number("period", &p->period, Rule::Positive());
+  }
+  if (p->kind == LeaderKind::kTurn) a->Number("turn_rate", &p->turn_rate, Rule::Closed(-10, 10));
+}
+
+template <class A>
+void VisitFollower(A* a, FollowerSpec* f) {
+  if constexpr (A::kReading) {
+    // Exactly one of position / offset; the default is the paper's position.
+    const bool pos = a->Has("position"), off = a->Has("offset");
+    if (pos && off) a->Fail("offset", "give either position or offset, not both");
+    if (off) f->has_position = false, f->has_offset = true;
+  }
+  if (f->has_position) a->Vector3("position", &f->position);
+  if (f->has_offset) a->Vector3("offset", &f->offset);
+  a->Number("speed", &f->speed, Rule::NonNegative());
+  a->Number("heading_error", &f->heading_error, Rule::Closed(-M_PI, M_PI));
+  a->Number("climb_error", &f->climb_error, Rule::Closed(-1.5, 1.5));
+}
+
+template <class A>
+void VisitRing(A* a, RingParams* r) {
+  a->Number("radius", &r->radius, Rule::Positive());
+  a->Vector3("center", &r->center);
+  a->Enum("frame", &r->frame, {{"inertial", RingFrame::kInertial}, {"leader", RingFrame::kLeader}});
+}
+
+template <class A>
+void VisitController(A* a, ControllerParams* c) {
+  a->Vector3("ubar", &c->ubar, Rule::Positive());
+  a->Enum("switching", &c->switching, {{"tanh", Switching::kTanh}, {"sign", Switching::kSign}});
+  a->Number("beta", &c->beta, Rule::Positive());
+}
+
+template <class A>
+void VisitFilter(A* a, FilterParams* f) {
+  a->Number("wn", &f->wn, Rule::Positive());
+  a->Number("zeta", &f->zeta, Rule::Positive());
+  a->Number("magnitude_limit", &f->magnitude_limit, Rule::PositiveOrNone());
+  a->Number("rate_limit", &f->rate_limit, Rule::PositiveOrNone());
+}
+
+template <class A>
+void VisitDisturbance(A* a, Disturbance* d) {
+  a->Vector3("constant", &d->constant);
+  a->Vector3("gust_amplitude", &d->gust_amplitude, Rule::NonNegative());
+  a->Vector3("gust_frequency", &d->gust_frequency, Rule::NonNegative());
+  a->Vector3("gust_phase", &d->gust_phase);
+}
+
+template <class A>
+void VisitSim(A* a, SimSettings* s) {
+  a->Number("dt", &s->dt, Rule::Positive());
+  a->Number("T", &s->T, Rule::Positive());
+  a->Number("max_distance", &s->max_distance, Rule::Positive());
+  a->Number("max_speed", &s->max_speed, Rule::Positive());
+  a->Number("max_internal", &s->max_internal, Rule::Positive());
+}
+
+template <class A>
+void VisitGains(A* a, Gains* g) {
+  a->Number("mu1", &g->mu1, Rule::Positive());
+  a->Number("mu2", &g->mu2, Rule::NonNegative());
+  a->Number("k", &g->k, Rule::Positive());
+  a->Number("k2", &g->k2, Rule::Positive());
+  a->Number("k3", &g->k3, Rule::NonNegative());
+  a->Number("vref_max", &g->vref_max, Rule::PositiveOrNone());
+}
+
+template <class A>
+void VisitMetrics(A* a, MetricsSpec* m) {
+  a->Number("settle_tol", &m->settle_tol, Rule::PositiveOrNone());
+}
+
+template <class A>
+void VisitConfig(A* a, Config* c) {
+  a->String("name", &c->name);
+  a->String("description", &c->description);
+  a->Object("leader", [&](auto* s) { VisitLeader(s, &c->leader); });
+  a->Object("follower", [&](auto* s) { VisitFollower(s, &c->follower); });
+  a->Object("ring", [&](auto* s) { VisitRing(s, &c->ring); });
+  a->Object("controller", [&](auto* s) { VisitController(s, &c->controller); });
+  a->Object("filter", [&](auto* s) { VisitFilter(s, &c->filter); });
+  a->Object("disturbance", [&](auto* s) { VisitDisturbance(s, &c->disturbance); });
+  a->Object("sim", [&](auto* s) { VisitSim(s, &c->sim); });
+  a->Object("gains", [&](auto* s) { VisitGains(s, &c->gains); });
+  a->Object("metrics", [&](auto* s) { VisitMetrics(s, &c->metrics); });
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+/// Rules that involve more than one field.
+void CheckCrossField(const Config& c) {
+  const SimSettings& s = c.sim;
+  if (s.dt > s.T) {
+    throw ConfigError("sim.dt: " + ShowNumber(s.dt) + " must be <= sim.T (" + ShowNumber(s.T) +
+                      ")");
+  }
+  const double steps = s.T / s.dt;
+  if (std::fabs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps)) {
+    throw ConfigError("sim.T: " + ShowNumber(s.T) + " must be a whole multiple of sim.dt (" +
+                      ShowNumber(s.dt) + ")");
+  }
+  if (steps > 1e8) {
+    throw ConfigError("sim.T: " + ShowNumber(s.T) + " gives " + ShowNumber(std::round(steps)) +
+                      " steps of sim.dt, more than the limit of 1e8");
+  }
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError("cannot read config '" + path + "': " + std::strerror(errno));
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw ConfigError("cannot read config '" + path + "': read error");
+  return ss.str();
+}
+
+std::string StemOf(const std::string& source) {
+  std::string s = source;
+  if (s.rfind("builtin:", 0) == 0) return s.substr(8);
+  const size_t slash = s.find_last_of('/');
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const size_t dot = s.rfind('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s;
+}
+
+std::string CleanJsonError(const std::string& what) {
+  // "[json.exception.parse_error.101] parse error at line 1, ..." -> "parse error at line 1, ..."
+  const size_t close = what.find("] ");
+  return close == std::string::npos ? what : what.substr(close + 2);
+}
+
+}  // namespace
+
+FollowerInit ResolveFollower(const FollowerSpec& spec, const LeaderModel& leader) {
+  const LeaderState l0 = leader.Eval(0.0);
+  FollowerInit init;
+  init.position = spec.has_offset ? Vec3(l0.p + l0.R * spec.offset) : spec.position;
+  init.velocity =
+      spec.speed * LeaderRotation(l0.gamma + spec.climb_error, l0.chi + spec.heading_error).col(0);
+  return init;
+}
+
+Config ConfigFromJson(const nlohmann::json& doc, const std::string& default_name) {
+  if (!doc.is_object()) throw ConfigError("config: " + Show(doc) + " must be a JSON object");
+  Config c;
+  JsonReader reader(&doc, "");
+  VisitConfig(&reader, &c);
+  reader.Finish();
+  CheckCrossField(c);
+  if (c.name.empty()) c.name = default_name;
+
+  JsonWriter writer(&c.resolved);
+  c.resolved = nlohmann::json::object();
+  VisitConfig(&writer, &c);
+  return c;
+}
+
+void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set " + assignment + ": expected path=value");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    value = text;  // a bare word such as sturn
+  }
+  nlohmann::json* node = doc;
+  std::string walked;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = path.find('.', start);
+    const std::string seg = path.substr(start, dot == std::string::npos ? std::string::npos
+                                                                        : dot - start);
+    if (seg.empty()) throw ConfigError("--set " + assignment + ": empty path segment");
+    const bool last = dot == std::string::npos;
+    const std::string here = walked.empty() ? seg : walked + "." + seg;
+    if (node->is_array()) {
+      const bool numeric = seg.find_first_not_of("0123456789") == std::string::npos;
+      if (!numeric || std::stoul(seg) >= node->size()) {
+        throw ConfigError("--set " + path + ": " + walked + " is an array of " +
+                          std::to_string(node->size()) + ", index '" + seg + "' is not in it");
+      }
+      node = &(*node)[std::stoul(seg)];
+    } else {
+      if (node->is_null()) *node = nlohmann::json::object();
+      if (!node->is_object()) {
+        throw ConfigError("--set " + path + ": " + walked + " is " + Show(*node) +
+                          ", not an object");
+      }
+      node = &(*node)[seg];
+    }
+    if (last) {
+      *node = value;
+      return;
+    }
+    walked = here;
+    start = dot + 1;
+  }
+}
+
+Config ParseConfig(const std::string& text, const std::string& origin,
+                   const std::vector<std::string>& overrides) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range& e) {
+    throw ConfigError(origin + ": " + CleanJsonError(e.what()) + " (too large for a double)");
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(origin + ": not valid JSON: " + CleanJsonError(e.what()));
+  }
+  for (const std::string& o : overrides) ApplyOverride(o, &doc);
+  return ConfigFromJson(doc, StemOf(origin));
+}
+
+Config LoadConfig(const std::string& source, const std::vector<std::string>& overrides) {
+  if (source.rfind("builtin:", 0) == 0) {
+    const std::string name = source.substr(8);
+    const std::string text = BuiltinConfigText(name);
+    if (text.empty()) {
+      std::string list;
+      for (const std::string& n : BuiltinConfigNames()) list += (list.empty() ? "" : ", ") + n;
+      throw ConfigError("unknown builtin config '" + name + "' (builtin configs: " + list + ")");
+    }
+    return ParseConfig(text, source, overrides);
+  }
+  return ParseConfig(ReadFile(source), source, overrides);
+}
+
+ScenarioSpec BaseScenario(const Config& config) {
+  ScenarioSpec s;
+  s.name = "base";
+  s.leader = config.leader;
+  s.follower = config.follower;
+  s.disturbance = config.disturbance;
+  s.ring_radius = config.ring.radius;
+  s.ubar = config.controller.ubar;
+  return s;
+}
+
+Plant MakePlant(const Config& config, const ScenarioSpec& scenario) {
+  Plant p;
+  p.leader = LeaderModel(scenario.leader);
+  p.ring = config.ring;
+  p.ring.radius = scenario.ring_radius;
+  p.controller = config.controller;
+  p.controller.ubar = scenario.ubar;
+  p.filter = config.filter;
+  p.disturbance = scenario.disturbance;
+  p.follower = ResolveFollower(scenario.follower, p.leader);
+  p.sim = config.sim;
+  return p;
+}
+
+double SettleTolerance(const Config& config, double ring_radius) {
+  return std::isfinite(config.metrics.settle_tol) ? config.metrics.settle_tol
+                                                  : 0.05 * ring_radius;
+}
+
+}  // namespace ringtune
+
+namespace ringtune {
+
+const std::vector<std::pair<std::string, std::string>>& EmbeddedConfigs();  // generated
+
+std::vector<std::string> BuiltinConfigNames() {
+  std::vector<std::string> names;
+  for (const auto& c : EmbeddedConfigs()) names.push_back(c.first);
+  return names;
+}
+
+std::string BuiltinConfigText(const std::string& name) {
+  for (const auto& c : EmbeddedConfigs()) {
+    if (c.first == name) return c.second;
+  }
+  return "";
+}
+
+}  // namespace ringtune

@@ -1,0 +1,101 @@
+// The ringtune config: plain structs with the paper's defaults, loaded from JSON with
+// validation at the boundary, overridable with `--set path=value`.
+//
+// Loading order: read the file (or an embedded config, "builtin:NAME"), parse the JSON, apply
+// every --set override to the JSON document, then map it to the structs through the section
+// visitors of config_io.h, which check types and ranges and reject unknown keys, and finally
+// check the rules that span several fields. Every failure is a ConfigError whose text names
+// the JSON path, the value and the rule.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/model.h"
+#include "tuner/config_io.h"
+
+namespace ringtune {
+
+/// The follower's initial condition as the user writes it: an inertial position or an offset
+/// in the leader frame (exactly one), a speed and a heading error relative to the leader.
+struct FollowerSpec {
+  bool has_position = true;
+  Vec3 position{-350.0, -520.0, 1010.0};  ///< p_f(0), inertial, m
+  bool has_offset = false;
+  Vec3 offset = Vec3::Zero();   ///< p_f(0) - p_l(0) in the leader frame at t = 0, m
+  double speed = 25.0;          ///< |v_f(0)|, m/s
+  double heading_error = 0.0;   ///< course of v_f(0) minus the leader's chi(0), rad
+  double climb_error = 0.0;     ///< flight-path angle of v_f(0) minus the leader's gamma(0), rad
+};
+
+/// Resolves a FollowerSpec against the leader's state at t = 0:
+/// v_f(0) = speed * Rz(chi0 + heading_error) Ry(gamma0 + climb_error) e1.
+FollowerInit ResolveFollower(const FollowerSpec& spec, const LeaderModel& leader);
+
+/// metrics section.
+struct MetricsSpec {
+  double settle_tol = kInf;  ///< settling band on the ring error, m (+inf/null = 0.05 Rr)
+};
+
+/// One closed-loop scenario as configured (before it becomes a Plant).
+struct ScenarioSpec {
+  std::string name = "base";
+  LeaderParams leader;
+  FollowerSpec follower;
+  Disturbance disturbance;
+  double ring_radius = 10.0;   ///< Rr, m
+  Vec3 ubar{10.0, 5.0, 5.0};   ///< m/s^2
+};
+
+/// The whole config.
+struct Config {
+  std::string name;         ///< used to name results; defaults to the file's stem
+  std::string description;
+  LeaderParams leader;
+  FollowerSpec follower;
+  RingParams ring;
+  ControllerParams controller;
+  FilterParams filter;
+  Disturbance disturbance;
+  SimSettings sim;
+  Gains gains;
+  MetricsSpec metrics;
+
+  /// The fully resolved config (every field, defaults included), as JSON.
+  nlohmann::json resolved;
+};
+
+/// Where a config comes from: a path, or "builtin:NAME" for a config embedded in the binary.
+/// Throws ConfigError for a missing/unreadable file, invalid JSON, or a failed validation.
+Config LoadConfig(const std::string& source, const std::vector<std::string>& overrides = {});
+
+/// Parses and validates a config from JSON text. `origin` names it in messages.
+Config ParseConfig(const std::string& text, const std::string& origin,
+                   const std::vector<std::string>& overrides = {});
+
+/// Maps an already parsed JSON document to a validated Config.
+Config ConfigFromJson(const nlohmann::json& doc, const std::string& default_name);
+
+/// Applies one "path=value" override to a JSON document. The value is parsed as JSON when it
+/// can be (numbers, true/false, null, arrays, quoted strings), else taken as a plain string.
+/// Path segments are separated by '.', and an integer segment indexes an array.
+void ApplyOverride(const std::string& assignment, nlohmann::json* doc);
+
+/// The names of the configs embedded in the binary (the files of configs/).
+std::vector<std::string> BuiltinConfigNames();
+/// The text of an embedded config, or "" if there is none of that name.
+std::string BuiltinConfigText(const std::string& name);
+
+/// The base scenario of a config (its top-level leader, follower, disturbance, ring, ubar).
+ScenarioSpec BaseScenario(const Config& config);
+
+/// The Plant of one scenario under a config's fixed structure (ring centre and frame,
+/// controller switching, filter, sim settings).
+Plant MakePlant(const Config& config, const ScenarioSpec& scenario);
+
+/// The effective settling tolerance of a config, m.
+double SettleTolerance(const Config& config, double ring_radius);
+
+}  // namespace ringtune

@@ -1,0 +1,163 @@
+// One visitor per config section, two archives: JsonReader validates while it reads, JsonWriter
+// writes the fully resolved config. A section's fields, defaults, units and rules are therefore
+// written once, in its Visit() function (after Drake's simulator_config).
+//
+//   template <class Archive> void Visit(Archive* a, SimSettings* s) {
+//     a->Number("dt", &s->dt, Rule::Positive());  // s, RK4 step
+//   }
+//
+// Every error names the JSON path, the offending value and the rule it breaks, e.g.
+//   sim.dt: -0.01 must be > 0
+//   leader.sped: unknown key (did you mean "speed"?)
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/types.h"
+
+namespace ringtune {
+
+/// A config the user wrote is wrong. what() is the whole message, ready for stderr.
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// The admissible range of a number. `null_is_inf` lets JSON null mean "none" (+inf).
+struct Rule {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  bool null_is_inf = false;
+  bool integer = false;
+
+  static Rule Any() { return Rule{}; }
+  static Rule Positive() { return Rule{0.0, kHuge(), true, false, false, false}; }
+  static Rule NonNegative() { return Rule{0.0, kHuge(), false, false, false, false}; }
+  static Rule PositiveOrNone() { return Rule{0.0, kHuge(), true, false, true, false}; }
+  static Rule Closed(double lo, double hi) { return Rule{lo, hi, false, false, false, false}; }
+  static Rule OpenClosed(double lo, double hi) { return Rule{lo, hi, true, false, false, false}; }
+  static Rule Count(double lo, double hi) { return Rule{lo, hi, false, false, false, true}; }
+
+  /// Empty if x satisfies the rule, else the rule's text ("must be > 0").
+  std::string Check(double x) const;
+
+ private:
+  static double kHuge() { return std::numeric_limits<double>::max(); }
+};
+
+/// Formats a JSON value for a message: numbers shortest round-trip, strings quoted.
+std::string Show(const nlohmann::json& v);
+/// Formats a double for a message.
+std::string ShowNumber(double x);
+
+/// Closest candidate within a small edit distance, or "".
+std::string DidYouMean(const std::string& key, const std::vector<std::string>& candidates);
+
+/// Reads one JSON object, validating each field as it is visited. Finish() rejects unknown keys.
+class JsonReader {
+ public:
+  static constexpr bool kReading = true;
+
+  /// `path` is the object's JSON path ("" for the root, "sim", "tuner.bounds").
+  JsonReader(const nlohmann::json* object, std::string path);
+
+  const std::string& path() const { return path_; }
+  std::string PathOf(const std::string& key) const;
+  bool Has(const std::string& key) const;
+
+  void Number(const std::string& key, double* x, const Rule& rule = Rule::Any());
+  void Integer(const std::string& key, long* x, const Rule& rule);
+  void Bool(const std::string& key, bool* x);
+  void String(const std::string& key, std::string* x);
+  void Vector3(const std::string& key, Vec3* x, const Rule& rule = Rule::Any());
+  /// A fixed set of names mapped to values.
+  template <class E>
+  void Enum(const std::string& key, E* x, const std::vector<std::pair<const char*, E>>& names);
+  /// A sub-object; `visit` is called with a reader for it (also when absent: defaults stay).
+  void Object(const std::string& key, const std::function<void(JsonReader*)>& visit);
+  /// Raw access for sections with their own structure (arrays of objects, maps).
+  const nlohmann::json* Raw(const std::string& key);
+  /// A key that is accepted and left to the caller.
+  void Accept(const std::string& key) { seen_.insert(key); }
+
+  /// Throws ConfigError naming the first key that no visitor asked for.
+  void Finish() const;
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+
+ private:
+  const nlohmann::json* Find(const std::string& key);
+  double ReadNumber(const std::string& path, const nlohmann::json& v, const Rule& rule) const;
+
+  const nlohmann::json* object_;
+  std::string path_;
+  std::set<std::string> seen_;
+  std::vector<std::string> known_;  // every key a visitor asked for, for suggestions
+};
+
+/// Writes the visited fields into a JSON object (the resolved config).
+class JsonWriter {
+ public:
+  static constexpr bool kReading = false;
+
+  explicit JsonWriter(nlohmann::json* object) : object_(object) {}
+
+  bool Has(const std::string&) const { return true; }
+  void Number(const std::string& key, double* x, const Rule& rule = Rule::Any());
+  void Integer(const std::string& key, long* x, const Rule&) { (*object_)[key] = *x; }
+  void Bool(const std::string& key, bool* x) { (*object_)[key] = *x; }
+  void String(const std::string& key, std::string* x) { (*object_)[key] = *x; }
+  void Vector3(const std::string& key, Vec3* x, const Rule& rule = Rule::Any());
+  template <class E>
+  void Enum(const std::string& key, E* x, const std::vector<std::pair<const char*, E>>& names);
+  void Object(const std::string& key, const std::function<void(JsonWriter*)>& visit);
+  void Accept(const std::string&) {}
+
+ private:
+  nlohmann::json* object_;
+};
+
+template <class E>
+void JsonReader::Enum(const std::string& key, E* x,
+                      const std::vector<std::pair<const char*, E>>& names) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return;
+  std::string list;
+  std::vector<std::string> candidates;
+  for (const auto& n : names) {
+    list += (list.empty() ? "" : ", ") + std::string(n.first);
+    candidates.emplace_back(n.first);
+  }
+  if (!v->is_string()) Fail(key, Show(*v) + " must be one of " + list);
+  const std::string s = v->get<std::string>();
+  for (const auto& n : names) {
+    if (s == n.first) {
+      *x = n.second;
+      return;
+    }
+  }
+  std::string hint = DidYouMean(s, candidates);
+  Fail(key, Show(*v) + " must be one of " + list +
+                (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+}
+
+template <class E>
+void JsonWriter::Enum(const std::string& key, E* x,
+                      const std::vector<std::pair<const char*, E>>& names) {
+  for (const auto& n : names) {
+    if (n.second == *x) (*object_)[key] = n.first;
+  }
+}
+
+}  // namespace ringtune
