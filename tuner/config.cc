@@ -21,6 +21,21 @@ void VisitLeader(A* a, LeaderParams* p) {
   a->Number("speed", &p->speed, Rule::NonNegative());
   a->Number("chi0", &p->chi0, Rule::Closed(-2 * M_PI, 2 * M_PI));
   // Kind-specific fields are only accepted for their kind, so a misplaced one is reported.
+  if constexpr (A::kReading) {
+    const std::string kind = LeaderKindName(p->kind);
+    auto only = [&](const char* key, LeaderKind k) {
+      if (p->kind != k && a->Has(key)) {
+        a->Fail(key, std::string("applies to leader kind ") + LeaderKindName(k) +
+                         " only, not to " + kind);
+      }
+    };
+    only("amplitude", LeaderKind::kSturn);
+    only("period", LeaderKind::kSturn);
+    only("turn_rate", LeaderKind::kTurn);
+    if (p->kind == LeaderKind::kSturn && a->Has("gamma0")) {
+      a->Fail("gamma0", "does not apply to leader kind sturn (it flies level, gamma = 0)");
+    }
+  }
   if (p->kind != LeaderKind::kSturn) a->Number("gamma0", &p->gamma0, Rule::Closed(-1.5, 1.5));
   if (p->kind == LeaderKind::kSturn) {
     a->Number("amplitude", &p->amplitude, Rule::Closed(-M_PI, M_PI));
@@ -189,6 +204,8 @@ Config ConfigFromJson(const nlohmann::json& doc, const std::string& default_name
 }
 
 void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
+  static const nlohmann::json kDefaults = ConfigFromJson(nlohmann::json::object(), "").resolved;
+  const nlohmann::json* defaults = &kDefaults;
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError("--set " + assignment + ": expected path=value");
@@ -218,12 +235,20 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
                           std::to_string(node->size()) + ", index '" + seg + "' is not in it");
       }
       node = &(*node)[std::stoul(seg)];
+      defaults = nullptr;
     } else {
       if (node->is_null()) *node = nlohmann::json::object();
       if (!node->is_object()) {
         throw ConfigError("--set " + path + ": " + walked + " is " + Show(*node) +
                           ", not an object");
       }
+      // An array the file leaves at its default starts from the default, so that
+      // `--set controller.ubar.1=7` edits the default [10, 5, 5].
+      const bool known = defaults != nullptr && defaults->is_object() && defaults->contains(seg);
+      if (!last && !node->contains(seg) && known && (*defaults)[seg].is_array()) {
+        (*node)[seg] = (*defaults)[seg];
+      }
+      defaults = known ? &(*defaults)[seg] : nullptr;
       node = &(*node)[seg];
     }
     if (last) {

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package ringtune needs to build, test and plot. Run as root.
+# The README's quick start and .ci/run both call this script, so the list lives here only.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake git pkg-config
+  libeigen3-dev          # core: linear algebra
+  libnlopt-cxx-dev       # tuner: NLopt driver
+  libceres-dev           # tuner: Ceres driver
+  nlohmann-json3-dev     # tuner: configs and reports
+  libcli11-dev           # tuner: command line
+  libfmt-dev             # tuner: formatting
+  libgtest-dev           # tests
+  libbenchmark-dev       # bench
+)
+
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${PACKAGES[@]}"

@@ -1,0 +1,57 @@
+// Runs the real ringtune binary for command-line tests.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace ringtune_test {
+
+struct CommandResult {
+  int status = -1;  ///< exit status, or -1 if it did not exit normally (a crash)
+  std::string out;
+  std::string err;
+};
+
+inline std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh, empty scratch directory under the system temp dir.
+inline std::string ScratchDir(const std::string& tag) {
+  std::string tmpl = "/tmp/ringtune-test-" + tag + "-XXXXXX";
+  char* d = mkdtemp(tmpl.data());
+  return d == nullptr ? std::string("/tmp") : std::string(d);
+}
+
+/// Runs `ringtune ARGS` (ARGS is shell text), capturing stdout and stderr.
+inline CommandResult RunRingtune(const std::string& args, const std::string& stdin_text = "") {
+  static int counter = 0;
+  const std::string dir = ScratchDir("cmd" + std::to_string(counter++));
+  const std::string out = dir + "/out", err = dir + "/err", in = dir + "/in";
+  {
+    std::ofstream f(in, std::ios::binary);
+    f << stdin_text;
+  }
+  const std::string cmd = std::string(RINGTUNE_BIN) + " " + args + " <" + in + " >" + out +
+                          " 2>" + err;
+  const int raw = std::system(cmd.c_str());
+  CommandResult r;
+  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+  r.out = ReadAll(out);
+  r.err = ReadAll(err);
+  return r;
+}
+
+inline void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+}  // namespace ringtune_test
