@@ -32,6 +32,7 @@ int RunCli(int argc, char** argv) {
   app.set_version_flag("--version", std::string(RINGTUNE_VERSION) + " (" RINGTUNE_GIT_HASH ")");
   int status = kExitOk;
   AddSimulateCommand(&app, &status);
+  AddEvaluateCommand(&app, &status);
 
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,17 @@ class UsageError : public std::runtime_error {
 };
 
 void AddSimulateCommand(CLI::App* app, int* status);
+/// evaluate and scenarios.
+void AddEvaluateCommand(CLI::App* app, int* status);
+
+struct AggregationSpec;
+struct Gains;
+/// {"metric": "mean" | "max" | "cvar:A", ...} for every metric.
+nlohmann::json AggregationJson(const AggregationSpec& a);
+/// {"metric": value, ...} from kNumMetrics aggregated values.
+nlohmann::json AggregateJson(const std::vector<double>& aggregate);
+/// Parses "mu1=10,mu2=2,..." over `base`; UsageError/ConfigError on bad input.
+Gains ParseGainsList(const std::string& text, const Gains& base);
 
 /// {"name": "ringtune", "version": ..., "git": ...}
 nlohmann::json ToolJson();

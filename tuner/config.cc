@@ -113,6 +113,79 @@ void VisitMetrics(A* a, MetricsSpec* m) {
   a->Number("settle_tol", &m->settle_tol, Rule::PositiveOrNone());
 }
 
+const std::vector<std::pair<const char*, LeaderKind>> kLeaderKinds = {
+    {"straight", LeaderKind::kStraight}, {"sturn", LeaderKind::kSturn}, {"turn", LeaderKind::kTurn}};
+
+template <class A>
+void VisitScenario(A* a, ScenarioSpec* s) {
+  a->String("name", &s->name);
+  a->Object("leader", [&](auto* sub) { VisitLeader(sub, &s->leader); });
+  a->Object("follower", [&](auto* sub) { VisitFollower(sub, &s->follower); });
+  a->Object("disturbance", [&](auto* sub) { VisitDisturbance(sub, &s->disturbance); });
+  a->Number("ring_radius", &s->ring_radius, Rule::Positive());
+  a->Vector3("ubar", &s->ubar, Rule::Positive());
+}
+
+template <class A>
+void VisitGenerator(A* a, GeneratorSpec* g) {
+  a->String("name", &g->name);
+  a->Integer("count", &g->count, Rule::Count(1, 100000));
+  a->Integer("seed", &g->seed, Rule::Count(0, 9007199254740992.0));
+  a->Object("follower", [&](auto* f) {
+    f->Interval3("offset", &g->offset);
+    f->Interval("speed", &g->speed, Rule::NonNegative());
+    f->Interval("heading_error", &g->heading_error, Rule::Closed(-M_PI, M_PI));
+  });
+  a->Object("leader", [&](auto* l) {
+    l->EnumList("kinds", &g->kinds, kLeaderKinds);
+    l->Interval("speed", &g->leader_speed, Rule::NonNegative());
+    l->Interval("chi0", &g->chi0, Rule::Closed(-2 * M_PI, 2 * M_PI));
+    l->Interval("amplitude", &g->amplitude, Rule::Closed(-M_PI, M_PI));
+    l->Interval("period", &g->period, Rule::Positive());
+    l->Interval("turn_rate", &g->turn_rate, Rule::Closed(-10, 10));
+  });
+  a->Object("wind", [&](auto* w) {
+    w->Interval3("constant", &g->wind);
+    w->Interval3("gust_amplitude", &g->gust_amplitude, Rule::NonNegative());
+    w->Interval("gust_frequency", &g->gust_frequency, Rule::NonNegative());
+  });
+  if constexpr (A::kReading) {
+    a->Interval("ring_radius", &g->ring_radius, Rule::Positive());
+    a->Interval3("ubar", &g->ubar, Rule::Positive());
+  } else {
+    if (g->ring_radius.lo > 0) a->Interval("ring_radius", &g->ring_radius);
+    if (g->ubar.lo[0] > 0) a->Interval3("ubar", &g->ubar);
+  }
+}
+
+template <class A>
+void VisitScenarios(A* a, ScenariosSpec* s, const ScenarioSpec& base) {
+  a->Bool("include_base", &s->include_base);
+  a->ObjectArray("explicit", &s->explicit_list, base,
+                 [](auto* sub, ScenarioSpec* sc) { VisitScenario(sub, sc); });
+  a->ObjectArray("generators", &s->generators, GeneratorSpec{},
+                 [](auto* sub, GeneratorSpec* g) { VisitGenerator(sub, g); });
+}
+
+template <class A>
+void VisitAggregation(A* a, AggregationSpec* s) {
+  auto one = [&](const std::string& key, Aggregation* agg) {
+    if constexpr (A::kReading) {
+      std::string text;
+      a->String(key, &text);
+      if (text.empty() && !a->Has(key)) return;
+      std::string error;
+      if (!ParseAggregation(text, agg, &error)) a->Fail(key, error);
+    } else {
+      std::string text = AggregationName(*agg);
+      a->String(key, &text);
+    }
+  };
+  one("default", &s->fallback);
+  if constexpr (A::kReading) s->per_metric.assign(kNumMetrics, s->fallback);
+  for (int i = 0; i < kNumMetrics; ++i) one(MetricNames()[i], &s->per_metric[i]);
+}
+
 template <class A>
 void VisitConfig(A* a, Config* c) {
   a->String("name", &c->name);
@@ -126,6 +199,16 @@ void VisitConfig(A* a, Config* c) {
   a->Object("sim", [&](auto* s) { VisitSim(s, &c->sim); });
   a->Object("gains", [&](auto* s) { VisitGains(s, &c->gains); });
   a->Object("metrics", [&](auto* s) { VisitMetrics(s, &c->metrics); });
+  // Explicit scenarios start from the top-level (base) scenario's values.
+  ScenarioSpec base;
+  base.name = "";
+  base.leader = c->leader;
+  base.follower = c->follower;
+  base.disturbance = c->disturbance;
+  base.ring_radius = c->ring.radius;
+  base.ubar = c->controller.ubar;
+  a->Object("scenarios", [&](auto* s) { VisitScenarios(s, &c->scenarios, base); });
+  a->Object("aggregation", [&](auto* s) { VisitAggregation(s, &c->aggregation); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -143,6 +226,12 @@ void CheckCrossField(const Config& c) {
   if (std::fabs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps)) {
     throw ConfigError("sim.T: " + ShowNumber(s.T) + " must be a whole multiple of sim.dt (" +
                       ShowNumber(s.dt) + ")");
+  }
+  const ScenariosSpec& sc = c.scenarios;
+  if (!sc.include_base && sc.explicit_list.empty() && sc.generators.empty()) {
+    throw ConfigError(
+        "scenarios: the batch is empty (include_base is false and there are no explicit "
+        "scenarios or generators)");
   }
   if (steps > 1e8) {
     throw ConfigError("sim.T: " + ShowNumber(s.T) + " gives " + ShowNumber(std::round(steps)) +
@@ -196,6 +285,10 @@ Config ConfigFromJson(const nlohmann::json& doc, const std::string& default_name
   reader.Finish();
   CheckCrossField(c);
   if (c.name.empty()) c.name = default_name;
+  for (size_t i = 0; i < c.scenarios.explicit_list.size(); ++i) {
+    if (c.scenarios.explicit_list[i].name.empty())
+      c.scenarios.explicit_list[i].name = "explicit-" + std::to_string(i);
+  }
 
   JsonWriter writer(&c.resolved);
   c.resolved = nlohmann::json::object();
@@ -286,6 +379,23 @@ Config LoadConfig(const std::string& source, const std::vector<std::string>& ove
     return ParseConfig(text, source, overrides);
   }
   return ParseConfig(ReadFile(source), source, overrides);
+}
+
+Gains GainsFromJson(const nlohmann::json& object, const Gains& base, const std::string& path) {
+  if (!object.is_object()) throw ConfigError(path + ": " + Show(object) + " must be an object");
+  Gains g = base;
+  JsonReader reader(&object, path);
+  VisitGains(&reader, &g);
+  reader.Finish();
+  return g;
+}
+
+nlohmann::json GainsJson(const Gains& gains) {
+  nlohmann::json j = nlohmann::json::object();
+  Gains g = gains;
+  JsonWriter writer(&j);
+  VisitGains(&writer, &g);
+  return j;
 }
 
 ScenarioSpec BaseScenario(const Config& config) {

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/model.h"
+#include "objectives/aggregate.h"
+#include "objectives/metrics.h"
 #include "tuner/config_io.h"
 
 namespace ringtune {
@@ -49,6 +51,50 @@ struct ScenarioSpec {
   Vec3 ubar{10.0, 5.0, 5.0};   ///< m/s^2
 };
 
+/// A Monte Carlo scenario generator: `count` scenarios with fields drawn uniformly from
+/// intervals (a fixed value is the interval [x, x]). Defaults draw nothing: they reproduce
+/// the base scenario's values, except the follower offset. Units as in ScenarioSpec.
+struct GeneratorSpec {
+  std::string name = "mc";
+  long count = 16;
+  long seed = 1;
+  // follower
+  Range3 offset{Vec3(-60.0, -30.0, -20.0), Vec3(-20.0, 30.0, 20.0)};  ///< leader frame, m
+  Range speed{25.0, 25.0};                   ///< m/s
+  Range heading_error{0.0, 0.0};             ///< rad
+  // leader
+  std::vector<LeaderKind> kinds{LeaderKind::kStraight};  ///< drawn uniformly
+  Range leader_speed{30.0, 30.0};            ///< m/s
+  Range chi0{0.0, 0.0};                      ///< rad
+  Range amplitude{0.6, 0.6};                 ///< sturn, rad
+  Range period{40.0, 40.0};                  ///< sturn, s
+  Range turn_rate{0.05, 0.05};               ///< turn, rad/s
+  // disturbance
+  Range3 wind;                               ///< constant disturbance acceleration, m/s^2
+  Range3 gust_amplitude;                     ///< m/s^2
+  Range gust_frequency{0.1, 0.1};            ///< Hz, drawn per axis
+  // optional vehicle and ring variation
+  Range ring_radius{-1.0, -1.0};             ///< m; [-1, -1] (absent) keeps the base radius
+  Range3 ubar{Vec3::Constant(-1.0), Vec3::Constant(-1.0)};  ///< m/s^2; absent keeps the base
+};
+
+/// scenarios section: the batch every evaluation runs.
+struct ScenariosSpec {
+  bool include_base = true;                  ///< the top-level scenario is scenario 0
+  std::vector<ScenarioSpec> explicit_list;   ///< "explicit": each defaults to the base values
+  std::vector<GeneratorSpec> generators;
+};
+
+/// aggregation section: how each metric is reduced over the batch.
+struct AggregationSpec {
+  Aggregation fallback{AggregationKind::kMean, 1.0};  ///< "default"
+  /// kNumMetrics entries, in registry order.
+  std::vector<Aggregation> per_metric =
+      std::vector<Aggregation>(kNumMetrics, Aggregation{AggregationKind::kMean, 1.0});
+
+  const Aggregation& For(int metric) const { return per_metric[metric]; }
+};
+
 /// The whole config.
 struct Config {
   std::string name;         ///< used to name results; defaults to the file's stem
@@ -62,6 +108,8 @@ struct Config {
   SimSettings sim;
   Gains gains;
   MetricsSpec metrics;
+  ScenariosSpec scenarios;
+  AggregationSpec aggregation;
 
   /// The fully resolved config (every field, defaults included), as JSON.
   nlohmann::json resolved;
@@ -82,6 +130,12 @@ Config ConfigFromJson(const nlohmann::json& doc, const std::string& default_name
 /// can be (numbers, true/false, null, arrays, quoted strings), else taken as a plain string.
 /// Path segments are separated by '.', and an integer segment indexes an array.
 void ApplyOverride(const std::string& assignment, nlohmann::json* doc);
+
+/// Gains from a JSON object with any of mu1, mu2, k, k2, k3, vref_max (the rest from `base`),
+/// validated exactly as the config's gains section; `path` prefixes messages.
+Gains GainsFromJson(const nlohmann::json& object, const Gains& base, const std::string& path);
+/// The gains as a JSON object with the six names (vref_max null when there is no cap).
+nlohmann::json GainsJson(const Gains& gains);
 
 /// The names of the configs embedded in the binary (the files of configs/).
 std::vector<std::string> BuiltinConfigNames();

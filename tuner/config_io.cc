@@ -153,6 +153,45 @@ void JsonReader::Vector3(const std::string& key, Vec3* x, const Rule& rule) {
     (*x)[i] = ReadNumber(PathOf(key) + "[" + std::to_string(i) + "]", (*v)[i], rule);
 }
 
+void JsonReader::Interval(const std::string& key, Range* x, const Rule& rule) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return;
+  const std::string path = PathOf(key);
+  if (v->is_number()) {
+    x->lo = x->hi = ReadNumber(path, *v, rule);
+    return;
+  }
+  if (!v->is_array() || v->size() != 2) {
+    Fail(key, Show(*v) + " must be a number or an interval [min, max]");
+  }
+  const double lo = ReadNumber(path + "[0]", (*v)[0], rule);
+  const double hi = ReadNumber(path + "[1]", (*v)[1], rule);
+  if (lo > hi) Fail(key, "min " + ShowNumber(lo) + " > max " + ShowNumber(hi));
+  x->lo = lo;
+  x->hi = hi;
+}
+
+void JsonReader::Interval3(const std::string& key, Range3* x, const Rule& rule) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return;
+  if (!v->is_object()) Fail(key, Show(*v) + " must be an object {\"min\": [x, y, z], \"max\": [x, y, z]}");
+  JsonReader sub(v, PathOf(key));
+  Range3 r = *x;
+  if (!sub.Has("min") || !sub.Has("max")) {
+    Fail(key, Show(*v) + " must give both min and max");
+  }
+  sub.Vector3("min", &r.lo, rule);
+  sub.Vector3("max", &r.hi, rule);
+  sub.Finish();
+  for (int i = 0; i < 3; ++i) {
+    if (r.lo[i] > r.hi[i]) {
+      Fail(key, "min " + ShowNumber(r.lo[i]) + " > max " + ShowNumber(r.hi[i]) + " on axis " +
+                    "xyz"[i]);
+    }
+  }
+  *x = r;
+}
+
 void JsonReader::Object(const std::string& key, const std::function<void(JsonReader*)>& visit) {
   const nlohmann::json* v = Find(key);
   if (v != nullptr && !v->is_object()) Fail(key, Show(*v) + " must be an object");
@@ -181,6 +220,19 @@ void JsonWriter::Number(const std::string& key, double* x, const Rule& rule) {
 
 void JsonWriter::Vector3(const std::string& key, Vec3* x, const Rule&) {
   (*object_)[key] = nlohmann::json::array({(*x)[0], (*x)[1], (*x)[2]});
+}
+
+void JsonWriter::Interval(const std::string& key, Range* x, const Rule&) {
+  if (x->lo == x->hi) {
+    (*object_)[key] = x->lo;
+  } else {
+    (*object_)[key] = nlohmann::json::array({x->lo, x->hi});
+  }
+}
+
+void JsonWriter::Interval3(const std::string& key, Range3* x, const Rule&) {
+  (*object_)[key] = {{"min", {x->lo[0], x->lo[1], x->lo[2]}},
+                     {"max", {x->hi[0], x->hi[1], x->hi[2]}}};
 }
 
 void JsonWriter::Object(const std::string& key, const std::function<void(JsonWriter*)>& visit) {

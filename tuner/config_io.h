@@ -56,6 +56,18 @@ struct Rule {
   static double kHuge() { return std::numeric_limits<double>::max(); }
 };
 
+/// A closed interval [lo, hi] to draw from; a fixed value has lo == hi.
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+  double Lerp(double u) const { return lo == hi ? lo : lo + (hi - lo) * u; }
+};
+/// A per-axis interval.
+struct Range3 {
+  Vec3 lo = Vec3::Zero();
+  Vec3 hi = Vec3::Zero();
+};
+
 /// Formats a JSON value for a message: numbers shortest round-trip, strings quoted.
 std::string Show(const nlohmann::json& v);
 /// Formats a double for a message.
@@ -81,9 +93,21 @@ class JsonReader {
   void Bool(const std::string& key, bool* x);
   void String(const std::string& key, std::string* x);
   void Vector3(const std::string& key, Vec3* x, const Rule& rule = Rule::Any());
+  /// A number x (the range [x, x]) or an array [lo, hi] with lo <= hi.
+  void Interval(const std::string& key, Range* x, const Rule& rule = Rule::Any());
+  /// An object {"min": [3 numbers], "max": [3 numbers]} with min <= max per axis.
+  void Interval3(const std::string& key, Range3* x, const Rule& rule = Rule::Any());
   /// A fixed set of names mapped to values.
   template <class E>
   void Enum(const std::string& key, E* x, const std::vector<std::pair<const char*, E>>& names);
+  /// A non-empty array of such names.
+  template <class E>
+  void EnumList(const std::string& key, std::vector<E>* x,
+                const std::vector<std::pair<const char*, E>>& names);
+  /// An array of objects, each visited with a reader whose path is key[i]; every element
+  /// starts as a copy of `proto`.
+  template <class T, class F>
+  void ObjectArray(const std::string& key, std::vector<T>* x, const T& proto, F visit);
   /// A sub-object; `visit` is called with a reader for it (also when absent: defaults stay).
   void Object(const std::string& key, const std::function<void(JsonReader*)>& visit);
   /// Raw access for sections with their own structure (arrays of objects, maps).
@@ -119,8 +143,32 @@ class JsonWriter {
   void Bool(const std::string& key, bool* x) { (*object_)[key] = *x; }
   void String(const std::string& key, std::string* x) { (*object_)[key] = *x; }
   void Vector3(const std::string& key, Vec3* x, const Rule& rule = Rule::Any());
+  void Interval(const std::string& key, Range* x, const Rule& rule = Rule::Any());
+  void Interval3(const std::string& key, Range3* x, const Rule& rule = Rule::Any());
   template <class E>
   void Enum(const std::string& key, E* x, const std::vector<std::pair<const char*, E>>& names);
+  template <class E>
+  void EnumList(const std::string& key, std::vector<E>* x,
+                const std::vector<std::pair<const char*, E>>& names) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const E& e : *x) {
+      for (const auto& n : names) {
+        if (n.second == e) a.push_back(n.first);
+      }
+    }
+    (*object_)[key] = a;
+  }
+  template <class T, class F>
+  void ObjectArray(const std::string& key, std::vector<T>* x, const T&, F visit) {
+    nlohmann::json a = nlohmann::json::array();
+    for (T& item : *x) {
+      nlohmann::json sub = nlohmann::json::object();
+      JsonWriter w(&sub);
+      visit(&w, &item);
+      a.push_back(sub);
+    }
+    (*object_)[key] = a;
+  }
   void Object(const std::string& key, const std::function<void(JsonWriter*)>& visit);
   void Accept(const std::string&) {}
 
@@ -128,28 +176,61 @@ class JsonWriter {
   nlohmann::json* object_;
 };
 
+/// Maps the JSON string v at `path` to one of `names`, or throws ConfigError.
 template <class E>
-void JsonReader::Enum(const std::string& key, E* x,
-                      const std::vector<std::pair<const char*, E>>& names) {
-  const nlohmann::json* v = Find(key);
-  if (v == nullptr) return;
+E ParseEnum(const std::string& path, const nlohmann::json& v,
+            const std::vector<std::pair<const char*, E>>& names) {
   std::string list;
   std::vector<std::string> candidates;
   for (const auto& n : names) {
     list += (list.empty() ? "" : ", ") + std::string(n.first);
     candidates.emplace_back(n.first);
   }
-  if (!v->is_string()) Fail(key, Show(*v) + " must be one of " + list);
-  const std::string s = v->get<std::string>();
+  if (!v.is_string()) throw ConfigError(path + ": " + Show(v) + " must be one of " + list);
+  const std::string s = v.get<std::string>();
   for (const auto& n : names) {
-    if (s == n.first) {
-      *x = n.second;
-      return;
-    }
+    if (s == n.first) return n.second;
   }
-  std::string hint = DidYouMean(s, candidates);
-  Fail(key, Show(*v) + " must be one of " + list +
-                (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+  const std::string hint = DidYouMean(s, candidates);
+  throw ConfigError(path + ": " + Show(v) + " must be one of " + list +
+                    (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+}
+
+template <class E>
+void JsonReader::Enum(const std::string& key, E* x,
+                      const std::vector<std::pair<const char*, E>>& names) {
+  const nlohmann::json* v = Find(key);
+  if (v != nullptr) *x = ParseEnum(PathOf(key), *v, names);
+}
+
+template <class E>
+void JsonReader::EnumList(const std::string& key, std::vector<E>* x,
+                          const std::vector<std::pair<const char*, E>>& names) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return;
+  if (!v->is_array() || v->empty()) Fail(key, Show(*v) + " must be a non-empty array of names");
+  std::vector<E> out;
+  for (size_t i = 0; i < v->size(); ++i)
+    out.push_back(ParseEnum(PathOf(key) + "[" + std::to_string(i) + "]", (*v)[i], names));
+  *x = out;
+}
+
+template <class T, class F>
+void JsonReader::ObjectArray(const std::string& key, std::vector<T>* x, const T& proto, F visit) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return;
+  if (!v->is_array()) Fail(key, Show(*v) + " must be an array of objects");
+  std::vector<T> out;
+  for (size_t i = 0; i < v->size(); ++i) {
+    const std::string path = PathOf(key) + "[" + std::to_string(i) + "]";
+    if (!(*v)[i].is_object()) throw ConfigError(path + ": " + Show((*v)[i]) + " must be an object");
+    JsonReader sub(&(*v)[i], path);
+    T item = proto;
+    visit(&sub, &item);
+    sub.Finish();
+    out.push_back(item);
+  }
+  *x = out;
 }
 
 template <class E>

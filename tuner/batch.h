@@ -1,0 +1,56 @@
+// Scenario batches evaluated in parallel: the only OpenMP loop in ringtune.
+//
+// A Batch resolves a config's scenarios into Plants once. Run() simulates every scenario for
+// one Gains, each thread streaming its scenarios into stack-allocated metric accumulators,
+// and writes each scenario's Metrics at its index. Aggregation then reduces the metrics in
+// scenario order, on one thread. So the result is bit-identical at every thread count.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "objectives/aggregate.h"
+#include "objectives/metrics.h"
+#include "tuner/config.h"
+
+namespace ringtune {
+
+class Batch {
+ public:
+  explicit Batch(const Config& config);
+
+  size_t size() const { return plants_.size(); }
+  const std::vector<ScenarioSpec>& scenarios() const { return specs_; }
+  const Plant& plant(size_t i) const { return plants_[i]; }
+  const MetricSettings& metric_settings(size_t i) const { return settings_[i]; }
+
+  /// Simulates every scenario with `gains` on `threads` OpenMP threads (>= 1).
+  /// @pre per_scenario->size() == size() (so the loop allocates nothing).
+  void Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario) const;
+
+ private:
+  std::vector<ScenarioSpec> specs_;
+  std::vector<Plant> plants_;
+  std::vector<MetricSettings> settings_;
+};
+
+/// One gains vector scored over a batch.
+struct Evaluation {
+  std::vector<Metrics> per_scenario;  ///< in scenario order
+  std::vector<double> aggregate;      ///< kNumMetrics values, registry order
+  long settled = 0;                   ///< scenarios that settled
+  long diverged = 0;                  ///< scenarios that diverged (penalised)
+};
+
+/// Reduces per-scenario metrics with each metric's aggregation, in scenario order.
+std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
+                                     const AggregationSpec& aggregation);
+
+/// Run() then AggregateMetrics().
+Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
+                    int threads);
+
+/// The default thread count: OpenMP's (OMP_NUM_THREADS, else the number of cores).
+int DefaultThreads();
+
+}  // namespace ringtune

@@ -1,0 +1,200 @@
+// ringtune evaluate CONFIG --gains mu1=..,mu2=..,k=..,k2=..,k3=.. [--threads N] [--json FILE]
+// ringtune evaluate CONFIG --stdin   (one JSON object of gains per line in, one result line out)
+// ringtune scenarios CONFIG [--json FILE]
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "tuner/batch.h"
+#include "tuner/cli.h"
+#include "tuner/commands.h"
+#include "tuner/config.h"
+#include "tuner/io.h"
+#include "tuner/scenarios.h"
+
+namespace ringtune {
+
+nlohmann::json AggregationJson(const AggregationSpec& a) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < kNumMetrics; ++i) j[MetricNames()[i]] = AggregationName(a.For(i));
+  return j;
+}
+
+nlohmann::json AggregateJson(const std::vector<double>& aggregate) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < kNumMetrics; ++i) j[MetricNames()[i]] = aggregate[i];
+  return j;
+}
+
+Gains ParseGainsList(const std::string& text, const Gains& base) {
+  nlohmann::json obj = nlohmann::json::object();
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos
+                                                                           : comma - start);
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--gains: '" + item + "' must be NAME=VALUE (e.g. mu1=10,mu2=2)");
+    }
+    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size()) {
+      throw UsageError("--gains: " + name + "=" + value + ": '" + value + "' is not a number");
+    }
+    obj[name] = x;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return GainsFromJson(obj, base, "--gains");
+}
+
+namespace {
+
+struct EvaluateOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string gains;
+  int threads = 0;
+  std::string json;
+  bool stdin_mode = false;
+};
+
+std::string AggregateTable(const Evaluation& e, const AggregationSpec& agg) {
+  std::string t = fmt::format("  {:<22} {:<10} {:>14}  {}\n", "metric", "over batch", "value",
+                              "unit");
+  for (int i = 0; i < kNumMetrics; ++i) {
+    const std::string& name = MetricNames()[i];
+    t += fmt::format("  {:<22} {:<10} {:>14.6g}  {}\n", name, AggregationName(agg.For(i)),
+                     e.aggregate[i], MetricUnit(name));
+  }
+  return t;
+}
+
+nlohmann::json EvaluationJson(const Config& config, const Batch& batch, const Gains& gains,
+                              const Evaluation& e) {
+  nlohmann::json out;
+  out["schema"] = "ringtune.evaluate/1";
+  out["tool"] = ToolJson();
+  out["config"] = config.resolved;
+  out["gains"] = GainsJson(gains);
+  out["scenarios"] = batch.size();
+  out["aggregation"] = AggregationJson(config.aggregation);
+  out["aggregate"] = AggregateJson(e.aggregate);
+  out["settled"] = e.settled;
+  out["diverged"] = e.diverged;
+  nlohmann::json per = nlohmann::json::array();
+  for (size_t i = 0; i < e.per_scenario.size(); ++i) {
+    nlohmann::json m = MetricsJson(e.per_scenario[i]);
+    m["name"] = batch.scenarios()[i].name;
+    per.push_back(m);
+  }
+  out["per_scenario"] = per;
+  return out;
+}
+
+int RunStdin(const Config& config, const Batch& batch, int threads) {
+  std::string line;
+  long n = 0;
+  while (std::getline(std::cin, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    nlohmann::json result;
+    result["line"] = ++n;
+    try {
+      nlohmann::json obj;
+      try {
+        obj = nlohmann::json::parse(line);
+      } catch (const nlohmann::json::exception& e) {
+        throw ConfigError("stdin line " + std::to_string(n) + ": not valid JSON");
+      }
+      const Gains g = GainsFromJson(obj, config.gains, "stdin line " + std::to_string(n));
+      const Evaluation e = Evaluate(batch, config.aggregation, g, threads);
+      result["gains"] = GainsJson(g);
+      result["aggregate"] = AggregateJson(e.aggregate);
+      result["settled"] = e.settled;
+      result["diverged"] = e.diverged;
+    } catch (const ConfigError& e) {
+      result["error"] = e.what();
+    }
+    std::fputs((result.dump() + "\n").c_str(), stdout);
+    std::fflush(stdout);
+  }
+  return kExitOk;
+}
+
+int Run(const EvaluateOptions& o) {
+  const Config config = LoadConfig(o.config, o.sets);
+  if (o.stdin_mode && !o.gains.empty()) throw UsageError("--stdin and --gains exclude each other");
+  if (!o.stdin_mode && o.gains.empty()) throw UsageError("evaluate needs --gains or --stdin");
+  const int threads = o.threads > 0 ? o.threads : DefaultThreads();
+  const Batch batch(config);
+  if (o.stdin_mode) return RunStdin(config, batch, threads);
+
+  const Gains gains = ParseGainsList(o.gains, config.gains);
+  if (!o.json.empty()) CheckWritable(o.json);
+  const Evaluation e = Evaluate(batch, config.aggregation, gains, threads);
+  std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", config.name,
+                         batch.size(), e.settled, e.diverged, threads)
+                 .c_str(),
+             stdout);
+  std::fputs(fmt::format("gains: {}\n", GainsJson(gains).dump()).c_str(), stdout);
+  std::fputs(AggregateTable(e, config.aggregation).c_str(), stdout);
+  std::fflush(stdout);
+  if (!o.json.empty()) {
+    WriteFileAtomic(o.json, EvaluationJson(config, batch, gains, e).dump(2) + "\n");
+  }
+  return kExitOk;
+}
+
+struct ScenariosOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string json;
+};
+
+int RunScenarios(const ScenariosOptions& o) {
+  const Config config = LoadConfig(o.config, o.sets);
+  const std::vector<ScenarioSpec> list = ResolveScenarios(config);
+  std::fputs(fmt::format("{}: {} scenarios\n", config.name, list.size()).c_str(), stdout);
+  std::fputs(ScenarioTable(list).c_str(), stdout);
+  if (!o.json.empty()) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const ScenarioSpec& s : list) arr.push_back(ScenarioJson(s));
+    WriteFileAtomic(o.json, nlohmann::json{{"schema", "ringtune.scenarios/1"},
+                                           {"config", config.name},
+                                           {"scenarios", arr}}
+                                    .dump(2) +
+                                "\n");
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddEvaluateCommand(CLI::App* app, int* status) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app->add_subcommand("evaluate", "Score gains over a config's scenario batch");
+  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME")->required();
+  cmd->add_option("--set", o->sets, "Override a config field, path=value (repeatable)");
+  cmd->add_option("--gains", o->gains,
+                  "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..]; unnamed "
+                  "gains keep the config's values");
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--json", o->json, "Write aggregate and per-scenario metrics to this file");
+  cmd->add_flag("--stdin", o->stdin_mode,
+                "Read one JSON object of gains per line, write one JSON result per line");
+  cmd->callback([o, status]() { *status = Run(*o); });
+
+  auto so = std::make_shared<ScenariosOptions>();
+  CLI::App* sc = app->add_subcommand("scenarios", "List a config's resolved scenario batch");
+  sc->add_option("CONFIG", so->config, "Config file, or builtin:NAME")->required();
+  sc->add_option("--set", so->sets, "Override a config field, path=value (repeatable)");
+  sc->add_option("--json", so->json, "Write the resolved scenarios to this file");
+  sc->callback([so, status]() { *status = RunScenarios(*so); });
+}
+
+}  // namespace ringtune
