@@ -178,7 +178,7 @@ void AddEvaluateCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<EvaluateOptions>();
   CLI::App* cmd = app->add_subcommand("evaluate", "Score gains over a config's scenario batch");
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME")->required();
-  cmd->add_option("--set", o->sets, "Override a config field, path=value (repeatable)");
+  AddSetOption(cmd, &o->sets);
   cmd->add_option("--gains", o->gains,
                   "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..]; unnamed "
                   "gains keep the config's values");
@@ -192,7 +192,7 @@ void AddEvaluateCommand(CLI::App* app, int* status) {
   auto so = std::make_shared<ScenariosOptions>();
   CLI::App* sc = app->add_subcommand("scenarios", "List a config's resolved scenario batch");
   sc->add_option("CONFIG", so->config, "Config file, or builtin:NAME")->required();
-  sc->add_option("--set", so->sets, "Override a config field, path=value (repeatable)");
+  AddSetOption(sc, &so->sets);
   sc->add_option("--json", so->json, "Write the resolved scenarios to this file");
   sc->callback([so, status]() { *status = RunScenarios(*so); });
 }

@@ -98,7 +98,7 @@ void AddSimulateCommand(CLI::App* app, int* status) {
   CLI::App* cmd = app->add_subcommand("simulate", "Simulate a config's base scenario");
   cmd->add_option("CONFIG", o->config,
                   "Config file, or builtin:NAME (default: builtin:paper_case2_damped)");
-  cmd->add_option("--set", o->sets, "Override a config field, path=value (repeatable)");
+  AddSetOption(cmd, &o->sets);
   cmd->add_option("--csv", o->csv, "Write the time series to this CSV file");
   cmd->add_option("--every", o->every, "One CSV row every N steps (default 1)")
       ->check(CLI::PositiveNumber);

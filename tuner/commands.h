@@ -20,6 +20,15 @@ class UsageError : public std::runtime_error {
   explicit UsageError(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// `--set path=value`, repeatable; each occurrence takes exactly one value (so a positional
+/// CONFIG after it is not swallowed).
+inline void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
+  cmd->add_option("--set", *sets, "Override a config field, path=value (repeatable)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->type_name("PATH=VALUE");
+}
+
 void AddSimulateCommand(CLI::App* app, int* status);
 /// evaluate and scenarios.
 void AddEvaluateCommand(CLI::App* app, int* status);
