@@ -54,8 +54,12 @@ LeaderState LeaderModel::Eval(double t) const {
         // Degenerate rate: the circle is a line to machine precision.
         s.p = lp.position + s.v * t;
       } else {
-        s.p = lp.position + Vec3(vh * (sc - std::sin(lp.chi0)) / w,
-                                 vh * (std::cos(lp.chi0) - cc) / w, s.v.z() * t);
+        // sin(a+wt) - sin(a) = 2 cos(a + wt/2) sin(wt/2), cos(a) - cos(a+wt) = 2 sin(a + wt/2)
+        // sin(wt/2): no cancellation at small rates.
+        const double mid = lp.chi0 + 0.5 * w * t;
+        const double chord = 2.0 * std::sin(0.5 * w * t) / w;
+        s.p = lp.position + Vec3(vh * std::cos(mid) * chord, vh * std::sin(mid) * chord,
+                                 s.v.z() * t);
       }
       s.a = Vec3(-vh * w * sc, vh * w * cc, 0.0);
       break;

@@ -40,7 +40,7 @@ const char* TerminationName(Termination t);
 
 struct SimStatus {
   Termination termination = Termination::kCompleted;
-  long steps = 0;      ///< steps completed; the last sample observed is k = steps
+  long steps = 0;      ///< steps completed; the last sample observed is k = steps (-1: none)
   double t_end = 0.0;  ///< time of the last observed sample, s
   bool diverged() const { return termination != Termination::kCompleted; }
 };
@@ -61,6 +61,13 @@ SimStatus Simulate(const Plant& plant, const Gains& gains, Observer&& observer) 
   State k1, k2, k3, k4;
   Outputs out, scratch;
   SimStatus status;
+  // A non-finite or out-of-bounds initial state is never observed.
+  const Termination initial = CheckState(plant.sim, ex0.leader, x);
+  if (initial != Termination::kCompleted) {
+    status.termination = initial;
+    status.steps = -1;
+    return status;
+  }
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
     Derivatives(plant, gains, ex0, x, &k1, &out);

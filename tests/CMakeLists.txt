@@ -19,7 +19,9 @@ function(ringtune_test_executable name pattern lib)
     RINGTUNE_BIN="$<TARGET_FILE:ringtune>"
     RINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RINGTUNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(${name} ringtune)
+  if(name STREQUAL "ringtune_tuner_tests")
+    add_dependencies(${name} ringtune)  # the CLI tests run the real binary
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 

@@ -566,25 +566,29 @@ TEST(CoreDivergence, NanInitialStateIsNonFinite) {
   const Series s = Record(c.plant, c.gains);
   EXPECT_EQ(s.status.termination, Termination::kNonFinite);
   EXPECT_TRUE(s.status.diverged());
-  EXPECT_EQ(s.status.steps, 0);
+  EXPECT_EQ(s.status.steps, -1);  // no sample observed
 
   PaperCase d = PaperCase2Damped();
   d.plant.follower.velocity.x() = std::numeric_limits<double>::infinity();
   EXPECT_EQ(Record(d.plant, d.gains).status.termination, Termination::kNonFinite);
 }
 
-// SUSPECTED CORE BUG (disabled so the suite stays green; see the report): Simulate() calls the
-// observer with sample 0 before any state has been checked, so a non-finite initial state
-// reaches the observer (and any metric built on it), contrary to simulate.h's promise that the
-// observer sees only finite samples and spec section 3's "NaN never reaches ... a report".
-// Likewise an initial state already outside max_distance is observed and only flagged after a
-// step. Enable once Simulate() checks InitialState() before the first observer call.
-TEST(CoreDivergence, DISABLED_NonFiniteInitialStateIsNeverObserved) {
+// Simulate() checks the initial state before the first observer call: a non-finite initial
+// state never reaches the observer (spec section 3: NaN never reaches a report), and an initial
+// state outside a bound is flagged at once.
+TEST(CoreDivergence, NonFiniteInitialStateIsNeverObserved) {
   PaperCase c = PaperCase2Damped();
   c.plant.follower.position.y() = std::numeric_limits<double>::quiet_NaN();
   const Series s = Record(c.plant, c.gains);
   EXPECT_EQ(s.status.termination, Termination::kNonFinite);
+  EXPECT_EQ(s.status.steps, -1);
   EXPECT_TRUE(s.all_finite) << "the observer saw sample 0 with a NaN state";
+
+  PaperCase far = PaperCase2Damped();
+  far.plant.sim.max_distance = 10.0;  // |p_d(0)| = 54.77 m
+  const Series f = Record(far.plant, far.gains);
+  EXPECT_EQ(f.status.termination, Termination::kDistance);
+  EXPECT_EQ(f.status.steps, -1);
 }
 
 TEST(CoreDivergence, DistanceAndSpeedBounds) {
