@@ -1,6 +1,9 @@
 #include "tuner/config.h"
 
+#include <nlopt.h>
+
 #include <cerrno>
+#include <type_traits>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -186,6 +189,219 @@ void VisitAggregation(A* a, AggregationSpec* s) {
   for (int i = 0; i < kNumMetrics; ++i) one(MetricNames()[i], &s->per_metric[i]);
 }
 
+const char* GainNameImpl(int i) {
+  static const char* const kNames[kNumGains] = {"mu1", "mu2", "k", "k2", "k3", "vref_max"};
+  return kNames[i];
+}
+
+template <class A>
+void VisitStringList(A* a, const std::string& key, std::vector<std::string>* list) {
+  if constexpr (A::kReading) {
+    const nlohmann::json* v = a->Raw(key);
+    if (v == nullptr) return;
+    if (!v->is_array() || v->empty()) a->Fail(key, Show(*v) + " must be a non-empty array of names");
+    std::vector<std::string> out;
+    for (size_t i = 0; i < v->size(); ++i) {
+      if (!(*v)[i].is_string()) {
+        throw ConfigError(a->PathOf(key) + "[" + std::to_string(i) + "]: " + Show((*v)[i]) +
+                          " must be a string");
+      }
+      out.push_back((*v)[i].get<std::string>());
+    }
+    *list = out;
+  } else {
+    a->Raw(key, nlohmann::json(*list));
+  }
+}
+
+/// Rejects a metric name that is not in the registry, with a suggestion.
+void CheckMetricName(const std::string& path, const std::string& name) {
+  if (MetricIndex(name) >= 0) return;
+  const std::string hint = DidYouMean(name, MetricNames());
+  throw ConfigError(path + ": \"" + name + "\" is not a metric" +
+                    (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+}
+
+template <class A>
+void VisitTuner(A* a, TunerSpec* t) {
+  a->Object("bounds", [&](auto* b) {
+    for (int i = 0; i < kNumGains; ++i) {
+      const std::string name = GainNameImpl(i);
+      if constexpr (A::kReading) {
+        if (!b->Has(name)) continue;
+      } else {
+        if (!t->has_bounds[i]) continue;
+      }
+      b->Object(name, [&](auto* g) {
+        GainBounds& gb = t->bounds[i];
+        if constexpr (A::kReading) {
+          if (!g->Has("min") || !g->Has("max")) g->Fail("max", "bounds need both min and max");
+        }
+        g->Number("min", &gb.min, Rule::NonNegative());
+        g->Number("max", &gb.max, Rule::NonNegative());
+        g->Bool("log", &gb.log);
+        if constexpr (A::kReading) {
+          if (gb.min > gb.max) {
+            throw ConfigError(g->path() + ": min " + ShowNumber(gb.min) + " > max " +
+                              ShowNumber(gb.max));
+          }
+          if (gb.log && gb.min <= 0.0) {
+            throw ConfigError(g->path() + ".min: " + ShowNumber(gb.min) +
+                              " must be > 0 for a log-scale gain");
+          }
+        }
+      });
+      if constexpr (A::kReading) t->has_bounds[i] = true;
+    }
+  });
+  a->Object("fixed", [&](auto* f) {
+    for (int i = 0; i < kNumGains; ++i) {
+      const std::string name = GainNameImpl(i);
+      if constexpr (A::kReading) {
+        if (!f->Has(name)) continue;
+        f->Number(name, &t->fixed[i], i == 5 ? Rule::PositiveOrNone() : Rule::NonNegative());
+        t->is_fixed[i] = true;
+      } else {
+        if (t->is_fixed[i]) f->Number(name, &t->fixed[i], Rule::PositiveOrNone());
+      }
+    }
+  });
+  a->Object("baseline", [&](auto* b) { VisitGains(b, &t->baseline); });
+  VisitStringList(a, "objectives", &t->objectives);
+  a->ObjectArray("constraints", &t->constraints, ConstraintSpec{},
+                 [](auto* c, ConstraintSpec* cs) {
+                   if constexpr (std::remove_pointer_t<decltype(c)>::kReading) {
+                     if (!c->Has("metric")) c->Fail("metric", "missing required field");
+                     if (!c->Has("max")) c->Fail("max", "missing required field");
+                   }
+                   c->String("metric", &cs->metric);
+                   c->Number("max", &cs->max, Rule::NonNegative());
+                 });
+  VisitStringList(a, "drivers", &t->drivers);
+  a->Object("nlopt", [&](auto* n) {
+    NloptSpec& s = t->nlopt;
+    n->String("algorithm", &s.algorithm);
+    n->String("local_algorithm", &s.local_algorithm);
+    n->Integer("maxeval", &s.maxeval, Rule::Count(0, 1e9));
+    n->Number("maxtime", &s.maxtime, Rule::NonNegative());
+    n->Number("ftol_rel", &s.ftol_rel, Rule::NonNegative());
+    n->Number("xtol_rel", &s.xtol_rel, Rule::NonNegative());
+    n->Integer("starts", &s.starts, Rule::Count(1, 1000));
+    n->Integer("population", &s.population, Rule::Count(0, 100000));
+  });
+  a->Object("scalarization", [&](auto* s) {
+    s->Integer("divisions", &t->scalarization.divisions, Rule::Count(1, 50));
+    s->Number("rho", &t->scalarization.rho, Rule::Closed(0.0, 1.0));
+  });
+  a->Object("ceres", [&](auto* c) {
+    CeresSpec& s = t->ceres;
+    c->Bool("enabled", &s.enabled);
+    c->Integer("max_iterations", &s.max_iterations, Rule::Count(1, 10000));
+    c->Number("decay_time", &s.decay_time, Rule::Positive());
+    c->Number("sample_every", &s.sample_every, Rule::Positive());
+    c->Number("weight_tracking", &s.weight_tracking, Rule::NonNegative());
+    c->Number("weight_saturation", &s.weight_saturation, Rule::NonNegative());
+    c->Number("weight_f2", &s.weight_f2, Rule::NonNegative());
+    c->Number("relative_step", &s.relative_step, Rule::OpenClosed(0.0, 0.5));
+  });
+  a->Integer("budget", &t->budget, Rule::Count(1, 1e9));
+  a->Integer("seed", &t->seed, Rule::Count(0, 9007199254740992.0));
+  a->Number("progress_every", &t->progress_every, Rule::Positive());
+}
+
+/// Cross-field rules of the tuner section.
+void CheckTuner(const TunerSpec& t) {
+  for (size_t i = 0; i < t.objectives.size(); ++i) {
+    const std::string path = "tuner.objectives[" + std::to_string(i) + "]";
+    CheckMetricName(path, t.objectives[i]);
+    for (size_t j = 0; j < i; ++j) {
+      if (t.objectives[j] == t.objectives[i]) {
+        throw ConfigError(path + ": \"" + t.objectives[i] + "\" is already tuner.objectives[" +
+                          std::to_string(j) + "]");
+      }
+    }
+  }
+  if (t.objectives.size() > 4) {
+    throw ConfigError("tuner.objectives: " + std::to_string(t.objectives.size()) +
+                      " objectives, at most 4 (the exact hypervolume's limit)");
+  }
+  for (size_t i = 0; i < t.constraints.size(); ++i) {
+    const std::string path = "tuner.constraints[" + std::to_string(i) + "]";
+    CheckMetricName(path + ".metric", t.constraints[i].metric);
+    for (size_t j = 0; j < i; ++j) {
+      if (t.constraints[j].metric == t.constraints[i].metric) {
+        throw ConfigError(path + ".metric: \"" + t.constraints[i].metric +
+                          "\" is already bounded by tuner.constraints[" + std::to_string(j) +
+                          "] (max " + ShowNumber(t.constraints[j].max) +
+                          "); give one bound per metric");
+      }
+    }
+    // overshoot is the max of its two components: bounding it below a component's bound is
+    // redundant, above it contradicts nothing; but bounding it below zero is impossible and
+    // is rejected by the rule above. A component bounded above overshoot's bound is
+    // contradictory only in the sense of being ineffective, so it is allowed.
+  }
+  for (size_t i = 0; i < t.drivers.size(); ++i) {
+    const std::string& d = t.drivers[i];
+    if (d != "nlopt" && d != "ceres") {
+      const std::string hint = DidYouMean(d, {"nlopt", "ceres"});
+      throw ConfigError("tuner.drivers[" + std::to_string(i) + "]: \"" + d +
+                        "\" must be one of nlopt, ceres" +
+                        (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+    }
+  }
+  int free = 0;
+  for (int i = 0; i < kNumGains; ++i) {
+    const std::string name = GainNameImpl(i);
+    if (t.is_fixed[i] && t.has_bounds[i] && i != 5 &&
+        (t.fixed[i] < t.bounds[i].min || t.fixed[i] > t.bounds[i].max)) {
+      throw ConfigError("tuner.fixed." + name + ": " + ShowNumber(t.fixed[i]) +
+                        " is outside tuner.bounds." + name + " [" + ShowNumber(t.bounds[i].min) +
+                        ", " + ShowNumber(t.bounds[i].max) + "]");
+    }
+    if (t.is_fixed[i]) continue;
+    if (!t.has_bounds[i]) continue;
+    if (i == 0 && t.bounds[i].min <= 0.0) {
+      throw ConfigError("tuner.bounds.mu1.min: " + ShowNumber(t.bounds[i].min) +
+                        " must be > 0 (mu1 = 0 makes M singular)");
+    }
+    if ((i == 2 || i == 3 || i == 5) && t.bounds[i].min <= 0.0) {
+      throw ConfigError("tuner.bounds." + name + ".min: " + ShowNumber(t.bounds[i].min) +
+                        " must be > 0");
+    }
+    if (t.bounds[i].min < t.bounds[i].max) ++free;
+  }
+  if (free == 0) throw ConfigError("tuner: every gain is fixed; nothing to tune");
+  if (t.is_fixed[0] && t.fixed[0] <= 0.0) {
+    throw ConfigError("tuner.fixed.mu1: " + ShowNumber(t.fixed[0]) + " must be > 0");
+  }
+  const nlopt_algorithm alg = nlopt_algorithm_from_string(t.nlopt.algorithm.c_str());
+  auto check_alg = [](const std::string& path, const std::string& name) {
+    const nlopt_algorithm a = nlopt_algorithm_from_string(name.c_str());
+    if (static_cast<int>(a) < 0 || a >= NLOPT_NUM_ALGORITHMS) {
+      std::vector<std::string> names;
+      for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
+        names.push_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
+      const std::string hint = DidYouMean(name, names);
+      throw ConfigError(path + ": \"" + name + "\" is not an NLopt algorithm" +
+                        (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+    }
+    const std::string n = name;
+    if (n.rfind("LD_", 0) == 0 || n.rfind("GD_", 0) == 0) {
+      throw ConfigError(path + ": \"" + name +
+                        "\" needs gradients, which ringtune does not provide (use an LN_ or GN_ "
+                        "algorithm)");
+    }
+  };
+  check_alg("tuner.nlopt.algorithm", t.nlopt.algorithm);
+  check_alg("tuner.nlopt.local_algorithm", t.nlopt.local_algorithm);
+  (void)alg;
+  if (t.nlopt.local_algorithm.rfind("LN_", 0) != 0) {
+    throw ConfigError("tuner.nlopt.local_algorithm: \"" + t.nlopt.local_algorithm +
+                      "\" must be a local derivative-free (LN_) algorithm");
+  }
+}
+
 template <class A>
 void VisitConfig(A* a, Config* c) {
   a->String("name", &c->name);
@@ -209,6 +425,7 @@ void VisitConfig(A* a, Config* c) {
   base.ubar = c->controller.ubar;
   a->Object("scenarios", [&](auto* s) { VisitScenarios(s, &c->scenarios, base); });
   a->Object("aggregation", [&](auto* s) { VisitAggregation(s, &c->aggregation); });
+  a->Object("tuner", [&](auto* s) { VisitTuner(s, &c->tuner); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -284,6 +501,7 @@ Config ConfigFromJson(const nlohmann::json& doc, const std::string& default_name
   VisitConfig(&reader, &c);
   reader.Finish();
   CheckCrossField(c);
+  CheckTuner(c.tuner);
   if (c.name.empty()) c.name = default_name;
   for (size_t i = 0; i < c.scenarios.explicit_list.size(); ++i) {
     if (c.scenarios.explicit_list[i].name.empty())
@@ -379,6 +597,30 @@ Config LoadConfig(const std::string& source, const std::vector<std::string>& ove
     return ParseConfig(text, source, overrides);
   }
   return ParseConfig(ReadFile(source), source, overrides);
+}
+
+const char* GainName(int i) { return GainNameImpl(i); }
+
+double GainAt(const Gains& g, int i) {
+  switch (i) {
+    case 0: return g.mu1;
+    case 1: return g.mu2;
+    case 2: return g.k;
+    case 3: return g.k2;
+    case 4: return g.k3;
+    default: return g.vref_max;
+  }
+}
+
+void SetGain(Gains* g, int i, double value) {
+  switch (i) {
+    case 0: g->mu1 = value; break;
+    case 1: g->mu2 = value; break;
+    case 2: g->k = value; break;
+    case 3: g->k2 = value; break;
+    case 4: g->k3 = value; break;
+    default: g->vref_max = value; break;
+  }
 }
 
 Gains GainsFromJson(const nlohmann::json& object, const Gains& base, const std::string& path) {

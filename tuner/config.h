@@ -95,6 +95,78 @@ struct AggregationSpec {
   const Aggregation& For(int metric) const { return per_metric[metric]; }
 };
 
+/// The six tunable gains, in this order everywhere (search vectors, reports).
+constexpr int kNumGains = 6;
+/// "mu1", "mu2", "k", "k2", "k3", "vref_max".
+const char* GainName(int i);
+double GainAt(const Gains& g, int i);
+void SetGain(Gains* g, int i, double value);
+
+/// Search bounds of one gain.
+struct GainBounds {
+  double min = 0.0;
+  double max = 0.0;
+  bool log = false;  ///< search in log(gain) (requires min > 0)
+};
+
+/// An upper bound on an aggregated metric: metric <= max.
+struct ConstraintSpec {
+  std::string metric;
+  double max = 0.0;
+};
+
+/// tuner.nlopt: one NLopt algorithm, run once per weight vector and start.
+struct NloptSpec {
+  std::string algorithm = "LN_BOBYQA";   ///< any NLopt name, e.g. GN_DIRECT_L, LN_COBYLA
+  std::string local_algorithm = "LN_NELDERMEAD";  ///< for MLSL and AUGLAG
+  long maxeval = 0;        ///< per run; 0 = the budget's share
+  double maxtime = 0.0;    ///< per run, s; 0 = none
+  double ftol_rel = 1e-6;  ///< 0 = off
+  double xtol_rel = 1e-5;  ///< 0 = off
+  long starts = 1;         ///< runs per weight vector: the baseline, then seeded random points
+  long population = 0;     ///< for CRS2, ISRES, ESCH, MLSL; 0 = NLopt's default
+};
+
+/// tuner.scalarization: augmented weighted Chebyshev over a simplex lattice.
+struct ScalarizationSpec {
+  long divisions = 2;   ///< h: weights are multiples of 1/h
+  double rho = 1e-3;    ///< augmentation weight
+};
+
+/// tuner.ceres: nonlinear least squares on the simulated series.
+struct CeresSpec {
+  bool enabled = true;
+  long max_iterations = 15;
+  double decay_time = 10.0;       ///< tau of the desired ring-error decay e0 exp(-t/tau), s
+  double sample_every = 0.5;      ///< tracking residual spacing, s
+  double weight_tracking = 1.0;
+  double weight_saturation = 1.0;
+  double weight_f2 = 1.0;
+  double relative_step = 1e-3;    ///< central-difference step, relative to each parameter
+};
+
+/// tuner section.
+struct TunerSpec {
+  /// Bounds per gain (registry order). vref_max is only searched if bounded here.
+  GainBounds bounds[kNumGains] = {{0.5, 100.0, true}, {0.0, 20.0, false}, {0.05, 5.0, true},
+                                  {0.2, 20.0, true},  {0.0, 5.0, false},  {0.0, 0.0, false}};
+  bool has_bounds[kNumGains] = {true, true, true, true, true, false};
+  /// Fixed gains: not searched. A fixed value must lie within that gain's bounds.
+  bool is_fixed[kNumGains] = {false, false, false, false, false, false};
+  double fixed[kNumGains] = {0, 0, 0, 0, 0, 0};
+  Gains baseline;  ///< the paper's gains by default
+  std::vector<std::string> objectives{"settling_time", "overshoot", "saturation_duration",
+                                      "f2_oscillation_energy"};
+  std::vector<ConstraintSpec> constraints;
+  std::vector<std::string> drivers{"nlopt", "ceres"};  ///< run in this order
+  NloptSpec nlopt;
+  ScalarizationSpec scalarization;
+  CeresSpec ceres;
+  long budget = 600;   ///< total evaluations over all runs
+  long seed = 1;
+  double progress_every = 5.0;  ///< s between progress lines when stderr is not a TTY
+};
+
 /// The whole config.
 struct Config {
   std::string name;         ///< used to name results; defaults to the file's stem
@@ -110,6 +182,7 @@ struct Config {
   MetricsSpec metrics;
   ScenariosSpec scenarios;
   AggregationSpec aggregation;
+  TunerSpec tuner;
 
   /// The fully resolved config (every field, defaults included), as JSON.
   nlohmann::json resolved;

@@ -171,6 +171,8 @@ class JsonWriter {
   }
   void Object(const std::string& key, const std::function<void(JsonWriter*)>& visit);
   void Accept(const std::string&) {}
+  /// Writes a raw JSON value.
+  void Raw(const std::string& key, const nlohmann::json& value) { (*object_)[key] = value; }
 
  private:
   nlohmann::json* object_;
