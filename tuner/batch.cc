@@ -17,18 +17,31 @@ Batch::Batch(const Config& config) : specs_(ResolveScenarios(config)) {
   }
 }
 
-void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario) const {
+void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario,
+                const ResidualSettings* residual_settings, std::vector<double>* residuals) const {
   assert(per_scenario->size() == plants_.size());
   assert(threads >= 1);
   const long n = static_cast<long>(plants_.size());
   Metrics* out = per_scenario->data();
-  // The one parallel loop. Each iteration owns its accumulator (the per-thread workspace,
-  // on the stack) and writes only out[i]; nothing is reduced here.
+  const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
+  assert(residual_settings == nullptr || static_cast<long>(residuals->size()) == n * per);
+  double* res = residual_settings ? residuals->data() : nullptr;
+  // The one parallel loop. Each iteration owns its accumulators (the per-thread workspace,
+  // on the stack) and writes only out[i] and its residual slice; nothing is reduced here.
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
     MetricsAccumulator acc(settings_[i], plants_[i].ring);
-    const SimStatus status = Simulate(plants_[i], gains, acc);
-    out[i] = acc.Finish(status);
+    if (res == nullptr) {
+      out[i] = acc.Finish(Simulate(plants_[i], gains, acc));
+    } else {
+      ResidualAccumulator racc(*residual_settings, plants_[i], res + i * per);
+      const SimStatus status = Simulate(plants_[i], gains, [&](const Sample& s) {
+        acc(s);
+        racc(s);
+      });
+      out[i] = acc.Finish(status);
+      racc.Finish(status, out[i]);
+    }
   }
 }
 
@@ -44,10 +57,13 @@ std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
 }
 
 Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
-                    int threads) {
+                    int threads, const ResidualSettings* residual_settings) {
   Evaluation e;
   e.per_scenario.resize(batch.size());
-  batch.Run(gains, threads, &e.per_scenario);
+  if (residual_settings) {
+    e.residuals.resize(batch.size() * batch.ResidualsPerScenario(*residual_settings));
+  }
+  batch.Run(gains, threads, &e.per_scenario, residual_settings, &e.residuals);
   e.aggregate = AggregateMetrics(e.per_scenario, aggregation);
   for (const Metrics& m : e.per_scenario) {
     e.settled += m.settled ? 1 : 0;

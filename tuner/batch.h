@@ -11,6 +11,7 @@
 
 #include "objectives/aggregate.h"
 #include "objectives/metrics.h"
+#include "objectives/residuals.h"
 #include "tuner/config.h"
 
 namespace ringtune {
@@ -26,7 +27,16 @@ class Batch {
 
   /// Simulates every scenario with `gains` on `threads` OpenMP threads (>= 1).
   /// @pre per_scenario->size() == size() (so the loop allocates nothing).
-  void Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario) const;
+  /// With `residual_settings`, also streams each scenario's least-squares residuals into
+  /// (*residuals)[i * ResidualsPerScenario() ...]. @pre residuals->size() == size() * that.
+  void Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario,
+           const ResidualSettings* residual_settings = nullptr,
+           std::vector<double>* residuals = nullptr) const;
+
+  /// Residuals per scenario (all scenarios share the sim settings).
+  int ResidualsPerScenario(const ResidualSettings& rs) const {
+    return ResidualCount(rs, plants_.front().sim);
+  }
 
  private:
   std::vector<ScenarioSpec> specs_;
@@ -40,6 +50,7 @@ struct Evaluation {
   std::vector<double> aggregate;      ///< kNumMetrics values, registry order
   long settled = 0;                   ///< scenarios that settled
   long diverged = 0;                  ///< scenarios that diverged (penalised)
+  std::vector<double> residuals;      ///< least-squares residuals, if requested
 };
 
 /// Reduces per-scenario metrics with each metric's aggregation, in scenario order.
@@ -48,7 +59,7 @@ std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
 
 /// Run() then AggregateMetrics().
 Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
-                    int threads);
+                    int threads, const ResidualSettings* residual_settings = nullptr);
 
 /// The default thread count: OpenMP's (OMP_NUM_THREADS, else the number of cores).
 int DefaultThreads();

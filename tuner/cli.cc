@@ -33,6 +33,7 @@ int RunCli(int argc, char** argv) {
   int status = kExitOk;
   AddSimulateCommand(&app, &status);
   AddEvaluateCommand(&app, &status);
+  AddTuneCommand(&app, &status);
 
   try {
     app.parse(argc, argv);

@@ -30,6 +30,7 @@ inline void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
 }
 
 void AddSimulateCommand(CLI::App* app, int* status);
+void AddTuneCommand(CLI::App* app, int* status);
 /// evaluate and scenarios.
 void AddEvaluateCommand(CLI::App* app, int* status);
 

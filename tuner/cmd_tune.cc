@@ -1,0 +1,149 @@
+// ringtune tune CONFIG [--out FILE] [--threads N] [--budget N] [--seed S] [--resume] [--set k=v]
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <ctime>
+#include <memory>
+
+#include "tuner/cli.h"
+#include "tuner/commands.h"
+#include "tuner/io.h"
+#include "tuner/report.h"
+
+namespace ringtune {
+
+namespace {
+
+struct TuneOptions {
+  std::string config = "builtin:paper_tune";
+  std::vector<std::string> sets;
+  std::string out;
+  int threads = 0;
+  long budget = 0;
+  long seed = -1;
+  bool resume = false;
+};
+
+extern "C" void OnSigint(int) { g_interrupted.store(true); }
+
+std::string UtcStamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+/// Progress on stderr: one redrawn line on a TTY, a plain line every few seconds otherwise.
+class Progress {
+ public:
+  explicit Progress(double every) : tty_(isatty(fileno(stderr)) != 0), every_(every) {
+    start_ = last_ = std::chrono::steady_clock::now();
+  }
+  void Update(const TuningProblem& p, const EvalRecord& r) {
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    const bool done = p.evaluations() >= p.budget();
+    if (!done && since < (tty_ ? 0.25 : every_)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const long fresh = p.evaluations() - p.replayed();
+    const double rate = fresh > 0 ? static_cast<double>(fresh) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(p.remaining()) / rate : 0.0;
+    long dominating = 0;
+    for (const ArchiveEntry& e : p.archive().entries()) {
+      if (e.feasible && Dominates(e.f, p.baseline().objectives)) ++dominating;
+    }
+    const std::string line = fmt::format(
+        "tune: {}/{} evals ({} replayed), front {} ({} dominate the baseline), HV {:.4f}, last "
+        "#{} {}, {:.0f} evals/s, ETA {:.0f} s",
+        p.evaluations(), p.budget(), p.replayed(), p.archive().size(), dominating,
+        p.Hypervolume(), r.id, r.feasible ? "feasible" : "infeasible", rate, eta);
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  }
+  void Finish() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool tty_;
+  double every_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+int Run(const TuneOptions& o) {
+  std::vector<std::string> sets = o.sets;
+  if (o.budget > 0) sets.push_back("tuner.budget=" + std::to_string(o.budget));
+  if (o.seed >= 0) sets.push_back("tuner.seed=" + std::to_string(o.seed));
+  const Config config = LoadConfig(o.config, sets);
+  if (o.resume && o.out.empty()) {
+    throw UsageError("--resume needs --out FILE (the journal FILE.journal is next to it)");
+  }
+  const std::string out = o.out.empty() ? "results/" + config.name + "-" + UtcStamp() + ".json"
+                                        : o.out;
+  CheckWritable(out);  // before any work
+  const int threads = o.threads > 0 ? o.threads : DefaultThreads();
+
+  // The journal header pins what a resume must match.
+  const nlohmann::json header = {{"journal", "ringtune.journal/1"},
+                                 {"config", config.resolved},
+                                 {"tool", ToolJson()}};
+  Journal journal(out + ".journal", header, o.resume);
+
+  const Batch batch(config);
+  const auto t0 = std::chrono::steady_clock::now();
+  TuningProblem problem(config, batch, threads, &journal);
+  Progress progress(config.tuner.progress_every);
+  problem.on_evaluation = [&](const TuningProblem& p, const EvalRecord& r) { progress.Update(p, r); };
+  std::fprintf(stderr, "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s\n",
+               config.name.c_str(), batch.size(), problem.space().dim(), problem.budget(),
+               threads, o.resume ? fmt::format(", resuming {} journaled evaluations",
+                                               journal.replay().size()).c_str() : "");
+
+  g_interrupted.store(false);
+  auto previous = std::signal(SIGINT, OnSigint);
+  TuneOutcome outcome = RunTune(&problem);
+  std::signal(SIGINT, previous);
+  progress.Finish();
+  outcome.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const nlohmann::json report = BuildReport(problem, outcome, threads);
+  WriteFileAtomic(out, report.dump(2) + "\n");
+  std::fputs(FrontTable(report).c_str(), stdout);
+  std::fputs(fmt::format("{} evaluations in {:.1f} s; hypervolume {:.6g}; report {}{}\n",
+                         problem.evaluations(), outcome.wall_time_s,
+                         report["hypervolume"]["value"].get<double>(), out,
+                         outcome.partial ? " (PARTIAL: interrupted; --resume continues it)" : "")
+                 .c_str(),
+             stdout);
+  std::fflush(stdout);
+  return outcome.partial ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+void AddTuneCommand(CLI::App* app, int* status) {
+  auto o = std::make_shared<TuneOptions>();
+  CLI::App* cmd = app->add_subcommand("tune", "Search the gains and write a Pareto report");
+  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:paper_tune)");
+  AddSetOption(cmd, &o->sets);
+  cmd->add_option("--out", o->out, "Report path (default results/<config>-<UTC time>.json)");
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--budget", o->budget, "Total evaluations (overrides tuner.budget)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--resume", o->resume, "Replay FILE.journal and continue an interrupted run");
+  cmd->callback([o, status]() { *status = Run(*o); });
+}
+
+}  // namespace ringtune
