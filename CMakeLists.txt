@@ -52,7 +52,7 @@ endif()
 
 if(RINGTUNE_BUILD_BENCH)
   find_package(benchmark QUIET)
-  if(benchmark_FOUND)
+  if(benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
     add_subdirectory(bench)
   else()
     message(STATUS "Google Benchmark not found: bench/ is skipped")
