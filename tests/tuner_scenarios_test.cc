@@ -362,11 +362,11 @@ const ErrorCase kErrorCases[] = {
     {"Interval3WithoutMax",
      R"({"scenarios": {"generators": [{"follower": {"offset": {"min": [0, 0, 0]}}}]}})",
      R"(scenarios.generators[0].follower.offset: {"min":[0,0,0]} must give both min and max)"},
-    // The bound prints as 1e+05 (ShowNumber's shortest round-trip %g); see the report.
+    // Integral bounds print without an exponent.
     {"CountZero", R"({"scenarios": {"generators": [{"count": 0}]}})",
-     "scenarios.generators[0].count: 0 must be in [1, 1e+05]"},
+     "scenarios.generators[0].count: 0 must be in [1, 100000]"},
     {"CountTooLarge", R"({"scenarios": {"generators": [{"name": "x"}, {"count": 100001}]}})",
-     "scenarios.generators[1].count: 100001 must be in [1, 1e+05]"},
+     "scenarios.generators[1].count: 100001 must be in [1, 100000]"},
     {"CountNotInteger", R"({"scenarios": {"generators": [{"count": 2.5}]}})",
      "scenarios.generators[0].count: 2.5 must be an integer"},
     {"NegativeSeed", R"({"scenarios": {"generators": [{"seed": -1}]}})",
@@ -478,8 +478,26 @@ TEST(CliScenarios, PrintsOneRowPerScenarioAndWritesJson) {
   const auto bad = RunRingtune("scenarios " + config + " --set scenarios.generators.0.count=0");
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err,
-            "ringtune: config error: scenarios.generators[0].count: 0 must be in [1, 1e+05]\n");
+            "ringtune: config error: scenarios.generators[0].count: 0 must be in [1, 100000]\n");
   EXPECT_TRUE(bad.out.empty());
+}
+
+}  // namespace
+}  // namespace ringtune
+
+namespace ringtune {
+namespace {
+
+// Regression: an explicit scenario may switch back to an inertial position when the base
+// scenario uses a leader-frame offset.
+TEST(Explicit, CanSetPositionWhenTheBaseUsesAnOffset) {
+  const Config c = ParseConfig(R"({"follower": {"offset": [-30, 0, 0]},
+      "scenarios": {"explicit": [{"follower": {"position": [-350, -520, 1010]}}]}})", "x");
+  const auto list = ResolveScenarios(c);
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_TRUE(list[1].follower.has_position);
+  EXPECT_FALSE(list[1].follower.has_offset);
+  EXPECT_EQ(list[1].follower.position, Vec3(-350, -520, 1010));
 }
 
 }  // namespace

@@ -54,6 +54,7 @@ void VisitFollower(A* a, FollowerSpec* f) {
     const bool pos = a->Has("position"), off = a->Has("offset");
     if (pos && off) a->Fail("offset", "give either position or offset, not both");
     if (off) f->has_position = false, f->has_offset = true;
+    if (pos) f->has_position = true, f->has_offset = false;
   }
   if (f->has_position) a->Vector3("position", &f->position);
   if (f->has_offset) a->Vector3("offset", &f->offset);

@@ -52,8 +52,9 @@ struct ScenarioSpec {
 };
 
 /// A Monte Carlo scenario generator: `count` scenarios with fields drawn uniformly from
-/// intervals (a fixed value is the interval [x, x]). Defaults draw nothing: they reproduce
-/// the base scenario's values, except the follower offset. Units as in ScenarioSpec.
+/// intervals (a fixed value is the interval [x, x]). The defaults below are the paper's
+/// constants (not the config's base scenario), except ring_radius and ubar, which keep the
+/// base values unless given. Units as in ScenarioSpec.
 struct GeneratorSpec {
   std::string name = "mc";
   long count = 16;

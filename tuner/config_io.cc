@@ -8,8 +8,12 @@ namespace ringtune {
 std::string ShowNumber(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  // Shortest representation that round-trips.
   char buf[40];
+  if (x == std::floor(x) && std::fabs(x) < 1e16) {
+    std::snprintf(buf, sizeof buf, "%.0f", x);  // integers without an exponent
+    return buf;
+  }
+  // Shortest representation that round-trips.
   for (int prec = 1; prec <= 17; ++prec) {
     std::snprintf(buf, sizeof buf, "%.*g", prec, x);
     if (std::strtod(buf, nullptr) == x) break;
