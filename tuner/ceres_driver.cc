@@ -126,7 +126,7 @@ RunSummary RunCeres(TuningProblem* problem, const Gains& start, long budget,
     for (char& c : lower) c = static_cast<char>(std::tolower(c));
     summary.termination = lower + ": " + result.message;
   }
-  *stopped = ctx.stop == "interrupted" ? ctx.stop : "";
+  *stopped = ctx.stop;
   return summary;
 }
 
