@@ -2,6 +2,7 @@
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <type_traits>
 #include <cstring>
@@ -404,6 +405,41 @@ void CheckTuner(const TunerSpec& t) {
 }
 
 template <class A>
+void VisitCompare(A* a, CompareSpec* c) {
+  a->Object("gradient", [&](auto* g) { VisitGains(g, &c->gradient); });
+  a->Object("damped", [&](auto* g) { VisitGains(g, &c->damped); });
+  a->Object("gradient_vref_max", [&](auto* b) {
+    b->Number("min", &c->gradient_vref_max.min, Rule::Positive());
+    b->Number("max", &c->gradient_vref_max.max, Rule::Positive());
+    b->Bool("log", &c->gradient_vref_max.log);
+    if constexpr (std::remove_pointer_t<decltype(b)>::kReading) {
+      if (c->gradient_vref_max.min > c->gradient_vref_max.max) {
+        throw ConfigError(b->path() + ": min " + ShowNumber(c->gradient_vref_max.min) +
+                          " > max " + ShowNumber(c->gradient_vref_max.max));
+      }
+    }
+  });
+}
+
+template <class A>
+void VisitSanity(A* a, SanitySpec* s) {
+  a->ObjectArray("thresholds", &s->thresholds, ConstraintSpec{},
+                 [](auto* c, ConstraintSpec* cs) {
+                   if constexpr (std::remove_pointer_t<decltype(c)>::kReading) {
+                     if (!c->Has("metric")) c->Fail("metric", "missing required field");
+                     if (!c->Has("max")) c->Fail("max", "missing required field");
+                   }
+                   c->String("metric", &cs->metric);
+                   c->Number("max", &cs->max, Rule::NonNegative());
+                   if constexpr (std::remove_pointer_t<decltype(c)>::kReading) {
+                     CheckMetricName(c->PathOf("metric"), cs->metric);
+                   }
+                 });
+  a->Bool("no_worse_than_baseline", &s->no_worse_than_baseline);
+  a->Number("max_wall_time_s", &s->max_wall_time_s, Rule::Positive());
+}
+
+template <class A>
 void VisitConfig(A* a, Config* c) {
   a->String("name", &c->name);
   a->String("description", &c->description);
@@ -427,6 +463,8 @@ void VisitConfig(A* a, Config* c) {
   a->Object("scenarios", [&](auto* s) { VisitScenarios(s, &c->scenarios, base); });
   a->Object("aggregation", [&](auto* s) { VisitAggregation(s, &c->aggregation); });
   a->Object("tuner", [&](auto* s) { VisitTuner(s, &c->tuner); });
+  a->Object("compare", [&](auto* s) { VisitCompare(s, &c->compare); });
+  a->Object("sanity", [&](auto* s) { VisitSanity(s, &c->sanity); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -503,6 +541,16 @@ Config ConfigFromJson(const nlohmann::json& doc, const std::string& default_name
   reader.Finish();
   CheckCrossField(c);
   CheckTuner(c.tuner);
+  for (size_t i = 0; i < c.sanity.thresholds.size(); ++i) {
+    const std::string& m = c.sanity.thresholds[i].metric;
+    if (std::find(c.tuner.objectives.begin(), c.tuner.objectives.end(), m) ==
+        c.tuner.objectives.end()) {
+      std::string list;
+      for (const std::string& o : c.tuner.objectives) list += (list.empty() ? "" : ", ") + o;
+      throw ConfigError("sanity.thresholds[" + std::to_string(i) + "].metric: \"" + m +
+                        "\" is not one of tuner.objectives (" + list + ")");
+    }
+  }
   if (c.name.empty()) c.name = default_name;
   for (size_t i = 0; i < c.scenarios.explicit_list.size(); ++i) {
     if (c.scenarios.explicit_list[i].name.empty())

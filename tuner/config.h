@@ -168,6 +168,26 @@ struct TunerSpec {
   double progress_every = 5.0;  ///< s between progress lines when stderr is not a TTY
 };
 
+/// compare section: the two families `ringtune compare` puts side by side.
+struct CompareSpec {
+  /// The gradient family's configured gains (the paper's case 1: mu2 = 0, |v_ref| <= 20).
+  Gains gradient{10.0, 0.0, 0.5, 2.0, 1.0, 20.0};
+  /// The damped family's configured gains (the paper's case 2).
+  Gains damped{10.0, 2.0, 0.5, 2.0, 1.0, kInf};
+  /// Search bounds of the gradient family's v_ref cap (its mu2 is fixed at 0).
+  GainBounds gradient_vref_max{5.0, 40.0, false};
+};
+
+/// sanity section: what `ringtune sanity` requires of the tuned front.
+struct SanitySpec {
+  /// Upper bounds that one feasible front point must meet together (aggregated metrics).
+  std::vector<ConstraintSpec> thresholds;
+  /// That point must also be no worse than the baseline on every objective.
+  bool no_worse_than_baseline = true;
+  /// The run's wall time limit, s.
+  double max_wall_time_s = 60.0;
+};
+
 /// The whole config.
 struct Config {
   std::string name;         ///< used to name results; defaults to the file's stem
@@ -184,6 +204,8 @@ struct Config {
   ScenariosSpec scenarios;
   AggregationSpec aggregation;
   TunerSpec tuner;
+  CompareSpec compare;
+  SanitySpec sanity;
 
   /// The fully resolved config (every field, defaults included), as JSON.
   nlohmann::json resolved;
