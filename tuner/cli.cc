@@ -34,6 +34,8 @@ int RunCli(int argc, char** argv) {
   AddSimulateCommand(&app, &status);
   AddEvaluateCommand(&app, &status);
   AddTuneCommand(&app, &status);
+  AddCompareCommand(&app, &status);
+  AddSanityCommand(&app, &status);
 
   try {
     app.parse(argc, argv);

@@ -31,6 +31,13 @@ inline void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
 
 void AddSimulateCommand(CLI::App* app, int* status);
 void AddTuneCommand(CLI::App* app, int* status);
+void AddCompareCommand(CLI::App* app, int* status);
+void AddSanityCommand(CLI::App* app, int* status);
+
+struct SanitySpec;
+/// The sanity checks of a Pareto report: an empty list means it passes. Each entry says which
+/// check failed and by how much.
+std::vector<std::string> CheckReport(const nlohmann::json& report, const SanitySpec& spec);
 /// evaluate and scenarios.
 void AddEvaluateCommand(CLI::App* app, int* status);
 

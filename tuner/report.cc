@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "tuner/commands.h"
@@ -158,6 +159,19 @@ nlohmann::json BuildReport(const TuningProblem& p, const TuneOutcome& outcome, i
   for (const RunSummary& rs : outcome.runs) runs.push_back(RunJson(rs));
   r["runs"] = runs;
   return r;
+}
+
+nlohmann::json TuneReport(
+    const Config& config, int threads,
+    const std::function<void(const TuningProblem&, const EvalRecord&)>& on_evaluation) {
+  const Batch batch(config);
+  const auto t0 = std::chrono::steady_clock::now();
+  TuningProblem problem(config, batch, threads, nullptr);
+  problem.on_evaluation = on_evaluation;
+  TuneOutcome outcome = RunTune(&problem);
+  outcome.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return BuildReport(problem, outcome, threads);
 }
 
 std::string FrontTable(const nlohmann::json& report) {

@@ -1,6 +1,7 @@
 // The tuning run and its JSON Pareto report ("schema": "ringtune.pareto/1").
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,12 @@ int KneeOf(const TuningProblem& problem);
 /// The full report. `threads` and `wall_time_s` are the only fields that depend on the
 /// machine rather than on the config and seed.
 nlohmann::json BuildReport(const TuningProblem& problem, const TuneOutcome& outcome, int threads);
+
+/// Builds the batch, runs RunTune() without a journal and returns the report: what compare
+/// and sanity run. `on_evaluation` (optional) sees every evaluation.
+nlohmann::json TuneReport(
+    const Config& config, int threads,
+    const std::function<void(const TuningProblem&, const EvalRecord&)>& on_evaluation = {});
 
 /// A table of the front for stdout.
 std::string FrontTable(const nlohmann::json& report);
