@@ -18,15 +18,6 @@ namespace ringtune {
 
 namespace {
 
-struct CompareOptions {
-  std::string config = "builtin:paper_tune";
-  std::vector<std::string> sets;
-  std::string out;
-  int threads = 0;
-  long budget = 0;
-  long seed = -1;
-};
-
 /// The config of one family: the base config with the family's search space.
 Config FamilyConfig(const Config& base, bool gradient) {
   nlohmann::json doc = base.resolved;
@@ -62,14 +53,11 @@ nlohmann::json ConfiguredJson(const Config& config, const Batch& batch, const Ga
           {"diverged", e.diverged}};
 }
 
-int Run(const CompareOptions& o) {
-  std::vector<std::string> sets = o.sets;
-  if (o.budget > 0) sets.push_back("tuner.budget=" + std::to_string(o.budget));
-  if (o.seed >= 0) sets.push_back("tuner.seed=" + std::to_string(o.seed));
-  const Config config = LoadConfig(o.config, sets);
+int Run(const SearchRunOptions& o) {
+  const Config config = LoadSearchConfig(o);
   const std::string out = o.out.empty() ? "results/" + config.name + "-compare.json" : o.out;
   CheckWritable(out);
-  const int threads = o.threads > 0 ? o.threads : DefaultThreads();
+  const int threads = ThreadsOf(o);
   const std::vector<std::string>& names = config.tuner.objectives;
 
   // 1. At the configured gains.
@@ -167,16 +155,11 @@ int Run(const CompareOptions& o) {
 }  // namespace
 
 void AddCompareCommand(CLI::App* app, int* status) {
-  auto o = std::make_shared<CompareOptions>();
+  auto o = std::make_shared<SearchRunOptions>();
   CLI::App* cmd = app->add_subcommand(
       "compare", "Gradient (mu2 = 0) vs damped reference: configured, then both tuned");
-  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:paper_tune)");
-  AddSetOption(cmd, &o->sets);
-  cmd->add_option("--out", o->out, "Report path (default results/<config>-compare.json)");
-  cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 4096));
-  cmd->add_option("--budget", o->budget, "Evaluations per family (overrides tuner.budget)")
-      ->check(CLI::Range(1L, 1000000000L));
-  cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")->check(CLI::NonNegativeNumber);
+  AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-compare.json)",
+                      "Evaluations per family (overrides tuner.budget)");
   cmd->callback([o, status]() { *status = Run(*o); });
 }
 

@@ -16,13 +16,7 @@ namespace ringtune {
 
 namespace {
 
-struct TuneOptions {
-  std::string config = "builtin:paper_tune";
-  std::vector<std::string> sets;
-  std::string out;
-  int threads = 0;
-  long budget = 0;
-  long seed = -1;
+struct TuneOptions : SearchRunOptions {
   bool resume = false;
 };
 
@@ -80,17 +74,14 @@ class Progress {
 };
 
 int Run(const TuneOptions& o) {
-  std::vector<std::string> sets = o.sets;
-  if (o.budget > 0) sets.push_back("tuner.budget=" + std::to_string(o.budget));
-  if (o.seed >= 0) sets.push_back("tuner.seed=" + std::to_string(o.seed));
-  const Config config = LoadConfig(o.config, sets);
+  const Config config = LoadSearchConfig(o);
   if (o.resume && o.out.empty()) {
     throw UsageError("--resume needs --out FILE (the journal FILE.journal is next to it)");
   }
   const std::string out = o.out.empty() ? "results/" + config.name + "-" + UtcStamp() + ".json"
                                         : o.out;
   CheckWritable(out);  // before any work
-  const int threads = o.threads > 0 ? o.threads : DefaultThreads();
+  const int threads = ThreadsOf(o);
 
   // The journal header pins what a resume must match.
   const nlohmann::json header = {{"journal", "ringtune.journal/1"},
@@ -131,17 +122,32 @@ int Run(const TuneOptions& o) {
 
 }  // namespace
 
+void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& out_help,
+                         const std::string& budget_help) {
+  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:paper_tune)");
+  AddSetOption(cmd, &o->sets);
+  cmd->add_option("--out", o->out, out_help);
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--budget", o->budget, budget_help)->check(CLI::Range(1L, 1000000000L));
+  cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")
+      ->check(CLI::Range(0L, 9007199254740992L));
+}
+
+Config LoadSearchConfig(const SearchRunOptions& o) {
+  std::vector<std::string> sets = o.sets;
+  if (o.budget > 0) sets.push_back("tuner.budget=" + std::to_string(o.budget));
+  if (o.seed >= 0) sets.push_back("tuner.seed=" + std::to_string(o.seed));
+  return LoadConfig(o.config, sets);
+}
+
+int ThreadsOf(const SearchRunOptions& o) { return o.threads > 0 ? o.threads : DefaultThreads(); }
+
 void AddTuneCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<TuneOptions>();
   CLI::App* cmd = app->add_subcommand("tune", "Search the gains and write a Pareto report");
-  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:paper_tune)");
-  AddSetOption(cmd, &o->sets);
-  cmd->add_option("--out", o->out, "Report path (default results/<config>-<UTC time>.json)");
-  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--budget", o->budget, "Total evaluations (overrides tuner.budget)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")->check(CLI::NonNegativeNumber);
+  AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-<UTC time>.json)",
+                      "Total evaluations (overrides tuner.budget)");
   cmd->add_flag("--resume", o->resume, "Replay FILE.journal and continue an interrupted run");
   cmd->callback([o, status]() { *status = Run(*o); });
 }

@@ -30,6 +30,24 @@ inline void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
 }
 
 void AddSimulateCommand(CLI::App* app, int* status);
+/// The options tune and compare share.
+struct SearchRunOptions {
+  std::string config = "builtin:paper_tune";
+  std::vector<std::string> sets;
+  std::string out;
+  int threads = 0;
+  long budget = 0;  ///< 0: tuner.budget
+  long seed = -1;   ///< -1: tuner.seed
+};
+/// Registers CONFIG, --set, --out, --threads, --budget and --seed.
+void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& out_help,
+                         const std::string& budget_help);
+/// Loads the config with --set, --budget and --seed applied (in that order).
+struct Config;
+Config LoadSearchConfig(const SearchRunOptions& o);
+/// The thread count to use: --threads, else DefaultThreads().
+int ThreadsOf(const SearchRunOptions& o);
+
 void AddTuneCommand(CLI::App* app, int* status);
 void AddCompareCommand(CLI::App* app, int* status);
 void AddSanityCommand(CLI::App* app, int* status);
