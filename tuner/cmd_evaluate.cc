@@ -183,7 +183,7 @@ void AddEvaluateCommand(CLI::App* app, int* status) {
                   "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..]; unnamed "
                   "gains keep the config's values");
   cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 4096));
   cmd->add_option("--json", o->json, "Write aggregate and per-scenario metrics to this file");
   cmd->add_flag("--stdin", o->stdin_mode,
                 "Read one JSON object of gains per line, write one JSON result per line");

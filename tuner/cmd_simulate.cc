@@ -101,7 +101,7 @@ void AddSimulateCommand(CLI::App* app, int* status) {
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--csv", o->csv, "Write the time series to this CSV file");
   cmd->add_option("--every", o->every, "One CSV row every N steps (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--json", o->json, "Write the metrics and the resolved config to this file");
   cmd->callback([o, status]() { *status = Run(*o); });
 }
