@@ -13,6 +13,7 @@ PACKAGES=(
   libfmt-dev             # tuner: formatting
   libgtest-dev           # tests
   libbenchmark-dev       # bench
+  python3 python3-matplotlib  # ringtune plot (tuner/plot/ringtune_plot.py)
 )
 
 export DEBIAN_FRONTEND=noninteractive

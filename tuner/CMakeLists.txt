@@ -18,6 +18,7 @@ target_link_libraries(ringtune_tuner PUBLIC ringtune_objectives nlohmann_json::n
 target_compile_definitions(ringtune_tuner PUBLIC
   RINGTUNE_VERSION="${PROJECT_VERSION}" RINGTUNE_GIT_HASH="${RINGTUNE_GIT_HASH}")
 target_compile_options(ringtune_tuner PRIVATE ${RINGTUNE_WARNINGS})
+target_compile_definitions(ringtune_tuner PRIVATE RINGTUNE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/ringtune_plot.py")
 
 add_executable(ringtune main.cc)
 target_link_libraries(ringtune PRIVATE ringtune_tuner)

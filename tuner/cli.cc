@@ -34,6 +34,7 @@ int RunCli(int argc, char** argv) {
   AddSimulateCommand(&app, &status);
   AddEvaluateCommand(&app, &status);
   AddTuneCommand(&app, &status);
+  AddPlotCommand(&app, &status);
   AddCompareCommand(&app, &status);
   AddSanityCommand(&app, &status);
 

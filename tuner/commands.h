@@ -49,6 +49,7 @@ Config LoadSearchConfig(const SearchRunOptions& o);
 int ThreadsOf(const SearchRunOptions& o);
 
 void AddTuneCommand(CLI::App* app, int* status);
+void AddPlotCommand(CLI::App* app, int* status);
 void AddCompareCommand(CLI::App* app, int* status);
 void AddSanityCommand(CLI::App* app, int* status);
 

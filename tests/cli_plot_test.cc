@@ -1,0 +1,344 @@
+// `ringtune plot` as a user runs it: the PNGs for each input kind, and the errors.
+//
+// The PNG tests need python3 with matplotlib (CI installs python3-matplotlib through
+// .ci/deps.sh); they are skipped where no interpreter the tool would try can import it. The
+// error tests need no python: they fail before it runs, or use a stand-in interpreter.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cli_util.h"
+
+namespace {
+
+using ringtune_test::ReadAll;
+using ringtune_test::RunRingtune;
+using ringtune_test::ScratchDir;
+using ringtune_test::WriteText;
+
+/// Sets an environment variable for the scope (the CLI tests run the binary via system()).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    const char* old = std::getenv(name);
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (had_) {
+      setenv(name_, old_.c_str(), 1);
+    } else {
+      unsetenv(name_);
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  bool had_ = false;
+  std::string old_;
+};
+
+/// True if one of the interpreters `ringtune plot` tries can import matplotlib.
+bool MatplotlibAvailable() {
+  static const bool available = [] {
+    std::vector<std::string> candidates;
+    const char* env = std::getenv("RINGTUNE_PYTHON");
+    if (env != nullptr && *env != '\0') {
+      candidates.push_back(env);
+    } else {
+      candidates = {"python3", "/usr/bin/python3"};
+    }
+    for (const std::string& py : candidates) {
+      const std::string cmd = py + " -c 'import matplotlib' >/dev/null 2>&1";
+      if (std::system(cmd.c_str()) == 0) return true;
+    }
+    return false;
+  }();
+  return available;
+}
+
+#define SKIP_WITHOUT_MATPLOTLIB()                                                           \
+  if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 with matplotlib is not installed " \
+                                              "(apt-get install python3-matplotlib)"
+
+bool Exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+/// Checks that `path` is a non-empty PNG of width x height pixels (from its IHDR chunk).
+void ExpectPng(const std::string& path, uint32_t width, uint32_t height) {
+  SCOPED_TRACE(path);
+  const std::string data = ReadAll(path);
+  ASSERT_GT(data.size(), 1000u) << "missing or nearly empty";
+  ASSERT_EQ(data.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  ASSERT_EQ(data.substr(12, 4), "IHDR");
+  auto be32 = [&data](size_t at) {
+    uint32_t v = 0;
+    for (size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(data[at + i]);
+    return v;
+  };
+  EXPECT_EQ(be32(16), width);
+  EXPECT_EQ(be32(20), height);
+  EXPECT_LT(data.size(), 400000u);  // line plots at 100 dpi stay small
+}
+
+/// A short simulate CSV of a builtin config (T = 10 s, every 10th step).
+std::string MakeCsv(const std::string& dir, const std::string& config) {
+  const std::string path = dir + "/" + config + ".csv";
+  const auto r = RunRingtune("simulate builtin:" + config + " --set sim.T=10 --every 10 --csv " +
+                             path);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return path;
+}
+
+TEST(CliPlot, SimulateCsvGivesFigures3To5) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-csv");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  const std::string out = dir + "/figs/nested";  // created, parents too
+  const auto r = RunRingtune("plot " + csv + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(out + "/fig3_paths.png", 1200, 600);
+  ExpectPng(out + "/fig4_sqrt_f.png", 800, 600);
+  ExpectPng(out + "/fig5_xi_s_u.png", 800, 900);
+  EXPECT_NE(r.out.find("wrote " + out + "/fig3_paths.png (1200x600 px)"), std::string::npos)
+      << r.out;
+}
+
+TEST(CliPlot, TwoCsvsAreOverlaidWithOneColumnEachInFigure5) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-two");
+  const std::string c1 = MakeCsv(dir, "paper_case1_gradient");
+  const std::string c2 = MakeCsv(dir, "paper_case2_damped");
+  const auto r = RunRingtune("plot " + c1 + " " + c2 + " --out " + dir + "/figs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/figs/fig3_paths.png", 1200, 600);
+  ExpectPng(dir + "/figs/fig4_sqrt_f.png", 800, 600);
+  ExpectPng(dir + "/figs/fig5_xi_s_u.png", 1200, 900);  // 400 (N + 1) px wide
+}
+
+TEST(CliPlot, LeaderRingFrameAndSturnCsvPlot) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-leader");
+  const std::string csv = dir + "/sturn_leader.csv";
+  auto r = RunRingtune("simulate builtin:paper_sturn --set sim.T=10 --set ring.frame=leader "
+                       "--every 10 --csv " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + csv + " --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/fig3_paths.png", 1200, 600);
+}
+
+TEST(CliPlot, TuneReportGivesParetoPairs) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-pareto");
+  auto r = RunRingtune("tune builtin:paper_tune --budget 30 --set sim.T=10 "
+                       "--set scenarios.generators.0.count=2 --out " + dir + "/report.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/report.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/pareto_pairs.png", 1200, 800);
+}
+
+TEST(CliPlot, HandMadeParetoReportWithTwoObjectivesAndNoKnee) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-pareto2");
+  WriteText(dir + "/r.json", R"({
+    "schema": "ringtune.pareto/1",
+    "objectives": ["settling_time", "f2_oscillation_energy"],
+    "baseline": {"objectives": {"settling_time": 40, "f2_oscillation_energy": 100}},
+    "pareto": [
+      {"objectives": {"settling_time": 30, "f2_oscillation_energy": 0}, "feasible": true,
+       "dominates_baseline": true},
+      {"objectives": {"settling_time": 20, "f2_oscillation_energy": 5000}, "feasible": true},
+      {"objectives": {"settling_time": 10, "f2_oscillation_energy": 9000}, "feasible": false}
+    ],
+    "knee": null
+  })");
+  const auto r = RunRingtune("plot " + dir + "/r.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/pareto_pairs.png", 1200, 800);
+}
+
+// The keys read from a compare report: schema, objectives, config.name (optional),
+// families[].name, families[].pareto[].objectives, families[].baseline.objectives,
+// families[].knee.objectives.
+TEST(CliPlot, CompareReportGivesBothFrontsOnTheSameAxes) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-compare");
+  WriteText(dir + "/c.json", R"({
+    "schema": "ringtune.compare/1",
+    "config": {"name": "paper_tune"},
+    "objectives": ["settling_time", "overshoot", "saturation_duration"],
+    "families": [
+      {"name": "gradient",
+       "pareto": [{"objectives": {"settling_time": 50, "overshoot": 3, "saturation_duration": 9}},
+                  {"objectives": {"settling_time": 70, "overshoot": 1, "saturation_duration": 6}}],
+       "baseline": {"objectives": {"settling_time": 60, "overshoot": 0.8,
+                                   "saturation_duration": 2}},
+       "knee": {"objectives": {"settling_time": 70, "overshoot": 1, "saturation_duration": 6}}},
+      {"name": "damped",
+       "pareto": [{"objectives": {"settling_time": 40, "overshoot": 0.2, "saturation_duration": 1}},
+                  {"objectives": {"settling_time": 45, "overshoot": 0.1,
+                                  "saturation_duration": 2}}],
+       "baseline": {"objectives": {"settling_time": 60, "overshoot": 0.8,
+                                   "saturation_duration": 2}},
+       "knee": {"objectives": {"settling_time": 40, "overshoot": 0.2, "saturation_duration": 1}}}
+    ]
+  })");
+  const auto r = RunRingtune("plot " + dir + "/c.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/compare_fronts.png", 1200, 800);
+}
+
+TEST(CliPlot, SimulateJsonGivesTheMetricsFigure) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-simjson");
+  auto r = RunRingtune("simulate --set sim.T=5 --json " + dir + "/m.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/m.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/simulate_metrics.png", 800, 600);
+  EXPECT_NE(r.out.find("a simulate JSON holds no time series; for fig3-fig5 pass the --csv file"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(CliPlot, InputsThatAreNoneOfTheKindsExitTwo) {
+  const std::string dir = ScratchDir("plot-bad");
+  const std::string out = dir + "/out";
+  const std::string prefix = "ringtune: plot: '";
+  const std::string kinds = "' is not a simulate CSV, a Pareto report or a compare report (";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"notes.txt", "neither JSON nor a CSV with the simulate --csv header"},
+      {"other.json", "its \"schema\" is \"ringtune.other/9\""},
+      {"noschema.json", "a JSON without a \"schema\" string"},
+      {"broken.json", "not valid JSON"},
+      {"empty.csv", "the file is empty"},
+      {"wrong.csv", "neither JSON nor a CSV with the simulate --csv header"},
+  };
+  WriteText(dir + "/notes.txt", "some notes\nnot a plot input\n");
+  WriteText(dir + "/other.json", R"({"schema": "ringtune.other/9"})");
+  WriteText(dir + "/noschema.json", R"({"objectives": []})");
+  WriteText(dir + "/broken.json", R"({"schema": "ringtune.pareto/1",)");
+  WriteText(dir + "/empty.csv", "");
+  WriteText(dir + "/wrong.csv", "t,x,y\n0,1,2\n");
+  for (const auto& [file, why] : cases) {
+    const std::string path = dir + "/" + file;
+    const auto r = RunRingtune("plot " + path + " --out " + out);
+    EXPECT_EQ(r.status, 2) << file;
+    EXPECT_EQ(r.err, prefix + path + kinds + why + ")\n");
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  EXPECT_FALSE(Exists(out));  // nothing written on a usage error
+}
+
+TEST(CliPlot, MissingAndMalformedInputsExitTwoNamingTheFile) {
+  const std::string dir = ScratchDir("plot-missing");
+  const std::string out = dir + "/out";
+  auto r = RunRingtune("plot " + dir + "/missing.csv --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "ringtune: plot: cannot read INPUT '" + dir +
+                       "/missing.csv': No such file or directory\n");
+
+  WriteText(dir + "/header.csv",
+            "t,pl_x,pl_y,pl_z,pf_x,pf_y,pf_z,vf_x,vf_y,vf_z,q_x,q_y,q_z,f1,f2,ring_error,"
+            "vref_x,vref_y,vref_z,s_x,s_y,s_z,xi_x,xi_y,xi_z,ud_x,ud_y,ud_z,u_x,u_y,u_z\n");
+  r = RunRingtune("plot " + dir + "/header.csv --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "ringtune: plot: '" + dir + "/header.csv' is a simulate CSV with no rows\n");
+
+  WriteText(dir + "/p.json", R"({"schema": "ringtune.pareto/1", "objectives": ["overshoot"]})");
+  r = RunRingtune("plot " + dir + "/p.json --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "ringtune: plot: '" + dir +
+                       "/p.json' is a Pareto report without a non-empty \"pareto\"\n");
+
+  WriteText(dir + "/c.json", R"({"schema": "ringtune.compare/1", "families": []})");
+  r = RunRingtune("plot " + dir + "/c.json --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "ringtune: plot: '" + dir +
+                       "/c.json' is a compare report without a non-empty \"families\"\n");
+
+  // Several inputs must all be CSVs.
+  const std::string csv = dir + "/a.csv";
+  WriteText(csv, ReadAll(dir + "/header.csv") + "0" + std::string(30, ',') + "\n");
+  WriteText(dir + "/m.json", R"({"schema": "ringtune.simulate/1"})");
+  r = RunRingtune("plot " + csv + " " + dir + "/m.json --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "ringtune: plot: several INPUTs are overlaid only if they are all simulate "
+                   "CSVs; '" + dir + "/m.json' is a simulate JSON\n");
+
+  r = RunRingtune("plot " + csv);  // --out is required
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--out is required"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(out));
+}
+
+TEST(CliPlot, MissingPythonOrMatplotlibExitsOneSayingWhatToInstall) {
+  const std::string dir = ScratchDir("plot-nopy");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  {
+    ScopedEnv py("RINGTUNE_PYTHON", dir + "/no-such-python");
+    const auto r = RunRingtune("plot " + csv + " --out " + dir + "/out");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(r.err, "ringtune: plot: python3 not found (tried " + dir +
+                         "/no-such-python); install python3 and matplotlib (Debian: apt-get "
+                         "install python3 python3-matplotlib), or set RINGTUNE_PYTHON\n");
+  }
+  {
+    // A stand-in interpreter that behaves like the script when matplotlib cannot be imported.
+    const std::string fake = dir + "/python-without-matplotlib";
+    WriteText(fake, "#!/bin/sh\necho \"No module named 'matplotlib'\" >&2\nexit 3\n");
+    ASSERT_EQ(chmod(fake.c_str(), 0755), 0);
+    ScopedEnv py("RINGTUNE_PYTHON", fake);
+    const auto r = RunRingtune("plot " + csv + " --out " + dir + "/out");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(r.err, "ringtune: plot: matplotlib cannot be imported by " + fake +
+                         " (No module named 'matplotlib'); install it (Debian: apt-get install "
+                         "python3-matplotlib), or set RINGTUNE_PYTHON to a python3 that has it\n");
+  }
+}
+
+TEST(CliPlot, TheScriptGetsKindOutUnitsAndInputsAndItsFailureIsPropagated) {
+  const std::string dir = ScratchDir("plot-script");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  // /bin/sh as the interpreter and a shell script as the plotting script: no python needed.
+  const std::string script = dir + "/fake_plot.sh";
+  WriteText(script, "printf '%s\\n' \"$@\" > " + dir + "/args.txt\n"
+                    "echo 'boom: cannot draw' >&2\nexit 4\n");
+  ScopedEnv py("RINGTUNE_PYTHON", "/bin/sh");
+  ScopedEnv sc("RINGTUNE_PLOT_SCRIPT", script);
+  const auto r = RunRingtune("plot " + csv + " " + csv + " --out " + dir + "/out");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "ringtune: plot: the plotting script failed (exit status 4):\n"
+                   "boom: cannot draw\n");
+  const std::string args = ReadAll(dir + "/args.txt");
+  EXPECT_EQ(args.substr(0, args.find("--unit")), "csv\n--out\n" + dir + "/out\n");
+  EXPECT_NE(args.find("--unit\nsettling_time=s\n"), std::string::npos) << args;
+  EXPECT_NE(args.find("--unit\nf2_oscillation_energy=m^4 s\n"), std::string::npos) << args;
+  EXPECT_NE(args.find("--unit\ncontrol_effort=m^2/s^3\n"), std::string::npos) << args;
+  EXPECT_EQ(args.substr(args.find("--\n")), "--\n" + csv + "\n" + csv + "\n");
+  EXPECT_TRUE(Exists(dir + "/out"));  // DIR is created before the script runs
+}
+
+TEST(CliPlot, AMissingScriptOverrideExitsOne) {
+  const std::string dir = ScratchDir("plot-noscript");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  ScopedEnv sc("RINGTUNE_PLOT_SCRIPT", dir + "/nope.py");
+  const auto r = RunRingtune("plot " + csv + " --out " + dir + "/out");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "ringtune: plot: RINGTUNE_PLOT_SCRIPT='" + dir + "/nope.py' is not a file\n");
+}
+
+}  // namespace

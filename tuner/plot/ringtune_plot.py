@@ -1,0 +1,636 @@
+#!/usr/bin/env python3
+"""The figures of `ringtune plot`, drawn with matplotlib (Agg backend, headless).
+
+`ringtune plot` checks its inputs itself and then runs this script as
+
+    python3 ringtune_plot.py KIND --out DIR [--unit METRIC=UNIT ...] -- INPUT [INPUT ...]
+
+KIND is what ringtune detected:
+  csv       one or more `ringtune simulate --csv` files (overlaid: the first dotted, the
+            second solid, then dashed and dash-dotted; legend labels are the file stems)
+            -> fig3_paths.png    1200x600  3-D inertial paths of follower and leader with the
+                                           ring at t = start, middle, end, and the follower in
+                                           the ring's plane (q_y, q_z) with the ring circle
+               fig4_sqrt_f.png    800x600  sqrt|f1| and sqrt|f2| against t
+               fig5_xi_s_u.png   (400(N+1))x900  xi, s and u against t, one column per input
+  simulate  a `ringtune simulate --json` file (no time series)
+            -> simulate_metrics.png 800x600  the metrics and the range of u against +-ubar
+  pareto    a `ringtune tune` report (schema ringtune.pareto/1)
+            -> pareto_pairs.png 1200x800  pairwise scatter of the objectives, baseline and knee
+  compare   a compare report (schema ringtune.compare/1)
+            -> compare_fronts.png 1200x800  every family's front on the same axes
+
+The keys read (anything else is ignored):
+  pareto:  objectives [names]; pareto[] {objectives{name: value}, feasible, dominates_baseline};
+           baseline{objectives}; knee{objectives} (or null); config.name (title, optional)
+  compare: objectives [names]; families[] {name, pareto[] {objectives, feasible},
+           baseline{objectives}, knee{objectives}, configured{objectives}}; config.name.
+           Tolerated too: "families" as an object keyed by name, "front" for "pareto", a
+           top-level baseline{objectives}, a point that is a bare {name: value} object, and no
+           "objectives" list (the first point's numeric keys, sorted). Only name and pareto
+           are needed; an optional key that is absent is not drawn.
+
+Every figure has a fixed size at 100 dpi, so its PNG size is known in advance.
+--unit gives the unit of a metric (ringtune passes its metric registry); the table below is
+the fallback when the script is run by hand.
+
+Exit status: 0 success, 1 an error (message on stderr), 3 numpy or matplotlib cannot be
+imported (ringtune then tries the next interpreter, or says what to install).
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+EXIT_NO_MATPLOTLIB = 3
+
+try:
+    import numpy as np
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+except ImportError as exc:  # pragma: no cover - depends on the machine
+    sys.stderr.write("ringtune_plot.py: %s\n" % exc)
+    sys.exit(EXIT_NO_MATPLOTLIB)
+
+DPI = 100
+UNITS = {
+    "settling_time": "s",
+    "overshoot": "m",
+    "overshoot_axial": "m",
+    "overshoot_radial": "m",
+    "saturation_duration": "s",
+    "f2_oscillation_energy": "m^4 s",
+    "final_ring_error": "m",
+    "control_effort": "m^2/s^3",
+    "peak_xi": "m/s",
+}
+AXES = "xyz"
+AXIS_COLORS = ["tab:blue", "tab:orange", "tab:green"]
+FOLLOWER_COLOR = "tab:blue"
+LEADER_COLOR = "tab:red"
+RING_COLOR = "tab:green"
+
+
+class PlotError(Exception):
+    """An input this script cannot draw; the message goes to stderr, exit status 1."""
+
+
+def unit_label(name):
+    unit = UNITS.get(name)
+    pretty = {"m^4 s": "m$^4$ s", "m^2/s^3": "m$^2$/s$^3$"}.get(unit, unit)
+    return "%s [%s]" % (name, pretty) if unit else name
+
+
+def run_styles(n):
+    """The paper's convention for two runs: case 1 dotted, case 2 solid."""
+    if n == 1:
+        return ["-"]
+    cycle = [":", "-", "--", "-."]
+    return [cycle[i % len(cycle)] for i in range(n)]
+
+
+def line_width(style):
+    return 2.0 if style == ":" else 1.4
+
+
+def new_figure(width_px, height_px, **kwargs):
+    return plt.figure(figsize=(width_px / DPI, height_px / DPI), dpi=DPI, **kwargs)
+
+
+def save(fig, out_dir, name):
+    """Writes the figure as a 256-colour PNG (a third of the RGBA size, no visible change),
+    through a temporary file and a rename, and prints its path and size."""
+    path = os.path.join(out_dir, name)
+    tmp = os.path.join(out_dir, ".%s.%d.tmp" % (name, os.getpid()))
+    fig.canvas.draw()
+    w, h = fig.canvas.get_width_height()
+    try:
+        try:
+            from PIL import Image
+        except ImportError:
+            fig.savefig(tmp, dpi=DPI, format="png")
+        else:
+            rgba = Image.frombuffer("RGBA", (w, h), fig.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+            rgba.convert("RGB").quantize(256).save(tmp, "PNG", optimize=True)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    plt.close(fig)
+    print("wrote %s (%dx%d px)" % (path, w, h))
+
+
+# ---- simulate CSV ---------------------------------------------------------------------------
+
+
+class Run:
+    """One simulate CSV: the columns as arrays, plus the ring reconstructed from them."""
+
+    def __init__(self, path):
+        self.path = path
+        self.label = os.path.splitext(os.path.basename(path))[0]
+        with open(path, "r", encoding="utf-8") as f:
+            header = f.readline().strip().split(",")
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        if data.shape[0] == 0 or data.shape[1] != len(header):
+            raise PlotError("%s: no rows, or rows that do not match the header" % path)
+        self.col = {name: data[:, i] for i, name in enumerate(header)}
+        self.t = self.col["t"]
+        self.pl = self.vec("pl")
+        self.pf = self.vec("pf")
+        self.q = self.vec("q")
+        self.f1 = self.col["f1"]
+        self.f2 = self.col["f2"]
+        q0 = self.q[0]
+        self.radius = math.sqrt(max(q0[1] ** 2 + q0[2] ** 2 - self.f2[0], 0.0))
+        self._ring_frame()
+
+    def vec(self, prefix):
+        return np.column_stack([self.col["%s_%s" % (prefix, a)] for a in AXES])
+
+    def _ring_frame(self):
+        """Ring centre and in-plane axes in the inertial frame, per row.
+
+        Inertial ring frame (the paper's): q = p_d - R c^L, so the centre is p_f - q and the
+        ring lies in the plane normal to the inertial x axis. Then |p_f - q - p_l| = |c^L| is
+        constant. If it is not, the CSV comes from the leader ring frame, q = R^T p_d - c^L:
+        R = Rz(chi) Ry(gamma) is rebuilt from the leader's velocity direction (R e1), the
+        centre is p_f - R q and the ring's axes are R e2, R e3.
+        """
+        offset = np.linalg.norm(self.pf - self.q - self.pl, axis=1)
+        n = len(self.t)
+        if np.ptp(offset) <= 1e-6 * max(1.0, float(np.max(offset))) or n < 2:
+            self.frame = "inertial"
+            self.center = self.pf - self.q
+            self.e2 = np.tile([0.0, 1.0, 0.0], (n, 1))
+            self.e3 = np.tile([0.0, 0.0, 1.0], (n, 1))
+            return
+        self.frame = "leader"
+        vel = np.gradient(self.pl, self.t, axis=0)
+        speed = np.linalg.norm(vel, axis=1)
+        speed[speed == 0.0] = 1.0
+        e1 = vel / speed[:, None]
+        chi = np.arctan2(e1[:, 1], e1[:, 0])
+        e2 = np.column_stack([-np.sin(chi), np.cos(chi), np.zeros(n)])
+        e3 = np.cross(e1, e2)
+        self.center = self.pf - (self.q[:, :1] * e1 + self.q[:, 1:2] * e2 + self.q[:, 2:] * e3)
+        self.e2, self.e3 = e2, e3
+
+    def ring_points(self, row, samples=120):
+        th = np.linspace(0.0, 2.0 * np.pi, samples)
+        return (self.center[row][None, :]
+                + self.radius * (np.cos(th)[:, None] * self.e2[row][None, :]
+                                 + np.sin(th)[:, None] * self.e3[row][None, :]))
+
+    def ubar(self):
+        """Per-axis limits where the CSV shows saturation (|u_d| > |u| = ubar), else None."""
+        limits = []
+        for a in AXES:
+            u, ud = self.col["u_" + a], self.col["ud_" + a]
+            sat = np.abs(ud) > np.abs(u) * (1.0 + 1e-9) + 1e-12
+            limits.append(float(np.max(np.abs(u[sat]))) if np.any(sat) else None)
+        return limits
+
+
+def same_leader(a, b):
+    if a.pl.shape != b.pl.shape:
+        return False
+    scale = max(1.0, float(np.max(np.abs(a.pl))))
+    return (np.max(np.abs(a.pl - b.pl)) <= 1e-9 * scale
+            and np.max(np.abs(a.center - b.center)) <= 1e-9 * scale
+            and abs(a.radius - b.radius) <= 1e-9 * max(1.0, a.radius))
+
+
+def instants(run):
+    """Rows at the start, the middle and the end."""
+    n = len(run.t)
+    rows = sorted({0, int(np.argmin(np.abs(run.t - 0.5 * run.t[-1]))), n - 1})
+    return rows
+
+
+def fig_paths(runs, out_dir):
+    fig = new_figure(1200, 600)
+    ax = fig.add_axes([0.0, 0.04, 0.56, 0.86], projection="3d")
+    ax2 = fig.add_axes([0.64, 0.11, 0.33, 0.73])
+    styles = run_styles(len(runs))
+    leaders = []  # runs whose leader and ring are drawn (one per distinct leader)
+    for run in runs:
+        if not any(same_leader(run, other) for other in leaders):
+            leaders.append(run)
+    handles = []
+    for i, run in enumerate(leaders):
+        tag = "" if len(leaders) == 1 else " (%s)" % run.label
+        ls = "-" if len(leaders) == 1 else styles[runs.index(run)]
+        ax.plot(run.pl[:, 0], run.pl[:, 1], run.pl[:, 2], color=LEADER_COLOR, ls=ls, lw=1.2)
+        handles.append(Line2D([], [], color=LEADER_COLOR, ls=ls, marker="^",
+                              label="leader" + tag))
+        rows = instants(run)
+        for row in rows:
+            ring = run.ring_points(row)
+            ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color=RING_COLOR, lw=1.6)
+            ax.scatter(*run.pl[row], color=LEADER_COLOR, marker="^", s=40, depthshade=False)
+            top = run.center[row] + 1.2 * run.radius * run.e3[row]
+            if i == 0:
+                ax.text(top[0], top[1], top[2], "t = %g s" % run.t[row], fontsize=8,
+                        ha="center")
+        times = ", ".join("%g" % run.t[r] for r in rows)
+        handles.append(Line2D([], [], color=RING_COLOR, lw=1.6,
+                              label="ring (R = %g m) at t = %s s%s" % (run.radius, times, tag)))
+    for run, ls in zip(runs, styles):
+        tag = "" if len(runs) == 1 else " (%s)" % run.label
+        ax.plot(run.pf[:, 0], run.pf[:, 1], run.pf[:, 2], color=FOLLOWER_COLOR, ls=ls,
+                lw=line_width(ls))
+        rows = instants(run)
+        ax.scatter(run.pf[rows, 0], run.pf[rows, 1], run.pf[rows, 2], color=FOLLOWER_COLOR,
+                   marker="o", s=22, depthshade=False)
+        handles.append(Line2D([], [], color=FOLLOWER_COLOR, ls=ls, lw=line_width(ls),
+                              marker="o", markersize=4, label="follower" + tag))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.view_init(elev=22, azim=-58)
+    ax.set_title("inertial frame (axes not to scale)", fontsize=10)
+    ax.legend(handles=handles, loc="upper left", fontsize=8, bbox_to_anchor=(0.0, 1.02))
+
+    # The follower seen in the ring's plane, relative to the ring centre.
+    th = np.linspace(0.0, 2.0 * np.pi, 200)
+    radii = sorted({round(r.radius, 9) for r in runs})
+    for k, r in enumerate(radii):
+        ax2.plot(r * np.cos(th), r * np.sin(th), color=RING_COLOR, lw=1.6,
+                 label="ring (R = %g m)" % r if k == 0 or len(radii) > 1 else None)
+    for run, ls in zip(runs, styles):
+        tag = "" if len(runs) == 1 else " (%s)" % run.label
+        ax2.plot(run.q[:, 1], run.q[:, 2], color=FOLLOWER_COLOR, ls=ls, lw=line_width(ls),
+                 label="follower" + tag)
+    first = runs[0]
+    ax2.scatter([first.q[0, 1]], [first.q[0, 2]], color="black", marker="o", s=25, zorder=3,
+                label="start (t = %g s)" % first.t[0])
+    ax2.set_aspect("equal", adjustable="datalim")
+    frame = "leader frame" if first.frame == "leader" else "inertial axes"
+    ax2.set_xlabel("q_y [m] (%s)" % frame)
+    ax2.set_ylabel("q_z [m] (%s)" % frame)
+    ax2.set_title("in the ring's plane, relative to its centre", fontsize=10)
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(fontsize=8, loc="lower left")
+    fig.suptitle("Paths of the follower and the leader: %s" % ", ".join(r.label for r in runs),
+                 fontsize=11)
+    save(fig, out_dir, "fig3_paths.png")
+
+
+def fig_sqrt_f(runs, out_dir):
+    fig = new_figure(800, 600, layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    styles = run_styles(len(runs))
+    for ax, key, tex, color in ((axes[0], "f1", r"$\sqrt{|f_1|}$", "tab:blue"),
+                                (axes[1], "f2", r"$\sqrt{|f_2|}$", "tab:orange")):
+        for run, ls in zip(runs, styles):
+            tag = "" if len(runs) == 1 else " (%s)" % run.label
+            ax.plot(run.t, np.sqrt(np.abs(run.col[key])), color=color, ls=ls,
+                    lw=line_width(ls), label=tex + tag)
+        ax.set_ylabel(tex + " [m]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=9, loc="upper right")
+        ax.set_ylim(bottom=0.0)
+    axes[0].set_title(r"$\sqrt{|f_1|} = |q_x|$ (axial) and $\sqrt{|f_2|}$ "
+                      r"$= \sqrt{|q_y^2 + q_z^2 - R^2|}$ (radial)", fontsize=10)
+    axes[1].set_xlabel("t [s]")
+    axes[1].set_xlim(min(r.t[0] for r in runs), max(r.t[-1] for r in runs))
+    fig.suptitle("Ring residuals: %s" % ", ".join(r.label for r in runs), fontsize=11)
+    save(fig, out_dir, "fig4_sqrt_f.png")
+
+
+def fig_xi_s_u(runs, out_dir):
+    n = len(runs)
+    fig = new_figure(400 * (n + 1), 900, layout="constrained")
+    axes = np.array(fig.subplots(3, n, sharex="col", sharey="row", squeeze=False))
+    rows = (("xi", r"$\xi$ [m/s]"), ("s", "s [m/s]"), ("u", "u [m/s$^2$]"))
+    for c, run in enumerate(runs):
+        ubar = run.ubar()
+        for r, (key, ylabel) in enumerate(rows):
+            ax = axes[r, c]
+            for a, color in zip(AXES, AXIS_COLORS):
+                ax.plot(run.t, run.col["%s_%s" % (key, a)], color=color, lw=1.3,
+                        label="%s_%s" % (key if key != "xi" else r"$\xi$", a))
+            if key == "u":
+                for a, color, lim in zip(AXES, AXIS_COLORS, ubar):
+                    if lim is None:
+                        continue
+                    ax.axhline(lim, color=color, ls="--", lw=0.9, alpha=0.7)
+                    ax.axhline(-lim, color=color, ls="--", lw=0.9, alpha=0.7,
+                               label=r"$\pm\bar u_%s$ = %g" % (a, lim))
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8, loc="upper right", ncol=2 if key == "u" else 1)
+            if c == 0:
+                ax.set_ylabel(ylabel)
+        axes[0, c].set_title(run.label, fontsize=10)
+        axes[2, c].set_xlabel("t [s]")
+        axes[2, c].set_xlim(run.t[0], run.t[-1])
+    fig.suptitle(r"$\xi$ (anti-windup), s (sliding variable) and u (control input)",
+                 fontsize=11)
+    save(fig, out_dir, "fig5_xi_s_u.png")
+
+
+def plot_csv(paths, out_dir):
+    runs = [Run(p) for p in paths]
+    fig_paths(runs, out_dir)
+    fig_sqrt_f(runs, out_dir)
+    fig_xi_s_u(runs, out_dir)
+
+
+# ---- simulate JSON --------------------------------------------------------------------------
+
+
+def plot_simulate_json(path, out_dir):
+    with open(path, "r", encoding="utf-8") as f:
+        report = json.load(f)
+    metrics = report.get("metrics") or {}
+    name = (report.get("config") or {}).get("name", os.path.splitext(os.path.basename(path))[0])
+    fig = new_figure(800, 600)
+    ax_t = fig.add_axes([0.05, 0.42, 0.9, 0.48])
+    ax_t.axis("off")
+    rows = []
+    for key, unit in UNITS.items():
+        if isinstance(metrics.get(key), (int, float)):
+            rows.append([key, "%.6g" % metrics[key], unit])
+    for key in ("settled", "diverged", "termination", "t_end"):
+        if key in metrics:
+            value = metrics[key]
+            text = (str(value).lower() if isinstance(value, bool)
+                    else "%g" % value if isinstance(value, (int, float)) else str(value))
+            rows.append([key, text, "s" if key == "t_end" else ""])
+    if rows:
+        table = ax_t.table(cellText=rows, colLabels=["metric", "value", "unit"], loc="center",
+                           cellLoc="left", colWidths=[0.45, 0.3, 0.2])
+        table.auto_set_font_size(False)
+        table.set_fontsize(9)
+        table.scale(1.0, 1.15)
+    ax_t.set_title("metrics of %s (a simulate JSON holds no time series: for Figs. 3-5 pass "
+                   "the --csv file)" % name, fontsize=10)
+    ax = fig.add_axes([0.1, 0.08, 0.85, 0.28])
+    ext = report.get("extremes") or {}
+    ubar = ((report.get("config") or {}).get("controller") or {}).get("ubar")
+    u_min, u_max = ext.get("u_min"), ext.get("u_max")
+    if u_min and u_max:
+        for i, a in enumerate(AXES):
+            ax.plot([u_min[i], u_max[i]], [i, i], color=AXIS_COLORS[i], lw=8,
+                    solid_capstyle="butt", label="range of u_%s" % a)
+        if ubar:
+            ax.plot([-b for b in ubar] + list(ubar), [0, 1, 2, 0, 1, 2], ls="none", marker="|",
+                    markersize=22, color="black", label=r"limits $\pm\bar u$")
+        ax.set_title("the range of u over the run, against its limits", fontsize=10)
+        ax.set_yticks(range(3))
+        ax.set_yticklabels(["u_x", "u_y", "u_z"])
+        ax.set_ylim(-0.7, 2.7)
+        ax.set_xlabel("u [m/s$^2$]")
+        ax.grid(True, axis="x", alpha=0.3)
+        ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.0, 0.5))
+        fig.axes[-1].set_position([0.1, 0.08, 0.7, 0.28])
+    else:
+        ax.axis("off")
+        ax.text(0.5, 0.5, "no extremes in this file", ha="center", va="center")
+    save(fig, out_dir, "simulate_metrics.png")
+    print("note: a simulate JSON holds no time series; for fig3-fig5 pass the --csv file")
+
+
+# ---- Pareto and compare reports -------------------------------------------------------------
+
+
+def objective_vector(entry, names):
+    """[value per objective] from {"objectives": {...}} or a bare {name: value} dict."""
+    if not isinstance(entry, dict):
+        return None
+    obj = entry.get("objectives", entry)
+    if not isinstance(obj, dict):
+        return None
+    out = []
+    for n in names:
+        v = obj.get(n)
+        out.append(float(v) if isinstance(v, (int, float)) and not isinstance(v, bool)
+                   else float("nan"))
+    return out
+
+
+def points(entries, names):
+    rows = [objective_vector(e, names) for e in entries or []]
+    rows = [r for r in rows if r is not None]
+    return np.array(rows, dtype=float).reshape(-1, len(names))
+
+
+def pair_layout(n):
+    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    if not pairs:
+        pairs = [(0, None)]
+    cols = min(3, len(pairs))
+    return pairs, int(math.ceil(len(pairs) / cols)), cols
+
+
+def set_scale(ax, axis, values):
+    """Log scale for positive values over more than 3 decades; symlog if some are 0."""
+    v = values[np.isfinite(values)]
+    pos = v[v > 0]
+    if v.size < 2 or pos.size == 0 or np.min(v) < 0 or np.max(pos) / np.min(pos) <= 1e3:
+        return
+    setter = ax.set_xscale if axis == "x" else ax.set_yscale
+    if np.min(v) > 0:
+        setter("log")
+    else:
+        setter("symlog", linthresh=float(np.min(pos)))
+
+
+def pairs_figure(names, series, title, out_dir, file_name):
+    """series: list of (values Nx#obj, scatter kwargs with label)."""
+    pairs, rows, cols = pair_layout(len(names))
+    fig = new_figure(1200, 800)
+    axes = np.array(fig.subplots(rows, cols, squeeze=False)).ravel()
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.92, bottom=0.14, wspace=0.3, hspace=0.3)
+    for ax, (i, j) in zip(axes, pairs):
+        for values, kw in series:
+            if values.size == 0:
+                continue
+            y = values[:, j] if j is not None else np.zeros(len(values))
+            ax.scatter(values[:, i], y, **kw)
+        ax.set_xlabel(unit_label(names[i]))
+        set_scale(ax, "x", np.concatenate([v[:, i] for v, _ in series if v.size]))
+        if j is not None:
+            ax.set_ylabel(unit_label(names[j]))
+            set_scale(ax, "y", np.concatenate([v[:, j] for v, _ in series if v.size]))
+        else:
+            ax.set_yticks([])
+        ax.grid(True, alpha=0.3)
+    for ax in axes[len(pairs):]:
+        ax.axis("off")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=9,
+               bbox_to_anchor=(0.5, 0.005))
+    fig.suptitle(title, fontsize=11)
+    save(fig, out_dir, file_name)
+
+
+def report_objectives(report, fallback_entries):
+    names = report.get("objectives")
+    if isinstance(names, list) and names and all(isinstance(n, str) for n in names):
+        return names
+    for e in fallback_entries:
+        obj = e.get("objectives", e) if isinstance(e, dict) else None
+        if isinstance(obj, dict) and obj:
+            return sorted(k for k, v in obj.items() if isinstance(v, (int, float)))
+    raise PlotError("no objective names: neither \"objectives\" nor any point's objectives")
+
+
+def config_name(report, path):
+    cfg = report.get("config")
+    if isinstance(cfg, dict) and isinstance(cfg.get("name"), str):
+        return cfg["name"]
+    return os.path.splitext(os.path.basename(path))[0]
+
+
+def plot_pareto(path, out_dir):
+    with open(path, "r", encoding="utf-8") as f:
+        report = json.load(f)
+    front = report.get("pareto") or []
+    names = report_objectives(report, front)
+    feasible = [e for e in front if not (isinstance(e, dict) and e.get("feasible") is False)]
+    infeasible = [e for e in front if isinstance(e, dict) and e.get("feasible") is False]
+    dom = [e for e in feasible if isinstance(e, dict) and e.get("dominates_baseline") is True]
+    rest = [e for e in feasible if not (isinstance(e, dict) and e.get("dominates_baseline"))]
+    series = []
+    size = 16 if len(front) > 50 else 30
+    if rest:
+        series.append((points(rest, names), dict(s=size, color="tab:blue", alpha=0.6,
+                                                  label="front (%d)" % len(rest))))
+    if dom:
+        series.append((points(dom, names), dict(s=size, color="tab:green", alpha=0.8,
+                                                 label="front, dominates the baseline (%d)"
+                                                 % len(dom))))
+    if infeasible:
+        series.append((points(infeasible, names),
+                       dict(s=size, facecolors="none", edgecolors="tab:gray",
+                            label="front, infeasible (%d)" % len(infeasible))))
+    base = report.get("baseline")
+    if isinstance(base, dict):
+        series.append((points([base], names), dict(s=110, marker="X", color="black",
+                                                    zorder=4, label="baseline")))
+    knee = report.get("knee")
+    if isinstance(knee, dict):
+        series.append((points([knee], names), dict(s=220, marker="*", color="tab:red",
+                                                    edgecolors="black", linewidths=0.6,
+                                                    zorder=5, label="knee")))
+    if not any(v.size for v, _ in series):
+        raise PlotError("%s: the report has no points to plot" % path)
+    pairs_figure(names, series, "Pareto front of %s: %d points, pairwise"
+                 % (config_name(report, path), len(front)), out_dir, "pareto_pairs.png")
+
+
+FAMILY_STYLE = {"gradient": ("tab:orange", "s"), "damped": ("tab:blue", "o")}
+OTHER_STYLES = [("tab:green", "^"), ("tab:purple", "D"), ("tab:brown", "v"), ("tab:pink", "P")]
+
+
+def compare_families(report):
+    """[(name, front, baseline, knee, configured)] from "families" (a list, or an object keyed
+    by name); a point list may be called "pareto" or "front"."""
+    fams = report.get("families")
+    if isinstance(fams, dict):
+        fams = [dict(v, name=v.get("name", k)) if isinstance(v, dict) else {"name": k}
+                for k, v in fams.items()]
+    if not isinstance(fams, list) or not fams:
+        raise PlotError("the compare report has no \"families\"")
+    out = []
+    for k, fam in enumerate(fams):
+        if not isinstance(fam, dict):
+            continue
+        name = str(fam.get("name", "family %d" % (k + 1)))
+        front = fam.get("pareto", fam.get("front")) or []
+        out.append((name, front, fam.get("baseline"), fam.get("knee"), fam.get("configured")))
+    return out
+
+
+def plot_compare(path, out_dir):
+    with open(path, "r", encoding="utf-8") as f:
+        report = json.load(f)
+    fams = compare_families(report)
+    names = report_objectives(report, [e for fam in fams for e in fam[1]])
+    series, baselines = [], []
+    top_base = report.get("baseline")
+    other = iter(OTHER_STYLES * 4)
+    styles = {}
+    for fam in fams:
+        styles[fam[0]] = FAMILY_STYLE.get(fam[0]) or next(other)
+    size = 18 if sum(len(fam[1]) for fam in fams) > 100 else 30
+    for name, front, _, _, _ in fams:
+        color, marker = styles[name]
+        ok = [e for e in front if not (isinstance(e, dict) and e.get("feasible") is False)]
+        bad = [e for e in front if isinstance(e, dict) and e.get("feasible") is False]
+        series.append((points(ok, names), dict(s=size, color=color, marker=marker, alpha=0.6,
+                                                label="%s front (%d)" % (name, len(ok)))))
+        if bad:
+            series.append((points(bad, names),
+                           dict(s=size, marker=marker, facecolors="none", edgecolors=color,
+                                label="%s front, infeasible (%d)" % (name, len(bad)))))
+    for name, _, base, _, _ in fams:
+        base = base if isinstance(base, dict) else top_base
+        if isinstance(base, dict):
+            v = points([base], names)
+            if v.size and not any(np.allclose(v, b, equal_nan=True) for b, _ in baselines):
+                baselines.append((v, name))
+    for v, name in baselines:
+        label = "baseline" if len(baselines) == 1 else "baseline (%s)" % name
+        series.append((v, dict(s=110, marker="X", color="black", zorder=4, label=label)))
+    for name, _, _, _, configured in fams:
+        if isinstance(configured, dict):
+            color, _ = styles[name]
+            series.append((points([configured], names),
+                           dict(s=120, marker="P", color=color, edgecolors="black",
+                                linewidths=0.8, zorder=4, label="configured gains (%s)" % name)))
+    for name, _, _, knee, _ in fams:
+        if isinstance(knee, dict):
+            color, _ = styles[name]
+            series.append((points([knee], names), dict(s=240, marker="*", color=color,
+                                                        edgecolors="black", linewidths=0.8,
+                                                        zorder=5, label="knee (%s)" % name)))
+    if not any(v.size for v, _ in series):
+        raise PlotError("%s: the compare report has no points to plot" % path)
+    pairs_figure(names, series, "Fronts of %s: %s" % (
+        config_name(report, path), " vs ".join(fam[0] for fam in fams)), out_dir,
+        "compare_fronts.png")
+
+
+# ---- main -----------------------------------------------------------------------------------
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="ringtune_plot.py",
+                                     description="The figures of `ringtune plot`.")
+    parser.add_argument("kind", choices=["csv", "simulate", "pareto", "compare"])
+    parser.add_argument("inputs", nargs="+")
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--unit", action="append", default=[], metavar="METRIC=UNIT")
+    args = parser.parse_args(argv)
+    for item in args.unit:
+        name, _, unit = item.partition("=")
+        UNITS[name] = unit
+    os.makedirs(args.out, exist_ok=True)
+    plt.rcParams.update({"font.size": 10, "axes.titlesize": 10, "legend.framealpha": 0.85})
+    try:
+        if args.kind == "csv":
+            plot_csv(args.inputs, args.out)
+        elif len(args.inputs) != 1:
+            raise PlotError("kind %s takes one input" % args.kind)
+        elif args.kind == "simulate":
+            plot_simulate_json(args.inputs[0], args.out)
+        elif args.kind == "pareto":
+            plot_pareto(args.inputs[0], args.out)
+        else:
+            plot_compare(args.inputs[0], args.out)
+    except (PlotError, OSError, ValueError, KeyError) as exc:
+        sys.stderr.write("ringtune_plot.py: %s\n" % (exc,))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
