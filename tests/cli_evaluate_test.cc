@@ -172,15 +172,9 @@ TEST(CliEvaluate, StdinBadLinesGiveErrorLinesAndTheRestStillWork) {
     ASSERT_TRUE(out[i].contains("error")) << lines[i];
     EXPECT_FALSE(out[i].contains("aggregate")) << lines[i];
   }
-  // The messages name the line, the key or value, and the rule. (Their path is currently
-  // spelled "stdin line 2.mux"; the exact spelling is not pinned here, see the report.)
-  const std::string unknown = out[1]["error"], negative = out[2]["error"];
-  EXPECT_EQ(unknown.rfind("stdin line 2", 0), 0u) << unknown;
-  EXPECT_NE(unknown.find("mux"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("unknown key (did you mean \"mu1\"?)"), std::string::npos) << unknown;
-  EXPECT_EQ(negative.rfind("stdin line 3", 0), 0u) << negative;
-  EXPECT_NE(negative.find("mu1"), std::string::npos) << negative;
-  EXPECT_NE(negative.find("-1 must be > 0"), std::string::npos) << negative;
+  // The messages name the line, the key, the value and the rule.
+  EXPECT_EQ(out[1]["error"], "stdin line 2: mux: unknown key (did you mean \"mu1\"?)");
+  EXPECT_EQ(out[2]["error"], "stdin line 3: mu1: -1 must be > 0");
   EXPECT_EQ(out[3]["error"], "stdin line 4: not valid JSON");
   EXPECT_EQ(out[4]["error"], "stdin line 5: [1,2] must be an object");
 
@@ -199,6 +193,8 @@ TEST(CliEvaluate, StdinSkipsBlankLinesAndEmptyInputIsFine) {
   const auto lines = Lines(r.out);
   ASSERT_EQ(lines.size(), 1u) << r.out;
   EXPECT_TRUE(nlohmann::json::parse(lines[0]).contains("aggregate"));
+  // "line" is the physical line number, blank lines included.
+  EXPECT_EQ(nlohmann::json::parse(lines[0]).at("line"), 3);
 }
 
 struct UsageCase {
@@ -217,11 +213,11 @@ TEST(CliEvaluate, UsageErrorsExitTwoWithTheMessage) {
       {"--gains mu1=abc", "ringtune: --gains: mu1=abc: 'abc' is not a number\n"},
       {"--gains mu1=", "ringtune: --gains: mu1=: '' is not a number\n"},
       {"--gains mu1=2x", "ringtune: --gains: mu1=2x: '2x' is not a number\n"},
-      {"--gains mux=1", "ringtune: config error: --gains.mux: unknown key (did you mean \"mu1\"?)\n"},
-      {"--gains mu1=-1", "ringtune: config error: --gains.mu1: -1 must be > 0\n"},
-      {"--gains k2=0", "ringtune: config error: --gains.k2: 0 must be > 0\n"},
-      {"--gains mu2=-0.5", "ringtune: config error: --gains.mu2: -0.5 must be >= 0\n"},
-      {"--gains mu1=1e400", "ringtune: config error: --gains.mu1: inf must be a finite number\n"},
+      {"--gains mux=1", "ringtune: --gains: mux: unknown key (did you mean \"mu1\"?)\n"},
+      {"--gains mu1=-1", "ringtune: --gains: mu1: -1 must be > 0\n"},
+      {"--gains k2=0", "ringtune: --gains: k2: 0 must be > 0\n"},
+      {"--gains mu2=-0.5", "ringtune: --gains: mu2: -0.5 must be >= 0\n"},
+      {"--gains mu1=1e400", "ringtune: --gains: mu1: inf must be a finite number\n"},
   };
   for (const UsageCase& c : cases) {
     const auto r = RunRingtune("evaluate " + kConfig + " " + c.args);

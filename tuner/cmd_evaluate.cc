@@ -49,7 +49,11 @@ Gains ParseGainsList(const std::string& text, const Gains& base) {
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  return GainsFromJson(obj, base, "--gains");
+  try {
+    return GainsFromJson(obj, base, "");
+  } catch (const ConfigError& e) {
+    throw UsageError(std::string("--gains: ") + e.what());
+  }
 }
 
 namespace {
@@ -100,9 +104,10 @@ int RunStdin(const Config& config, const Batch& batch, int threads) {
   std::string line;
   long n = 0;
   while (std::getline(std::cin, line)) {
+    ++n;  // physical line number, blank lines included
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     nlohmann::json result;
-    result["line"] = ++n;
+    result["line"] = n;
     try {
       nlohmann::json obj;
       try {
@@ -110,7 +115,14 @@ int RunStdin(const Config& config, const Batch& batch, int threads) {
       } catch (const nlohmann::json::exception& e) {
         throw ConfigError("stdin line " + std::to_string(n) + ": not valid JSON");
       }
-      const Gains g = GainsFromJson(obj, config.gains, "stdin line " + std::to_string(n));
+      const std::string where = "stdin line " + std::to_string(n);
+      if (!obj.is_object()) throw ConfigError(where + ": " + Show(obj) + " must be an object");
+      Gains g;
+      try {
+        g = GainsFromJson(obj, config.gains, "");
+      } catch (const ConfigError& e) {
+        throw ConfigError(where + ": " + e.what());
+      }
       const Evaluation e = Evaluate(batch, config.aggregation, g, threads);
       result["gains"] = GainsJson(g);
       result["aggregate"] = AggregateJson(e.aggregate);
