@@ -501,25 +501,25 @@ def plot_pareto(path, out_dir):
     series = []
     size = 16 if len(front) > 50 else 30
     if rest:
-        series.append((points(rest, names), dict(s=size, color="tab:blue", alpha=0.6,
-                                                  label="front (%d)" % len(rest))))
+        series.append((points(rest, names), dict(s=size, color="tab:blue", alpha=0.6, zorder=2,
+                                                 label="front (%d)" % len(rest))))
     if dom:
-        series.append((points(dom, names), dict(s=size, color="tab:green", alpha=0.8,
+        series.append((points(dom, names), dict(s=size, color="tab:green", alpha=0.8, zorder=2,
                                                  label="front, dominates the baseline (%d)"
                                                  % len(dom))))
     if infeasible:
         series.append((points(infeasible, names),
-                       dict(s=size, facecolors="none", edgecolors="tab:gray",
+                       dict(s=size, facecolors="none", edgecolors="tab:gray", zorder=2,
                             label="front, infeasible (%d)" % len(infeasible))))
     base = report.get("baseline")
     if isinstance(base, dict):
-        series.append((points([base], names), dict(s=110, marker="X", color="black",
-                                                    zorder=4, label="baseline")))
+        series.append((points([base], names), dict(s=90, marker="X", color="black",
+                                                    zorder=5, label="baseline")))
     knee = report.get("knee")
     if isinstance(knee, dict):
-        series.append((points([knee], names), dict(s=220, marker="*", color="tab:red",
-                                                    edgecolors="black", linewidths=0.6,
-                                                    zorder=5, label="knee")))
+        series.append((points([knee], names), dict(s=260, marker="*", facecolors="none",
+                                                    edgecolors="tab:red", linewidths=1.8,
+                                                    zorder=6, label="knee")))
     if not any(v.size for v, _ in series):
         raise PlotError("%s: the report has no points to plot" % path)
     pairs_figure(names, series, "Pareto front of %s: %d points, pairwise"
@@ -565,12 +565,14 @@ def plot_compare(path, out_dir):
         color, marker = styles[name]
         ok = [e for e in front if not (isinstance(e, dict) and e.get("feasible") is False)]
         bad = [e for e in front if isinstance(e, dict) and e.get("feasible") is False]
-        series.append((points(ok, names), dict(s=size, color=color, marker=marker, alpha=0.6,
-                                                label="%s front (%d)" % (name, len(ok)))))
+        series.append((points(ok, names),
+                       dict(s=size, color=color, marker=marker, alpha=0.7, zorder=2,
+                            edgecolors="black", linewidths=0.3,
+                            label="%s front (%d)" % (name, len(ok)))))
         if bad:
             series.append((points(bad, names),
                            dict(s=size, marker=marker, facecolors="none", edgecolors=color,
-                                label="%s front, infeasible (%d)" % (name, len(bad)))))
+                                zorder=2, label="%s front, infeasible (%d)" % (name, len(bad)))))
     for name, _, base, _, _ in fams:
         base = base if isinstance(base, dict) else top_base
         if isinstance(base, dict):
@@ -579,19 +581,19 @@ def plot_compare(path, out_dir):
                 baselines.append((v, name))
     for v, name in baselines:
         label = "baseline" if len(baselines) == 1 else "baseline (%s)" % name
-        series.append((v, dict(s=110, marker="X", color="black", zorder=4, label=label)))
+        series.append((v, dict(s=90, marker="X", color="black", zorder=5, label=label)))
     for name, _, _, _, configured in fams:
         if isinstance(configured, dict):
             color, _ = styles[name]
             series.append((points([configured], names),
-                           dict(s=120, marker="P", color=color, edgecolors="black",
-                                linewidths=0.8, zorder=4, label="configured gains (%s)" % name)))
+                           dict(s=170, marker="P", color=color, edgecolors="black",
+                                linewidths=0.8, zorder=3, label="configured gains (%s)" % name)))
     for name, _, _, knee, _ in fams:
         if isinstance(knee, dict):
             color, _ = styles[name]
-            series.append((points([knee], names), dict(s=240, marker="*", color=color,
-                                                        edgecolors="black", linewidths=0.8,
-                                                        zorder=5, label="knee (%s)" % name)))
+            series.append((points([knee], names), dict(s=280, marker="*", facecolors="none",
+                                                        edgecolors=color, linewidths=2.0,
+                                                        zorder=6, label="knee (%s)" % name)))
     if not any(v.size for v, _ in series):
         raise PlotError("%s: the compare report has no points to plot" % path)
     pairs_figure(names, series, "Fronts of %s: %s" % (
