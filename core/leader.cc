@@ -16,7 +16,27 @@ const char* LeaderKindName(LeaderKind kind) {
   return "?";
 }
 
+namespace {
+
+/// LeaderRotation(gamma, chi) from the sines and cosines, element for element the same
+/// arithmetic (so the result is bit-identical).
+Mat3 RotationFrom(double cg, double sg, double cc, double sc) {
+  Mat3 r;
+  r << cc * cg, -sc, cc * sg,  //
+      sc * cg, cc, sc * sg,    //
+      -sg, 0.0, cg;
+  return r;
+}
+
+}  // namespace
+
 LeaderModel::LeaderModel(const LeaderParams& params) : params_(params) {
+  cos_gamma0_ = std::cos(params_.gamma0);
+  sin_gamma0_ = std::sin(params_.gamma0);
+  cos_chi0_ = std::cos(params_.chi0);
+  sin_chi0_ = std::sin(params_.chi0);
+  rotation0_ = LeaderRotation(params_.gamma0, params_.chi0);
+  velocity0_ = params_.speed * rotation0_.col(0);
   if (params_.kind != LeaderKind::kSturn) return;
   const double a = params_.amplitude;
   terms_ = 1;
@@ -36,8 +56,8 @@ LeaderState LeaderModel::Eval(double t) const {
     case LeaderKind::kStraight: {
       s.gamma = lp.gamma0;
       s.chi = lp.chi0;
-      s.R = LeaderRotation(s.gamma, s.chi);
-      s.v = lp.speed * s.R.col(0);
+      s.R = rotation0_;
+      s.v = velocity0_;
       s.p = lp.position + s.v * t;
       s.a.setZero();
       break;
@@ -46,10 +66,10 @@ LeaderState LeaderModel::Eval(double t) const {
       const double w = lp.turn_rate;
       s.gamma = lp.gamma0;
       s.chi = lp.chi0 + w * t;
-      s.R = LeaderRotation(s.gamma, s.chi);
-      s.v = lp.speed * s.R.col(0);
-      const double vh = lp.speed * std::cos(lp.gamma0);  // horizontal speed
       const double cc = std::cos(s.chi), sc = std::sin(s.chi);
+      s.R = RotationFrom(cos_gamma0_, sin_gamma0_, cc, sc);
+      s.v = lp.speed * s.R.col(0);
+      const double vh = lp.speed * cos_gamma0_;  // horizontal speed
       if (std::fabs(w) * (t > 1.0 ? t : 1.0) < 1e-9) {
         // Degenerate rate: the circle is a line to machine precision.
         s.p = lp.position + s.v * t;
@@ -70,8 +90,8 @@ LeaderState LeaderModel::Eval(double t) const {
       s.gamma = 0.0;
       s.chi = lp.chi0 + lp.amplitude * std::sin(th);
       const double chidot = lp.amplitude * w * std::cos(th);
-      s.R = LeaderRotation(0.0, s.chi);
       const double cc = std::cos(s.chi), sc = std::sin(s.chi);
+      s.R = RotationFrom(1.0, 0.0, cc, sc);  // LeaderRotation(0, chi)
       s.v = Vec3(lp.speed * cc, lp.speed * sc, 0.0);
       s.a = Vec3(-lp.speed * sc * chidot, lp.speed * cc * chidot, 0.0);
       // C(t) = int_0^t cos(A sin w tau) dtau, S(t) = int_0^t sin(A sin w tau) dtau.
@@ -91,7 +111,7 @@ LeaderState LeaderModel::Eval(double t) const {
         cn = cn1;
         sn = sn1;
       }
-      const double cc0 = std::cos(lp.chi0), sc0 = std::sin(lp.chi0);
+      const double cc0 = cos_chi0_, sc0 = sin_chi0_;
       // cos(chi0 + x) = cc0 cos x - sc0 sin x; sin(chi0 + x) = sc0 cos x + cc0 sin x.
       s.p = lp.position + lp.speed * Vec3(cc0 * c_int - sc0 * s_int, sc0 * c_int + cc0 * s_int, 0.0);
       break;

@@ -63,6 +63,12 @@ class LeaderModel {
 
  private:
   LeaderParams params_;
+  // Precomputed at construction (Eval() is in the simulator's innermost loop): the rotation
+  // and velocity of a straight leader, and the sines and cosines of the constant angles.
+  Mat3 rotation0_ = Mat3::Identity();
+  Vec3 velocity0_ = Vec3::Zero();
+  double cos_gamma0_ = 1.0, sin_gamma0_ = 0.0;
+  double cos_chi0_ = 1.0, sin_chi0_ = 0.0;
   // sturn: J_n(A) for n = 0..terms_-1.
   std::array<double, kMaxTerms> bessel_{};
   int terms_ = 0;

@@ -152,36 +152,62 @@ inline Vec3 ReferenceAt(const Plant& plant, const Gains& g, const LeaderState& l
 }
 
 /// dx/dt of the closed loop at (t, x), with the outputs at that point.
+///
+/// Everything is computed into locals first and stored once at the end: *dx and *out may alias
+/// nothing the function reads, so the compiler need not reload inputs after each store.
 inline void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex, const State& x,
                         State* dx, Outputs* out) {
   const LeaderState& l = ex.leader;
   const ControllerParams& c = plant.controller;
   const FilterParams& fp = plant.filter;
 
-  out->vref = ReferenceAt(plant, g, l, x.p, &out->ring);
-  out->s = (x.v - l.v) - out->vref + x.xi;
+  // ReferenceAt(), written out so that it inlines here.
+  const RingResidual ring = EvalRing(plant.ring, l.R, x.p - l.p);
+  const Vec3 vref = ReferenceVelocity(plant.ring, l.R, ring, g.mu1, g.mu2, g.vref_max);
+  const Vec3 s = (x.v - l.v) - vref + x.xi;
 
   // Command filter (Farrell et al.), per axis.
   const double two_zw = 2.0 * fp.zeta * fp.wn;
   const double gain = fp.wn / (2.0 * fp.zeta);
-  for (int i = 0; i < 3; ++i) {
-    const double target = Sat(out->vref[i], fp.magnitude_limit);
-    const double rate = Sat(gain * (target - x.x1[i]), fp.rate_limit);
-    dx->x2[i] = two_zw * (rate - x.x2[i]);
+  Vec3 dx2;
+  if (fp.magnitude_limit == kInf && fp.rate_limit == kInf) {
+    // Both limits off: Sat(y, +inf) == y for every y (NaN and +-inf included), so this is the
+    // general branch below with the same arithmetic, without the saturations.
+    for (int i = 0; i < 3; ++i) dx2[i] = two_zw * (gain * (vref[i] - x.x1[i]) - x.x2[i]);
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      const double target = Sat(vref[i], fp.magnitude_limit);
+      const double rate = Sat(gain * (target - x.x1[i]), fp.rate_limit);
+      dx2[i] = two_zw * (rate - x.x2[i]);
+    }
   }
-  dx->x1 = x.x2;
 
   // Controller (20) with saturation (16) and anti-windup (15).
-  for (int i = 0; i < 3; ++i) {
-    const double si = out->s[i];
-    const double ud = l.a[i] + x.x2[i] + g.k * x.xi[i] - g.k2 * si - g.k3 * Switch(c, si);
-    const double u = Sat(ud, c.ubar[i]);
-    out->ud[i] = ud;
-    out->u[i] = u;
-    dx->xi[i] = -g.k * x.xi[i] + (ud - u);
+  const double k = g.k, k2 = g.k2, k3 = g.k3;
+  Vec3 sw;
+  if (c.switching == Switching::kTanh) {
+    const double beta = c.beta;
+    for (int i = 0; i < 3; ++i) sw[i] = std::tanh(beta * s[i]);
+  } else {
+    for (int i = 0; i < 3; ++i) sw[i] = Switch(c, s[i]);
   }
+  Vec3 ud, u, dxi;
+  for (int i = 0; i < 3; ++i) {
+    ud[i] = l.a[i] + x.x2[i] + k * x.xi[i] - k2 * s[i] - k3 * sw[i];
+    u[i] = Sat(ud[i], c.ubar[i]);
+    dxi[i] = -k * x.xi[i] + (ud[i] - u[i]);
+  }
+
+  out->ring = ring;
+  out->vref = vref;
+  out->s = s;
+  out->ud = ud;
+  out->u = u;
   dx->p = x.v;
-  dx->v = out->u + ex.w;
+  dx->v = u + ex.w;
+  dx->xi = dxi;
+  dx->x1 = x.x2;
+  dx->x2 = dx2;
 }
 
 }  // namespace ringtune
