@@ -6,6 +6,7 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <exception>
 
 #include "tuner/drivers.h"
 
@@ -18,6 +19,7 @@ struct CeresContext {
   RunSummary* summary;
   std::string stop;
   int dim;
+  std::exception_ptr error;  // an exception out of Evaluate, rethrown after the solve
 };
 
 /// The residual functor: y -> stacked residuals of the batch.
@@ -32,6 +34,11 @@ class BatchResiduals {
       r = ctx_->problem->Evaluate(ctx_->problem->space().Decode(parameters[0]), true);
     } catch (const StopRequest& s) {
       ctx_->stop = s.kind == StopRequest::kBudget ? "budget" : "interrupted";
+      return false;
+    } catch (...) {
+      // Ceres must not see exceptions: stop the solve, rethrow afterwards.
+      ctx_->error = std::current_exception();
+      ctx_->stop = "error";
       return false;
     }
     ++ctx_->summary->evaluations;
@@ -83,7 +90,7 @@ RunSummary RunCeres(TuningProblem* problem, const Gains& start, long budget,
   stopped->clear();
 
   // This run may spend at most `budget` of the problem's remaining evaluations.
-  CeresContext ctx{problem, &summary, "", n};
+  CeresContext ctx{problem, &summary, "", n, nullptr};
   std::vector<double> y = space.Encode(start);
 
   ceres::NumericDiffOptions diff;
@@ -116,6 +123,7 @@ RunSummary RunCeres(TuningProblem* problem, const Gains& start, long budget,
   ceres::Solver::Summary result;
   ceres::Solve(options, &lsq, &result);
   problem->RestoreBudget();
+  if (ctx.error) std::rethrow_exception(ctx.error);
   summary.termination = ctx.stop.empty() ? ceres::TerminationTypeToString(result.termination_type)
                                          : ctx.stop;
   if (summary.termination == std::string("CONVERGENCE") ||

@@ -1,6 +1,7 @@
 #include <nlopt.hpp>
 
 #include <cmath>
+#include <exception>
 #include <cstring>
 #include <limits>
 
@@ -31,6 +32,7 @@ struct RunContext {
   EvalRecord last;
   bool have_last = false;
   std::string stop;            // "budget" / "interrupted" once a StopRequest was seen
+  std::exception_ptr error;    // any other exception out of Evaluate (I/O, journal mismatch)
   RunSummary* summary;
 
   const EvalRecord& At(const std::vector<double>& y) {
@@ -42,6 +44,11 @@ struct RunContext {
       last = problem->Evaluate(problem->space().Decode(y.data()));
     } catch (const StopRequest& s) {
       stop = s.kind == StopRequest::kBudget ? "budget" : "interrupted";
+      throw nlopt::forced_stop();
+    } catch (...) {
+      // NLopt would turn this into a generic failure and go on; carry it out instead.
+      error = std::current_exception();
+      stop = "error";
       throw nlopt::forced_stop();
     }
     last_y = y;
@@ -113,7 +120,8 @@ std::vector<RunSummary> RunNlopt(TuningProblem* problem, long budget, std::strin
       summary.algorithm = t.nlopt.algorithm;
       summary.weights = w;
       summary.start = s;
-      RunContext ctx{problem, w, t.scalarization.rho, penalize, {}, {}, false, "", &summary};
+      RunContext ctx{problem, w, t.scalarization.rho, penalize, {}, {}, false, "", nullptr,
+                     &summary};
 
       // Start: the baseline for start 0, else a seeded uniform point in the bounds.
       std::vector<double> y = space.Encode(t.baseline);
@@ -163,6 +171,7 @@ std::vector<RunSummary> RunNlopt(TuningProblem* problem, long budget, std::strin
       } catch (const std::runtime_error& e) {
         summary.termination = ctx.stop.empty() ? std::string("failure: ") + e.what() : ctx.stop;
       }
+      if (ctx.error) std::rethrow_exception(ctx.error);
       out.push_back(summary);
       if (!ctx.stop.empty()) {
         *stopped = ctx.stop;
