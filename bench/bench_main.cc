@@ -1,0 +1,417 @@
+// ringtune_bench: the Google Benchmark harness.
+//
+//   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release
+//   cmake --build build-bench --target ringtune_bench -j2
+//   build-bench/bin/ringtune_bench            # about 20 s; ends with the summary block
+//
+// What it measures, all in one run:
+//   BM_Floor          a minimal hand-written scalar RK4 of the paper's case 2 (bench/floor.cc:
+//                     plain doubles, one function, no metrics): ns per RK4 step, the floor.
+//   BM_RingtuneStep   Simulate(plant, gains, MetricsAccumulator) on paper_case2_damped, single
+//                     thread: ns per RK4 step, metrics included.
+//   BM_ScenarioEval   SimulateMetrics() of the same scenario (6000 steps + metrics + Finish) per
+//                     iteration: scenario evaluations per second.
+//   BM_Batch64        Batch::Run() over a 64-scenario Monte Carlo batch (straight, sturn and turn
+//                     leaders, wind and gusts, T = 60 s) at 1 and 2 OpenMP threads, real time:
+//                     scenarios per second. Its CPU column is the whole process's CPU time, so
+//                     the summary can say how many cores the run actually got (on a shared
+//                     machine, 2 threads may get fewer than 2).
+// Every benchmark runs 5 repetitions (unless --benchmark_repetitions is given). The summary then
+// takes the best repetition of each (least time per step, highest rate; the most robust
+// estimate of the cost on a shared machine) and also shows the medians. It reports
+//   ratio      = ringtune ns/step / floor ns/step       target <= 1.5
+//   efficiency = rate(2 threads) / (2 * rate(1 thread))  target >= 0.90
+// with PASS/MISS per target, and the load average before and after the measurement.
+//
+// Before measuring, the setup checks that the floor computes ringtune's trajectory: p_f(T) must
+// agree with Simulate() to 1e-9 relative, or the program aborts.
+//
+// Single-thread figures use CPU time (less sensitive to other processes on a shared machine);
+// the batch uses real time, as a parallel speed-up must. Debian's libbenchmark prints "Library
+// was built as DEBUG": that is the library's own build, not ringtune's code, which is Release.
+//
+// Own flags (besides Google Benchmark's): --show_repetitions prints every repetition instead of
+// the aggregates only.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "bench/floor.h"
+#include "core/simulate.h"
+#include "objectives/metrics.h"
+#include "tuner/batch.h"
+#include "tuner/config.h"
+
+namespace {
+
+using ringtune_bench::FloorParams;
+using ringtune_bench::FloorSimulate;
+
+constexpr int kBatchSize = 64;
+constexpr int kDefaultRepetitions = 5;
+
+// The Monte Carlo batch: 64 scenarios of the three leader kinds, wind and gusts, T = 60 s.
+const char* const kBatchGenerator =
+    R"([{"name": "bench", "count": 64, "seed": 2024,
+         "follower": {"offset": {"min": [-60, -30, -20], "max": [-20, 30, 20]},
+                      "speed": [22, 28], "heading_error": [-0.2, 0.2]},
+         "leader": {"kinds": ["straight", "sturn", "turn"], "speed": [25, 35],
+                    "chi0": [-3.14, 3.14], "amplitude": [0.3, 0.6], "period": [30, 50],
+                    "turn_rate": [-0.06, 0.06]},
+         "wind": {"constant": {"min": [-0.5, -0.5, -0.2], "max": [0.5, 0.5, 0.2]},
+                  "gust_amplitude": {"min": [0, 0, 0], "max": [0.5, 0.5, 0.2]},
+                  "gust_frequency": [0.05, 0.3]}}])";
+
+struct Setup {
+  ringtune::Plant plant;  // paper_case2_damped
+  ringtune::Gains gains;
+  double settle_tol = 0.0;
+  long steps = 0;
+  FloorParams floor{};
+  std::unique_ptr<ringtune::Batch> batch;
+  ringtune::Gains batch_gains;
+};
+
+Setup* g_setup = nullptr;
+
+[[noreturn]] void Fail(const std::string& what) {
+  std::fprintf(stderr, "ringtune_bench: setup failed: %s\n", what.c_str());
+  std::exit(2);
+}
+
+/// The floor's parameters from the case 2 plant; fails unless the plant is exactly the model the
+/// floor implements.
+FloorParams FloorFromPlant(const ringtune::Plant& p, const ringtune::Gains& g) {
+  const ringtune::LeaderParams& l = p.leader.params();
+  if (l.kind != ringtune::LeaderKind::kStraight || l.gamma0 != 0.0 || l.chi0 != 0.0)
+    Fail("the floor needs a straight leader along e1 (gamma0 = chi0 = 0)");
+  if (p.ring.frame != ringtune::RingFrame::kInertial) Fail("the floor needs frame: inertial");
+  if (p.controller.switching != ringtune::Switching::kTanh) Fail("the floor needs tanh switching");
+  if (std::isfinite(p.filter.magnitude_limit) || std::isfinite(p.filter.rate_limit))
+    Fail("the floor has no command-filter limits");
+  if (std::isfinite(g.vref_max)) Fail("the floor has no v_ref cap");
+  if (p.disturbance.constant.norm() != 0.0 || p.disturbance.HasGust())
+    Fail("the floor has no disturbance");
+  FloorParams f{};
+  for (int i = 0; i < 3; ++i) {
+    f.leader_p0[i] = l.position[i];
+    f.p0[i] = p.follower.position[i];
+    f.v0[i] = p.follower.velocity[i];
+    f.center[i] = p.ring.center[i];
+    f.ubar[i] = p.controller.ubar[i];
+  }
+  f.leader_speed = l.speed;
+  f.radius = p.ring.radius;
+  f.mu1 = g.mu1, f.mu2 = g.mu2, f.k = g.k, f.k2 = g.k2, f.k3 = g.k3;
+  f.beta = p.controller.beta;
+  f.wn = p.filter.wn, f.zeta = p.filter.zeta;
+  f.dt = p.sim.dt;
+  f.steps = p.sim.Steps();
+  return f;
+}
+
+void BuildSetup(Setup* s) {
+  const ringtune::Config config = ringtune::LoadConfig("builtin:paper_case2_damped");
+  s->plant = ringtune::MakePlant(config, ringtune::BaseScenario(config));
+  s->gains = config.gains;
+  s->settle_tol = ringtune::SettleTolerance(config, config.ring.radius);
+  s->steps = s->plant.sim.Steps();
+  s->floor = FloorFromPlant(s->plant, s->gains);
+
+  // The floor must compute ringtune's trajectory.
+  ringtune::Vec3 p_end = ringtune::Vec3::Zero();
+  double f1_5 = 0, f2_5 = 0, f1_10 = 0, f2_10 = 0;
+  const ringtune::SimStatus st =
+      ringtune::Simulate(s->plant, s->gains, [&](const ringtune::Sample& x) {
+        p_end = x.x.p;
+        if (x.k == 500) f1_5 = x.out.ring.f1, f2_5 = x.out.ring.f2;
+        if (x.k == 1000) f1_10 = x.out.ring.f1, f2_10 = x.out.ring.f2;
+      });
+  if (st.diverged() || st.steps != s->steps) Fail("paper_case2_damped did not complete");
+  double p_floor[3];
+  FloorSimulate(s->floor, p_floor);
+  const ringtune::Vec3 pf(p_floor[0], p_floor[1], p_floor[2]);
+  const double rel = (pf - p_end).norm() / p_end.norm();
+  std::printf("setup: paper_case2_damped, %ld RK4 steps (dt = %g s, T = %g s)\n", s->steps,
+              s->plant.sim.dt, s->plant.sim.T);
+  std::printf("setup: ringtune f1, f2 at t = 5 s: %.5g, %.5g; at t = 10 s: %.5g, %.5g "
+              "(spec: 153.13, 17.983; 6.5433, 1.0348)\n",
+              f1_5, f2_5, f1_10, f2_10);
+  std::printf("setup: p_f(T) ringtune = (%.12g, %.12g, %.12g), floor = (%.12g, %.12g, %.12g), "
+              "relative difference %.3g (limit 1e-9)\n",
+              p_end.x(), p_end.y(), p_end.z(), pf.x(), pf.y(), pf.z(), rel);
+  if (!(rel <= 1e-9)) {
+    std::fprintf(stderr,
+                 "ringtune_bench: the floor's p_f(T) differs from ringtune's by %.3g relative "
+                 "(> 1e-9): the floor does not compute the same model; aborting\n",
+                 rel);
+    std::abort();
+  }
+
+  // The Monte Carlo batch.
+  const ringtune::Config mc = ringtune::LoadConfig(
+      "builtin:paper_case2_damped",
+      {"scenarios.include_base=false", std::string("scenarios.generators=") + kBatchGenerator});
+  s->batch = std::make_unique<ringtune::Batch>(mc);
+  s->batch_gains = mc.gains;
+  if (s->batch->size() != kBatchSize) Fail("the batch does not have 64 scenarios");
+  int kinds[3] = {0, 0, 0};
+  for (size_t i = 0; i < s->batch->size(); ++i)
+    ++kinds[static_cast<int>(s->batch->plant(i).leader.params().kind)];
+  std::vector<ringtune::Metrics> m(s->batch->size());
+  s->batch->Run(s->batch_gains, 1, &m);
+  long diverged = 0, settled = 0;
+  for (const ringtune::Metrics& x : m) diverged += x.diverged, settled += x.settled;
+  std::printf("setup: batch of %zu scenarios (straight %d, sturn %d, turn %d; wind and gusts; "
+              "T = %g s): %ld settled, %ld diverged\n",
+              s->batch->size(), kinds[0], kinds[1], kinds[2], mc.sim.T, settled, diverged);
+  std::fflush(stdout);
+}
+
+/// Time per step as a counter, in seconds (shown as e.g. "160ns"): the inverse of the step rate.
+benchmark::Counter NsPerStep(double steps_per_iteration) {
+  return benchmark::Counter(steps_per_iteration,
+                            benchmark::Counter::kIsIterationInvariantRate |
+                                benchmark::Counter::kInvert);
+}
+
+void BM_Floor(benchmark::State& state) {
+  const Setup& s = *g_setup;
+  double p[3];
+  for (auto _ : state) {
+    FloorSimulate(s.floor, p);
+    benchmark::DoNotOptimize(p);
+    benchmark::ClobberMemory();
+  }
+  state.counters["time_per_step"] = NsPerStep(static_cast<double>(s.steps));
+}
+
+void BM_RingtuneStep(benchmark::State& state) {
+  const Setup& s = *g_setup;
+  const ringtune::MetricSettings settings = ringtune::MakeMetricSettings(s.plant, s.settle_tol);
+  for (auto _ : state) {
+    ringtune::MetricsAccumulator acc(settings, s.plant.ring);
+    const ringtune::SimStatus st = ringtune::Simulate(s.plant, s.gains, acc);
+    benchmark::DoNotOptimize(st);
+    ringtune::Metrics m = acc.Finish(st);
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["time_per_step"] = NsPerStep(static_cast<double>(s.steps));
+}
+
+void BM_ScenarioEval(benchmark::State& state) {
+  const Setup& s = *g_setup;
+  for (auto _ : state) {
+    ringtune::Metrics m = ringtune::SimulateMetrics(s.plant, s.gains, s.settle_tol);
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["evals_per_s"] =
+      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Batch64(benchmark::State& state) {
+  const Setup& s = *g_setup;
+  const int threads = static_cast<int>(state.range(0));
+  std::vector<ringtune::Metrics> m(s.batch->size());
+  for (auto _ : state) {
+    s.batch->Run(s.batch_gains, threads, &m);
+    benchmark::DoNotOptimize(m.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["scenarios_per_s"] = benchmark::Counter(
+      static_cast<double>(s.batch->size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+/// The per-repetition values the summary needs, by benchmark name ("BM_Batch64/threads:2").
+struct Collected {
+  std::map<std::string, std::vector<double>> values;
+  /// Per repetition, process CPU time / real time: the cores the benchmark actually got.
+  std::map<std::string, std::vector<double>> cores;
+};
+
+/// Shows the runs on the console (aggregates only, unless --show_repetitions) and keeps each
+/// repetition's counter for the summary.
+class SummaryReporter : public benchmark::ConsoleReporter {
+ public:
+  SummaryReporter(Collected* out, bool show_repetitions, bool color)
+      : ConsoleReporter(color ? OO_ColorTabular : OO_Tabular),
+        out_(out),
+        show_repetitions_(show_repetitions) {}
+
+  void ReportRuns(const std::vector<Run>& reports) override {
+    std::vector<Run> shown;
+    for (const Run& r : reports) {
+      if (r.run_type == Run::RT_Iteration && !r.error_occurred) {
+        std::string name = r.run_name.function_name;
+        if (!r.run_name.args.empty()) name += "/" + r.run_name.args;
+        for (const char* c : {"time_per_step", "evals_per_s", "scenarios_per_s"}) {
+          const auto it = r.counters.find(c);
+          if (it == r.counters.end()) continue;
+          // time_per_step is in seconds; the summary works in ns.
+          const double scale = std::strcmp(c, "time_per_step") == 0 ? 1e9 : 1.0;
+          out_->values[name].push_back(scale * it->second.value);
+        }
+        if (r.real_accumulated_time > 0.0)
+          out_->cores[name].push_back(r.cpu_accumulated_time / r.real_accumulated_time);
+      }
+      // With repetitions, the library reports each one, then the aggregates.
+      if (show_repetitions_ || r.repetitions <= 1 || r.run_type == Run::RT_Aggregate)
+        shown.push_back(r);
+    }
+    if (!shown.empty()) ConsoleReporter::ReportRuns(shown);
+  }
+
+ private:
+  Collected* out_;
+  bool show_repetitions_;
+};
+
+struct Stat {
+  bool ok = false;
+  double best = 0.0;    // min for times, max for rates
+  double median = 0.0;
+  double best_cores = 0.0;  // CPU cores used in the best repetition
+  size_t n = 0;
+};
+
+Stat Summarise(const Collected& c, const std::string& name, bool lower_is_better) {
+  Stat s;
+  const auto it = c.values.find(name);
+  if (it == c.values.end() || it->second.empty()) return s;
+  const std::vector<double>& raw = it->second;
+  const auto best_it = lower_is_better ? std::min_element(raw.begin(), raw.end())
+                                       : std::max_element(raw.begin(), raw.end());
+  const auto cores = c.cores.find(name);
+  if (cores != c.cores.end() && cores->second.size() == raw.size())
+    s.best_cores = cores->second[static_cast<size_t>(best_it - raw.begin())];
+  std::vector<double> v = raw;
+  std::sort(v.begin(), v.end());
+  s.ok = true;
+  s.n = v.size();
+  s.best = *best_it;
+  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  return s;
+}
+
+std::string LoadAverage() {
+  double l[3];
+  if (getloadavg(l, 3) != 3) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", l[0], l[1], l[2]);
+  return buf;
+}
+
+void PrintSummary(const Collected& c, const std::string& load_before,
+                  const std::string& load_after) {
+  const Stat floor = Summarise(c, "BM_Floor", true);
+  const Stat step = Summarise(c, "BM_RingtuneStep", true);
+  const Stat evals = Summarise(c, "BM_ScenarioEval", false);
+  const Stat b1 = Summarise(c, "BM_Batch64/threads:1", false);
+  const Stat b2 = Summarise(c, "BM_Batch64/threads:2", false);
+  auto verdict = [](bool pass) { return pass ? "PASS" : "MISS"; };
+
+  std::printf("\n==================== ringtune benchmark summary ====================\n");
+  std::printf("best of %zu repetitions (median in brackets), all measured in this run\n",
+              std::max({floor.n, step.n, evals.n, b1.n, b2.n}));
+  if (floor.ok) std::printf("floor (scalar RK4)       %9.1f ns/step  [%.1f]\n", floor.best, floor.median);
+  if (step.ok) std::printf("ringtune (with metrics)  %9.1f ns/step  [%.1f]\n", step.best, step.median);
+  if (floor.ok && step.ok) {
+    const double ratio = step.best / floor.best;
+    std::printf("ratio ringtune / floor   %9.3f          [%.3f]  target <= 1.5   %s\n", ratio,
+                step.median / floor.median, verdict(ratio <= 1.5));
+  } else {
+    std::printf("ratio ringtune / floor   n/a (BM_Floor and BM_RingtuneStep must both run)\n");
+  }
+  if (evals.ok)
+    std::printf("scenario evaluations     %9.1f /s       [%.1f]  (6000 steps + metrics each)\n",
+                evals.best, evals.median);
+  if (b1.ok)
+    std::printf("batch of 64, 1 thread    %9.1f scen/s   [%.1f]  (%.2f CPU cores used)\n", b1.best,
+                b1.median, b1.best_cores);
+  if (b2.ok)
+    std::printf("batch of 64, 2 threads   %9.1f scen/s   [%.1f]  (%.2f CPU cores used)\n", b2.best,
+                b2.median, b2.best_cores);
+  if (b1.ok && b2.ok) {
+    const double eff = b2.best / (2.0 * b1.best);
+    std::printf("parallel efficiency      %9.3f          [%.3f]  target >= 0.90  %s\n", eff,
+                b2.median / (2.0 * b1.median), verdict(eff >= 0.90));
+    if (b2.best_cores < 1.8) {
+      std::printf("  note: the 2-thread run got only %.2f CPU cores: the machine was shared with "
+                  "other work,\n        so this efficiency measures the load; re-run when the "
+                  "machine is quiet\n",
+                  b2.best_cores);
+    }
+  } else {
+    std::printf("parallel efficiency      n/a (BM_Batch64 at 1 and 2 threads must both run)\n");
+  }
+  std::printf("load average (1, 5, 15 min): before %s, after %s\n", load_before.c_str(),
+              load_after.c_str());
+  std::printf("====================================================================\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Own flags, and a default repetition count unless the user gives one.
+  bool show_repetitions = false;
+  bool has_repetitions = false;
+  // The reporter is ours, so --benchmark_color is applied here: colour only on a terminal,
+  // unless asked explicitly.
+  bool color = isatty(STDOUT_FILENO) != 0;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--show_repetitions") == 0) {
+      show_repetitions = true;
+      continue;
+    }
+    if (std::strncmp(argv[i], "--benchmark_repetitions", 23) == 0) has_repetitions = true;
+    if (std::strncmp(argv[i], "--benchmark_color=", 18) == 0) {
+      const char* v = argv[i] + 18;
+      if (std::strcmp(v, "auto") != 0) {
+        color = std::strcmp(v, "true") == 0 || std::strcmp(v, "yes") == 0 ||
+                std::strcmp(v, "1") == 0 || std::strcmp(v, "always") == 0;
+      }
+    }
+    args.push_back(argv[i]);
+  }
+  std::string reps = "--benchmark_repetitions=" + std::to_string(kDefaultRepetitions);
+  if (!has_repetitions) args.push_back(reps.data());
+  int n = static_cast<int>(args.size());
+  args.push_back(nullptr);
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+
+  Setup setup;
+  BuildSetup(&setup);
+  g_setup = &setup;
+
+  benchmark::RegisterBenchmark("BM_Floor", BM_Floor)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_RingtuneStep", BM_RingtuneStep)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_ScenarioEval", BM_ScenarioEval)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Batch64", BM_Batch64)
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(2)
+      ->UseRealTime()
+      ->MeasureProcessCPUTime()
+      ->Unit(benchmark::kMillisecond);
+
+  const std::string load_before = LoadAverage();
+  Collected collected;
+  SummaryReporter reporter(&collected, show_repetitions, color);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const std::string load_after = LoadAverage();
+  PrintSummary(collected, load_before, load_after);
+  benchmark::Shutdown();
+  return 0;
+}
