@@ -345,6 +345,12 @@ void PrintSummary(const Collected& c, const std::string& load_before,
     const double eff = b2.best / (2.0 * b1.best);
     std::printf("parallel efficiency      %9.3f          [%.3f]  target >= 0.90  %s\n", eff,
                 b2.median / (2.0 * b1.median), verdict(eff >= 0.90));
+    // CPU time per batch (all threads): equal at 1 and 2 threads means the parallel run does no
+    // extra work (no contention, no false sharing); then only the cores it gets limit it.
+    const double cpu1 = 1e3 * b1.best_cores * kBatchSize / b1.best;
+    const double cpu2 = 1e3 * b2.best_cores * kBatchSize / b2.best;
+    std::printf("CPU time per batch       %9.1f ms at 1 thread, %.1f ms at 2 threads (%+.1f %%)\n",
+                cpu1, cpu2, 100.0 * (cpu2 / cpu1 - 1.0));
     if (b2.best_cores < 1.8) {
       std::printf("  note: the 2-thread run got only %.2f CPU cores: the machine was shared with "
                   "other work,\n        so this efficiency measures the load; re-run when the "
