@@ -48,14 +48,24 @@ class Progress {
     const double rate = fresh > 0 ? static_cast<double>(fresh) / elapsed : 0.0;
     const double eta = rate > 0 ? static_cast<double>(p.remaining()) / rate : 0.0;
     long dominating = 0;
+    std::vector<double> best(p.scales().size(), kInf);  // per objective, over the front
     for (const ArchiveEntry& e : p.archive().entries()) {
-      if (e.feasible && Dominates(e.f, p.baseline().objectives)) ++dominating;
+      if (!e.feasible) continue;
+      if (Dominates(e.f, p.baseline().objectives)) ++dominating;
+      const std::vector<double> n = p.Normalized(e.f);
+      for (size_t i = 0; i < n.size(); ++i) best[i] = std::min(best[i], n[i]);
+    }
+    std::string best_text;
+    for (double b : best) {
+      best_text += (best_text.empty() ? "" : "/") +
+                   (std::isfinite(b) ? fmt::format("{:.3g}", b) : std::string("-"));
     }
     const std::string line = fmt::format(
-        "tune: {}/{} evals ({} replayed), front {} ({} dominate the baseline), HV {:.4f}, last "
-        "#{} {}, {:.0f} evals/s, ETA {:.0f} s",
-        p.evaluations(), p.budget(), p.replayed(), p.archive().size(), dominating,
-        p.Hypervolume(), r.id, r.feasible ? "feasible" : "infeasible", rate, eta);
+        "tune: {}/{} evals ({} replayed), best/baseline {}, front {} ({} dominate the "
+        "baseline), HV {:.4f}, {:.0f} evals/s, ETA {:.0f} s",
+        p.evaluations(), p.budget(), p.replayed(), best_text, p.archive().size(), dominating,
+        p.Hypervolume(), rate, eta);
+    (void)r;
     if (tty_) {
       std::fprintf(stderr, "\r\033[K%s", line.c_str());
     } else {
@@ -94,10 +104,18 @@ int Run(const TuneOptions& o) {
   TuningProblem problem(config, batch, threads, &journal);
   Progress progress(config.tuner.progress_every);
   problem.on_evaluation = [&](const TuningProblem& p, const EvalRecord& r) { progress.Update(p, r); };
-  std::fprintf(stderr, "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s\n",
+  std::string objectives;
+  for (const std::string& n : config.tuner.objectives) objectives += (objectives.empty() ? "" : "/") + n;
+  std::fprintf(stderr,
+               "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s\n"
+               "tune: best/baseline = each objective's best front value over the baseline's "
+               "(%s)\n",
                config.name.c_str(), batch.size(), problem.space().dim(), problem.budget(),
-               threads, o.resume ? fmt::format(", resuming {} journaled evaluations",
-                                               journal.replay().size()).c_str() : "");
+               threads,
+               o.resume ? fmt::format(", resuming {} journaled evaluations",
+                                      journal.replay().size()).c_str()
+                        : "",
+               objectives.c_str());
 
   g_interrupted.store(false);
   auto previous = std::signal(SIGINT, OnSigint);
