@@ -75,7 +75,7 @@ const ErrorCase kErrorCases[] = {
      "leader.amplitude: 4 must be in [-3.141592653589793, 3.141592653589793]"},
     {"NameNotString", R"({"name": 3})", "name: 3 must be a string"},
     {"TooLargeForDouble", R"({"sim": {"T": 1e400}})",
-     "test.json: number overflow parsing '1e400' (too large for a double)"},
+     "sim.T: 1e400 must be a finite number (too large for a double)"},
 };
 
 INSTANTIATE_TEST_SUITE_P(All, ConfigErrorTest, ::testing::ValuesIn(kErrorCases),

@@ -3,10 +3,14 @@
 #include <nlopt.h>
 
 #include <algorithm>
+#include <sys/stat.h>
+
+#include <cctype>
 #include <cerrno>
 #include <type_traits>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace ringtune {
@@ -196,6 +200,15 @@ const char* GainNameImpl(int i) {
   return kNames[i];
 }
 
+/// The rule of gain i, as in VisitGains (a fixed gain obeys it too).
+Rule GainRule(int i) {
+  switch (i) {
+    case 1: case 4: return Rule::NonNegative();  // mu2, k3
+    case 5: return Rule::PositiveOrNone();       // vref_max
+    default: return Rule::Positive();            // mu1, k, k2
+  }
+}
+
 template <class A>
 void VisitStringList(A* a, const std::string& key, std::vector<std::string>* list) {
   if constexpr (A::kReading) {
@@ -237,7 +250,9 @@ void VisitTuner(A* a, TunerSpec* t) {
       b->Object(name, [&](auto* g) {
         GainBounds& gb = t->bounds[i];
         if constexpr (A::kReading) {
-          if (!g->Has("min") || !g->Has("max")) g->Fail("max", "bounds need both min and max");
+          for (const char* key : {"min", "max"}) {
+            if (!g->Has(key)) g->Fail(key, "missing required field (bounds need both min and max)");
+          }
         }
         g->Number("min", &gb.min, Rule::NonNegative());
         g->Number("max", &gb.max, Rule::NonNegative());
@@ -261,7 +276,7 @@ void VisitTuner(A* a, TunerSpec* t) {
       const std::string name = GainNameImpl(i);
       if constexpr (A::kReading) {
         if (!f->Has(name)) continue;
-        f->Number(name, &t->fixed[i], i == 5 ? Rule::PositiveOrNone() : Rule::NonNegative());
+        f->Number(name, &t->fixed[i], GainRule(i));
         t->is_fixed[i] = true;
       } else {
         if (t->is_fixed[i]) f->Number(name, &t->fixed[i], Rule::PositiveOrNone());
@@ -355,9 +370,10 @@ void CheckTuner(const TunerSpec& t) {
   int free = 0;
   for (int i = 0; i < kNumGains; ++i) {
     const std::string name = GainNameImpl(i);
-    if (t.is_fixed[i] && t.has_bounds[i] && i != 5 &&
+    if (t.is_fixed[i] && t.has_bounds[i] &&
         (t.fixed[i] < t.bounds[i].min || t.fixed[i] > t.bounds[i].max)) {
-      throw ConfigError("tuner.fixed." + name + ": " + ShowNumber(t.fixed[i]) +
+      const std::string value = std::isinf(t.fixed[i]) ? "null (no cap)" : ShowNumber(t.fixed[i]);
+      throw ConfigError("tuner.fixed." + name + ": " + value +
                         " is outside tuner.bounds." + name + " [" + ShowNumber(t.bounds[i].min) +
                         ", " + ShowNumber(t.bounds[i].max) + "]");
     }
@@ -374,16 +390,13 @@ void CheckTuner(const TunerSpec& t) {
     if (t.bounds[i].min < t.bounds[i].max) ++free;
   }
   if (free == 0) throw ConfigError("tuner: every gain is fixed; nothing to tune");
-  if (t.is_fixed[0] && t.fixed[0] <= 0.0) {
-    throw ConfigError("tuner.fixed.mu1: " + ShowNumber(t.fixed[0]) + " must be > 0");
-  }
-  const nlopt_algorithm alg = nlopt_algorithm_from_string(t.nlopt.algorithm.c_str());
   auto check_alg = [](const std::string& path, const std::string& name) {
-    const nlopt_algorithm a = nlopt_algorithm_from_string(name.c_str());
-    if (static_cast<int>(a) < 0 || a >= NLOPT_NUM_ALGORITHMS) {
-      std::vector<std::string> names;
-      for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
-        names.push_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
+    // Looked up by name: nlopt_algorithm_from_string returns -1 for an unknown name, which is
+    // not a value of the enum (undefined behaviour to hold in an nlopt_algorithm).
+    std::vector<std::string> names;
+    for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
+      names.push_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
       const std::string hint = DidYouMean(name, names);
       throw ConfigError(path + ": \"" + name + "\" is not an NLopt algorithm" +
                         (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
@@ -397,7 +410,6 @@ void CheckTuner(const TunerSpec& t) {
   };
   check_alg("tuner.nlopt.algorithm", t.nlopt.algorithm);
   check_alg("tuner.nlopt.local_algorithm", t.nlopt.local_algorithm);
-  (void)alg;
   if (t.nlopt.local_algorithm.rfind("LN_", 0) != 0) {
     throw ConfigError("tuner.nlopt.local_algorithm: \"" + t.nlopt.local_algorithm +
                       "\" must be a local derivative-free (LN_) algorithm");
@@ -495,15 +507,172 @@ void CheckCrossField(const Config& c) {
   }
 }
 
+/// Replaces every byte that is not part of a well-formed UTF-8 sequence with U+FFFD, so that a
+/// message (which may quote a file name, an argument or a parse error's raw bytes) can always
+/// be embedded in JSON output.
+std::string ValidUtf8(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) {
+      len = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;  // no overlong forms
+      if (c == 0xED) hi = 0x9F;  // no surrogates
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;  // <= U+10FFFF
+    }
+    bool ok = len > 0 && i + len <= s.size();
+    for (size_t j = 1; ok && j < len; ++j) {
+      const unsigned char b = static_cast<unsigned char>(s[i + j]);
+      ok = j == 1 ? (b >= lo && b <= hi) : (b >= 0x80 && b <= 0xBF);
+    }
+    if (ok) {
+      out.append(s, i, len);
+      i += len;
+    } else {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
+/// Configs are small; this bound stops `ringtune simulate /dev/zero` from eating the memory.
+constexpr std::streamsize kMaxConfigBytes = 64 << 20;
+
 std::string ReadFile(const std::string& path) {
+  struct stat st;
+  if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw ConfigError("cannot read config '" + path + "': " + std::strerror(EISDIR));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw ConfigError("cannot read config '" + path + "': " + std::strerror(errno));
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (static_cast<std::streamsize>(text.size()) > kMaxConfigBytes) {
+      throw ConfigError("cannot read config '" + path + "': larger than 64 MiB");
+    }
+  }
   if (in.bad()) throw ConfigError("cannot read config '" + path + "': read error");
-  return ss.str();
+  return text;
+}
+
+/// The deepest nesting a config may use (it needs 4: scenarios.generators[i].wind.constant).
+/// Deeper documents are refused at parse time: printing or copying them recurses.
+constexpr size_t kMaxJsonDepth = 64;
+
+/// Follows nlohmann's parser callbacks to know the JSON path of the value being parsed, and
+/// rejects what nlohmann would accept silently: a key repeated in one object (nlohmann keeps
+/// the last) and nesting deeper than kMaxJsonDepth.
+class JsonScanner {
+ public:
+  JsonScanner(std::string origin, std::string base)
+      : origin_(std::move(origin)), base_(std::move(base)) {}
+
+  /// The JSON path of the value being parsed (with_key: including the current object key).
+  std::string Path(bool with_key = true) const {
+    std::string p = base_;
+    for (size_t i = 0; i < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      if (!f.object) {
+        p += "[" + std::to_string(f.index) + "]";
+      } else if (f.has_key && (with_key || i + 1 < stack_.size())) {
+        p += (p.empty() ? "" : ".") + f.key;
+      }
+    }
+    return p;
+  }
+
+  bool operator()(int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        if (stack_.size() >= kMaxJsonDepth) {
+          std::string where = Path();
+          if (where.size() > 60) where = where.substr(0, 57) + "...";
+          throw ConfigError(origin_ + ": " + (where.empty() ? "" : where + ": ") +
+                            "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        }
+        stack_.emplace_back();
+        stack_.back().object = event == Event::object_start;
+        break;
+      case Event::key: {
+        Frame& f = stack_.back();
+        f.key = parsed.get<std::string>();
+        f.has_key = true;
+        if (!f.keys.insert(f.key).second) {
+          const std::string object = Path(false);
+          throw ConfigError(origin_ + ": duplicate key " + Show(parsed) + " in " +
+                            (object.empty() ? "the top-level object" : object) +
+                            " (a key may appear only once in an object)");
+        }
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        stack_.pop_back();
+        ElementDone();
+        break;
+      case Event::value:
+        ElementDone();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object = false;
+    bool has_key = false;
+    std::string key;
+    size_t index = 0;  // arrays: the index of the element being parsed
+    std::set<std::string> keys;
+  };
+  void ElementDone() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+  }
+
+  std::string origin_, base_;
+  std::vector<Frame> stack_;
+};
+
+/// Parses JSON text with JsonScanner's checks. `origin` prefixes the messages, `base` is the
+/// JSON path of the text's root ("" for a whole config). A syntax error is left to the caller
+/// (nlohmann::json::parse_error); a number too large for a double is a ConfigError naming its
+/// path.
+nlohmann::json ParseJson(const std::string& text, const std::string& origin,
+                         const std::string& base) {
+  JsonScanner scanner(origin, base);
+  try {
+    return nlohmann::json::parse(
+        text, [&scanner](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+          return scanner(depth, event, parsed);
+        });
+  } catch (const nlohmann::json::out_of_range& e) {
+    // "[json.exception.out_of_range.406] number overflow parsing '1e400'"
+    const std::string what = e.what();
+    const size_t open = what.find('\''), close = what.rfind('\'');
+    const std::string token =
+        open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
+    const std::string path = scanner.Path();
+    throw ConfigError((path.empty() ? origin : path) + ": " + token +
+                      " must be a finite number (too large for a double)");
+  }
 }
 
 std::string StemOf(const std::string& source) {
@@ -520,6 +689,23 @@ std::string CleanJsonError(const std::string& what) {
   // "[json.exception.parse_error.101] parse error at line 1, ..." -> "parse error at line 1, ..."
   const size_t close = what.find("] ");
   return close == std::string::npos ? what : what.substr(close + 2);
+}
+
+/// A hint when a parse error is at a bare NaN or Infinity (as Python's json.dump writes them).
+/// `byte` is the parse error's position: the 1-based index of the last character read.
+std::string NonFiniteLiteralHint(const std::string& text, size_t byte) {
+  if (byte == 0 || byte > text.size()) return "";
+  auto word_char = [](char c) {
+    return std::isalpha(static_cast<unsigned char>(c)) != 0 || c == '+' || c == '-';
+  };
+  size_t begin = byte - 1, end = byte - 1;
+  while (begin > 0 && word_char(text[begin - 1])) --begin;
+  while (end < text.size() && word_char(text[end])) ++end;
+  std::string word = text.substr(begin, end - begin);
+  for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!word.empty() && (word[0] == '-' || word[0] == '+')) word = word.substr(1);
+  if (word != "nan" && word != "inf" && word != "infinity") return "";
+  return " (NaN and Infinity are not JSON numbers; every number must be finite)";
 }
 
 }  // namespace
@@ -572,9 +758,13 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
   }
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (ValidUtf8(assignment) != assignment) {
+    throw ConfigError("--set " + ValidUtf8(path) + ": not valid UTF-8");
+  }
   nlohmann::json value;
   try {
-    value = nlohmann::json::parse(text);
+    // Messages about the value name it by the path as written after --set.
+    value = ParseJson(text, "--set " + path, path);
   } catch (const nlohmann::json::exception&) {
     value = text;  // a bare word such as sturn
   }
@@ -590,7 +780,7 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
     const std::string here = walked.empty() ? seg : walked + "." + seg;
     if (node->is_array()) {
       const bool numeric = seg.find_first_not_of("0123456789") == std::string::npos;
-      if (!numeric || std::stoul(seg) >= node->size()) {
+      if (!numeric || seg.size() > 9 || std::stoul(seg) >= node->size()) {
         throw ConfigError("--set " + path + ": " + walked + " is an array of " +
                           std::to_string(node->size()) + ", index '" + seg + "' is not in it");
       }
@@ -622,16 +812,32 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
 
 Config ParseConfig(const std::string& text, const std::string& origin,
                    const std::vector<std::string>& overrides) {
-  nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::out_of_range& e) {
-    throw ConfigError(origin + ": " + CleanJsonError(e.what()) + " (too large for a double)");
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(origin + ": not valid JSON: " + CleanJsonError(e.what()));
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+      throw ConfigError(origin + ": empty config (a config is a JSON object; {} gives the "
+                                 "paper's defaults)");
+    }
+    nlohmann::json doc;
+    try {
+      doc = ParseJson(text, origin, "");
+    } catch (const nlohmann::json::parse_error& e) {
+      throw ConfigError(origin + ": not valid JSON: " + CleanJsonError(e.what()) +
+                        NonFiniteLiteralHint(text, e.byte));
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError(origin + ": not valid JSON: " + CleanJsonError(e.what()));
+    }
+    // Before any override, so that a root that is not an object is reported as such.
+    if (!doc.is_object()) throw ConfigError("config: " + Show(doc) + " must be a JSON object");
+    for (const std::string& o : overrides) ApplyOverride(o, &doc);
+    return ConfigFromJson(doc, ValidUtf8(StemOf(origin)));
+  } catch (const ConfigError& e) {
+    // Messages may quote raw bytes (a file name, a parse error's "last read"); keep them
+    // valid UTF-8 so that they can be embedded in JSON.
+    const std::string what = e.what();
+    const std::string clean = ValidUtf8(what);
+    if (clean == what) throw;
+    throw ConfigError(clean);
   }
-  for (const std::string& o : overrides) ApplyOverride(o, &doc);
-  return ConfigFromJson(doc, StemOf(origin));
 }
 
 Config LoadConfig(const std::string& source, const std::vector<std::string>& overrides) {
@@ -645,7 +851,13 @@ Config LoadConfig(const std::string& source, const std::vector<std::string>& ove
     }
     return ParseConfig(text, source, overrides);
   }
-  return ParseConfig(ReadFile(source), source, overrides);
+  std::string text;
+  try {
+    text = ReadFile(source);
+  } catch (const ConfigError& e) {
+    throw ConfigError(ValidUtf8(e.what()));
+  }
+  return ParseConfig(text, source, overrides);
 }
 
 const char* GainName(int i) { return GainNameImpl(i); }

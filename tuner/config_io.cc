@@ -23,8 +23,15 @@ std::string ShowNumber(double x) {
 
 std::string Show(const nlohmann::json& v) {
   if (v.is_number_float()) return ShowNumber(v.get<double>());
-  std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  // replace: a string that is not valid UTF-8 is shown with U+FFFD instead of throwing.
+  std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (s.size() > 60) {
+    // Cut at a character boundary, so the message stays valid UTF-8 (it may be embedded in
+    // JSON output, e.g. evaluate --stdin's "error" lines).
+    size_t cut = 57;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+    s = s.substr(0, cut) + "...";
+  }
   return s;
 }
 
