@@ -237,6 +237,17 @@ void CheckMetricName(const std::string& path, const std::string& name) {
                     (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
 }
 
+/// {"metric": NAME, "max": X}: an upper bound on an aggregated metric (both required).
+template <class A>
+void VisitBound(A* c, ConstraintSpec* cs) {
+  if constexpr (A::kReading) {
+    if (!c->Has("metric")) c->Fail("metric", "missing required field");
+    if (!c->Has("max")) c->Fail("max", "missing required field");
+  }
+  c->String("metric", &cs->metric);
+  c->Number("max", &cs->max, Rule::NonNegative());
+}
+
 template <class A>
 void VisitTuner(A* a, TunerSpec* t) {
   a->Object("bounds", [&](auto* b) {
@@ -286,14 +297,7 @@ void VisitTuner(A* a, TunerSpec* t) {
   a->Object("baseline", [&](auto* b) { VisitGains(b, &t->baseline); });
   VisitStringList(a, "objectives", &t->objectives);
   a->ObjectArray("constraints", &t->constraints, ConstraintSpec{},
-                 [](auto* c, ConstraintSpec* cs) {
-                   if constexpr (std::remove_pointer_t<decltype(c)>::kReading) {
-                     if (!c->Has("metric")) c->Fail("metric", "missing required field");
-                     if (!c->Has("max")) c->Fail("max", "missing required field");
-                   }
-                   c->String("metric", &cs->metric);
-                   c->Number("max", &cs->max, Rule::NonNegative());
-                 });
+                 [](auto* c, ConstraintSpec* cs) { VisitBound(c, cs); });
   VisitStringList(a, "drivers", &t->drivers);
   a->Object("nlopt", [&](auto* n) {
     NloptSpec& s = t->nlopt;
@@ -437,12 +441,7 @@ template <class A>
 void VisitSanity(A* a, SanitySpec* s) {
   a->ObjectArray("thresholds", &s->thresholds, ConstraintSpec{},
                  [](auto* c, ConstraintSpec* cs) {
-                   if constexpr (std::remove_pointer_t<decltype(c)>::kReading) {
-                     if (!c->Has("metric")) c->Fail("metric", "missing required field");
-                     if (!c->Has("max")) c->Fail("max", "missing required field");
-                   }
-                   c->String("metric", &cs->metric);
-                   c->Number("max", &cs->max, Rule::NonNegative());
+                   VisitBound(c, cs);
                    if constexpr (std::remove_pointer_t<decltype(c)>::kReading) {
                      CheckMetricName(c->PathOf("metric"), cs->metric);
                    }
