@@ -2,7 +2,7 @@
 // global operator new while it runs: straight, sturn and turn leaders, with disturbances on, and
 // with the optional paths (leader ring frame, sign switching, v_ref cap, filter limits).
 //
-// The replacement operators below are global for the whole ringtune_core_tests binary. They only
+// The counting operators (tests/alloc_counter.h) are global for the whole ringtune_core_tests binary. They only
 // count (one relaxed atomic increment) and forward to malloc/free, so the other tests are
 // unaffected. Eigen's own dynamic allocations would go through malloc, not operator new; the core
 // uses fixed-size Eigen types only, which never allocate.
@@ -16,69 +16,13 @@
 
 #include "core/model.h"
 #include "core/simulate.h"
+#include "tests/alloc_counter.h"
 #include "tests/core_paper_cases.h"
-
-namespace {
-
-std::atomic<long> g_allocations{0};
-
-void* CountedAlloc(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-
-void* CountedAlignedAlloc(std::size_t n, std::align_val_t al) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(al);
-  const std::size_t size = n == 0 ? a : (n + a - 1) / a * a;  // aligned_alloc: a multiple of a
-  return std::aligned_alloc(a, size);
-}
-
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (void* p = CountedAlloc(n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  if (void* p = CountedAlloc(n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return CountedAlloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return CountedAlloc(n); }
-void* operator new(std::size_t n, std::align_val_t al) {
-  if (void* p = CountedAlignedAlloc(n, al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t al) {
-  if (void* p = CountedAlignedAlloc(n, al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept {
-  return CountedAlignedAlloc(n, al);
-}
-void* operator new[](std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept {
-  return CountedAlignedAlloc(n, al);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
 
 namespace ringtune {
 namespace {
 
-long Allocations() { return g_allocations.load(std::memory_order_relaxed); }
+long Allocations() { return AllocationCount(); }
 
 // Kept where the optimiser cannot drop the allocation that the sanity test makes.
 std::vector<double>* volatile g_escape = nullptr;
