@@ -14,6 +14,7 @@ PACKAGES=(
   libgtest-dev           # tests
   libbenchmark-dev       # bench
   python3 python3-matplotlib  # ringtune plot (tuner/plot/ringtune_plot.py)
+  clang libclang-rt-14-dev libomp-dev  # fuzz: clang, libFuzzer, LLVM OpenMP (tests/fuzz)
 )
 
 export DEBIAN_FRONTEND=noninteractive
