@@ -90,6 +90,23 @@ TEST(FuzzRegressions, ParseErrorsQuoteInvalidBytesAsReplacementCharacters) {
             "value - invalid string: ill-formed UTF-8 byte; last read: '\"\xEF\xBF\xBD'");
 }
 
+// A config name from the command line is quoted in messages; its invalid bytes are replaced.
+TEST(FuzzRegressions, SourceNamesThatAreNotUtf8) {
+  auto message_of = [](const std::string& source) {
+    try {
+      LoadConfig(source);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  EXPECT_EQ(message_of("/nonexistent/\xff.json"),
+            "cannot read config '/nonexistent/\xEF\xBF\xBD.json': No such file or directory");
+  const std::string builtin = message_of("builtin:\xff");
+  EXPECT_EQ(builtin.rfind("unknown builtin config '\xEF\xBF\xBD' (builtin configs: ", 0), 0u)
+      << builtin;
+}
+
 // An override on a root that is not an object reported "--set tuner.budget:  is an array of 1,
 // index 'tuner' is not in it" (tune's --budget is an override).
 TEST(FuzzRegressions, OverrideOnARootThatIsNotAnObject) {

@@ -846,7 +846,8 @@ Config LoadConfig(const std::string& source, const std::vector<std::string>& ove
     if (text.empty()) {
       std::string list;
       for (const std::string& n : BuiltinConfigNames()) list += (list.empty() ? "" : ", ") + n;
-      throw ConfigError("unknown builtin config '" + name + "' (builtin configs: " + list + ")");
+      throw ConfigError("unknown builtin config '" + ValidUtf8(name) + "' (builtin configs: " +
+                        list + ")");
     }
     return ParseConfig(text, source, overrides);
   }
