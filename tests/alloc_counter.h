@@ -9,6 +9,13 @@
 #include <cstdlib>
 #include <new>
 
+// GCC inlines these replacements into callers and then flags the free() in operator delete as
+// a mismatch for memory that came from operator new. The pair is consistent (both go through
+// malloc/free), so the warning is a false positive here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 namespace {
 
 std::atomic<long> g_allocations{0};
