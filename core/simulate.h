@@ -70,12 +70,13 @@ struct StateBoundsFastCheck {
   bool Completed(const LeaderState& leader, const State& x) const {
     const double d2 = (x.p - leader.p).squaredNorm();
     const double s2 = (x.v - leader.v).squaredNorm();
-    bool ok = usable & (d2 <= distance2) & (s2 <= speed2);
+    // Branch-free: the comparisons are combined as integers (false for NaN, as wanted).
+    int ok = int(usable) & int(d2 <= distance2) & int(s2 <= speed2);
     for (int i = 0; i < 3; ++i) {
-      ok &= (std::fabs(x.xi[i]) <= max_internal) & (std::fabs(x.x1[i]) <= max_internal) &
-            (std::fabs(x.x2[i]) <= max_internal);
+      ok &= int(std::fabs(x.xi[i]) <= max_internal) & int(std::fabs(x.x1[i]) <= max_internal) &
+            int(std::fabs(x.x2[i]) <= max_internal);
     }
-    return ok;
+    return ok != 0;
   }
 
   static constexpr double kEps = std::numeric_limits<double>::epsilon();

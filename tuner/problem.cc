@@ -84,7 +84,7 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
       if (first) {
         if (rec != header) {
           throw UsageError("cannot resume: journal '" + path +
-                           "' was written by a different config, seed or budget; rerun "
+                           "' was written by a different config, seed, budget or ringtune build; rerun "
                            "without --resume");
         }
         first = false;
