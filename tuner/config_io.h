@@ -112,8 +112,6 @@ class JsonReader {
   void Object(const std::string& key, const std::function<void(JsonReader*)>& visit);
   /// Raw access for sections with their own structure (arrays of objects, maps).
   const nlohmann::json* Raw(const std::string& key);
-  /// A key that is accepted and left to the caller.
-  void Accept(const std::string& key) { seen_.insert(key); }
 
   /// Throws ConfigError naming the first key that no visitor asked for.
   void Finish() const;
@@ -170,7 +168,6 @@ class JsonWriter {
     (*object_)[key] = a;
   }
   void Object(const std::string& key, const std::function<void(JsonWriter*)>& visit);
-  void Accept(const std::string&) {}
   /// Writes a raw JSON value.
   void Raw(const std::string& key, const nlohmann::json& value) { (*object_)[key] = value; }
 

@@ -241,11 +241,7 @@ EvalRecord TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
   ++next_id_;
 
   ArchiveEntry entry;
-  entry.x.resize(kNumGains);
-  for (int i = 0; i < kNumGains; ++i) {
-    const double v = GainAt(gains, i);
-    entry.x[i] = std::isfinite(v) ? v : -1.0;  // no cap: a distinct finite marker
-  }
+  entry.x = ArchiveVector(gains);
   entry.f = r.objectives;
   entry.id = id;
   entry.feasible = r.feasible;
@@ -255,6 +251,21 @@ EvalRecord TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
   archive_.Insert(entry);
   if (on_evaluation) on_evaluation(*this, r);
   return r;
+}
+
+std::vector<double> ArchiveVector(const Gains& g) {
+  std::vector<double> x(kNumGains);
+  for (int i = 0; i < kNumGains; ++i) {
+    const double v = GainAt(g, i);
+    x[i] = std::isfinite(v) ? v : -1.0;  // no cap: a distinct finite marker
+  }
+  return x;
+}
+
+Gains GainsOfEntry(const ArchiveEntry& e) {
+  Gains g;
+  for (int i = 0; i < kNumGains; ++i) SetGain(&g, i, e.x[i] < 0 ? kInf : e.x[i]);
+  return g;
 }
 
 std::vector<double> TuningProblem::Normalized(const std::vector<double>& objectives) const {

@@ -62,6 +62,12 @@ struct EvalRecord {
   std::vector<double> residuals;      ///< only for Ceres evaluations
 };
 
+/// Archive decision vectors hold the six gains in registry order, with "no v_ref cap" (+inf)
+/// stored as the finite marker -1 (the archive compares finite vectors).
+std::vector<double> ArchiveVector(const Gains& g);
+/// The gains of an archive entry (the inverse of ArchiveVector).
+Gains GainsOfEntry(const ArchiveEntry& e);
+
 /// Thrown out of Evaluate() when the budget is spent or the run is interrupted.
 struct StopRequest {
   enum Kind { kBudget, kInterrupted } kind;

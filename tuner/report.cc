@@ -27,17 +27,7 @@ TuneOutcome RunTune(TuningProblem* problem) {
       out.runs.insert(out.runs.end(), runs.begin(), runs.end());
     } else if (driver == "ceres" && ceres_on) {
       const int knee = KneeOf(*problem);
-      const Gains start =
-          knee >= 0 ? problem->space().Decode(
-                          problem->space().Encode([&] {
-                            Gains g = problem->space().base();
-                            const ArchiveEntry& e = problem->archive().entries()[knee];
-                            for (int i = 0; i < kNumGains; ++i) {
-                              SetGain(&g, i, e.x[i] < 0 ? kInf : e.x[i]);
-                            }
-                            return g;
-                          }()).data())
-                    : t.baseline;
+      const Gains start = knee >= 0 ? GainsOfEntry(problem->archive().entries()[knee]) : t.baseline;
       const long share = std::min(ceres_share, problem->remaining());
       if (share < 2L * n + 2) continue;
       out.runs.push_back(RunCeres(problem, start, share, &stopped));
@@ -72,12 +62,6 @@ nlohmann::json ObjectivesJson(const TuningProblem& p, const std::vector<double>&
   const auto& names = p.config().tuner.objectives;
   for (size_t i = 0; i < names.size(); ++i) j[names[i]] = f[i];
   return j;
-}
-
-Gains GainsOfEntry(const ArchiveEntry& e) {
-  Gains g;
-  for (int i = 0; i < kNumGains; ++i) SetGain(&g, i, e.x[i] < 0 ? kInf : e.x[i]);
-  return g;
 }
 
 nlohmann::json RunJson(const RunSummary& r) {
