@@ -41,9 +41,49 @@ if(NOT RINGTUNE_GIT_HASH)
   set(RINGTUNE_GIT_HASH "unknown")
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# One static library per module, ringtune_NAME, exported as ringtune::NAME. Public headers live
+# under include/ringtune/NAME/; private ones next to the sources (found from the project root).
+function(ringtune_add_library name)
+  add_library(ringtune_${name} ${ARGN})
+  add_library(ringtune::${name} ALIAS ringtune_${name})
+  set_target_properties(ringtune_${name} PROPERTIES EXPORT_NAME ${name}
+    POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(ringtune_${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(ringtune_${name} PRIVATE ${RINGTUNE_WARNINGS})
+  set_property(GLOBAL APPEND PROPERTY RINGTUNE_LIBRARIES ringtune_${name})
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(objectives)
 add_subdirectory(tuner)
+
+# The umbrella target: every module.
+add_library(ringtune_all INTERFACE)
+add_library(ringtune::ringtune ALIAS ringtune_all)
+set_target_properties(ringtune_all PROPERTIES EXPORT_NAME ringtune)
+target_link_libraries(ringtune_all INTERFACE ringtune_report)
+
+# Install: headers, libraries, the CLI, the plot script and a CMake package config.
+get_property(RINGTUNE_ALL_LIBRARIES GLOBAL PROPERTY RINGTUNE_LIBRARIES)
+install(TARGETS ${RINGTUNE_ALL_LIBRARIES} ringtune_all EXPORT ringtuneTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ringtune DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT ringtuneTargets NAMESPACE ringtune::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ringtune)
+configure_package_config_file(cmake/ringtuneConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ringtuneConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ringtune)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ringtuneConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ringtuneConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ringtuneConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ringtune)
 
 if(RINGTUNE_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -47,10 +47,10 @@
 #include <unistd.h>
 
 #include "bench/floor.h"
-#include "core/simulate.h"
-#include "objectives/metrics.h"
-#include "tuner/batch.h"
-#include "tuner/config.h"
+#include "ringtune/core/simulate.h"
+#include "ringtune/objectives/metrics.h"
+#include "ringtune/eval/batch.h"
+#include "ringtune/config/config.h"
 
 namespace {
 

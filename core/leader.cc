@@ -1,4 +1,4 @@
-#include "core/leader.h"
+#include "ringtune/core/leader.h"
 
 #include <cmath>
 

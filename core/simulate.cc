@@ -1,4 +1,4 @@
-#include "core/simulate.h"
+#include "ringtune/core/simulate.h"
 
 #include <algorithm>
 

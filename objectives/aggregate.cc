@@ -1,4 +1,4 @@
-#include "objectives/aggregate.h"
+#include "ringtune/objectives/aggregate.h"
 
 #include <algorithm>
 #include <cassert>

@@ -1,4 +1,4 @@
-#include "objectives/metrics.h"
+#include "ringtune/objectives/metrics.h"
 
 #include <algorithm>
 #include <cassert>

@@ -1,4 +1,4 @@
-#include "objectives/residuals.h"
+#include "ringtune/objectives/residuals.h"
 
 #include <algorithm>
 #include <cmath>

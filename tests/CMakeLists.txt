@@ -1,30 +1,46 @@
-# One test executable per module, so each module's tests link only what they test:
-#   core_*.cc -> ringtune_core_tests, objectives_*.cc -> ringtune_objectives_tests,
-#   tuner_*.cc and cli_*.cc -> ringtune_tuner_tests.
+# One test executable per module, each linking only the module it tests:
+#   core_*.cc -> ringtune::core, objectives_*.cc -> ringtune::objectives, config_*.cc ->
+#   ringtune::config, eval_*.cc -> ringtune::eval, tune_*.cc -> ringtune::tune, report_*.cc ->
+#   ringtune::report.
+# cli_*.cc link no ringtune library: they only run the ringtune binary. integration_*.cc check
+# the binary's output against the library (ringtune::ringtune). install_test.cmake installs to a
+# temporary prefix and builds examples/cpp against it, out of tree.
 include(GoogleTest)
 
-function(ringtune_test_executable name pattern lib)
+function(ringtune_test_executable name pattern)
   set(sources)
   foreach(p IN LISTS pattern)
     file(GLOB more CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${p})
     list(APPEND sources ${more})
   endforeach()
   if(NOT sources)
-    return()
+    message(FATAL_ERROR "no test sources match ${pattern}")
   endif()
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${RINGTUNE_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     RINGTUNE_BIN="$<TARGET_FILE:ringtune>"
     RINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RINGTUNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  if(name STREQUAL "ringtune_tuner_tests")
-    add_dependencies(${name} ringtune)  # the CLI tests run the real binary
-  endif()
+  add_dependencies(${name} ringtune)  # the CLI and integration tests run the real binary
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-ringtune_test_executable(ringtune_core_tests "core_*.cc" ringtune_core)
-ringtune_test_executable(ringtune_objectives_tests "objectives_*.cc" ringtune_objectives)
-ringtune_test_executable(ringtune_tuner_tests "tuner_*.cc;cli_*.cc" ringtune_tuner)
+ringtune_test_executable(ringtune_core_tests "core_*.cc" ringtune::core)
+ringtune_test_executable(ringtune_objectives_tests "objectives_*.cc" ringtune::objectives)
+ringtune_test_executable(ringtune_config_tests "config_*.cc" ringtune::config)
+ringtune_test_executable(ringtune_eval_tests "eval_*.cc" ringtune::eval)
+ringtune_test_executable(ringtune_tune_tests "tune_*.cc" ringtune::tune)
+ringtune_test_executable(ringtune_report_tests "report_*.cc" ringtune::report)
+ringtune_test_executable(ringtune_cli_tests "cli_*.cc" nlohmann_json::nlohmann_json)
+ringtune_test_executable(ringtune_integration_tests "integration_*.cc" ringtune::ringtune)
+
+# Install, then build and run the C++ example against the installed package, out of tree.
+add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+          -DCXX=${CMAKE_CXX_COMPILER} -DCONFIG=$<CONFIG>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)

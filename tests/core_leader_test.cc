@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "core/leader.h"
-#include "core/types.h"
+#include "ringtune/core/leader.h"
+#include "ringtune/core/types.h"
 
 namespace ringtune {
 namespace {

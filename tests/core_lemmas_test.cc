@@ -22,9 +22,9 @@
 #include <random>
 #include <string>
 
-#include "core/model.h"
-#include "core/ring.h"
-#include "core/types.h"
+#include "ringtune/core/model.h"
+#include "ringtune/core/ring.h"
+#include "ringtune/core/types.h"
 
 namespace ringtune {
 namespace {

@@ -11,10 +11,10 @@
 //                         P = 40 s, T = 120 s.
 #pragma once
 
-#include "core/leader.h"
-#include "core/model.h"
-#include "core/ring.h"
-#include "core/types.h"
+#include "ringtune/core/leader.h"
+#include "ringtune/core/model.h"
+#include "ringtune/core/ring.h"
+#include "ringtune/core/types.h"
 
 namespace ringtune {
 namespace test {

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "core/model.h"
-#include "core/simulate.h"
+#include "ringtune/core/model.h"
+#include "ringtune/core/simulate.h"
 #include "tests/core_paper_cases.h"
 
 namespace ringtune {

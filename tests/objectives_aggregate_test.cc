@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "objectives/aggregate.h"
+#include "ringtune/objectives/aggregate.h"
 
 namespace ringtune {
 namespace {

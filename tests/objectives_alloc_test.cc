@@ -14,9 +14,9 @@
 #include <new>
 #include <vector>
 
-#include "core/model.h"
-#include "core/simulate.h"
-#include "objectives/metrics.h"
+#include "ringtune/core/model.h"
+#include "ringtune/core/simulate.h"
+#include "ringtune/objectives/metrics.h"
 #include "tests/alloc_counter.h"
 #include "tests/core_paper_cases.h"
 

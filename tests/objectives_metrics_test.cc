@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "core/simulate.h"
-#include "objectives/metrics.h"
+#include "ringtune/core/simulate.h"
+#include "ringtune/objectives/metrics.h"
 
 namespace ringtune {
 namespace {

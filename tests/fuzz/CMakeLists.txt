@@ -17,11 +17,11 @@ if(NOT RINGTUNE_SANITIZE)
 endif()
 
 # Coverage feedback must come from the code under test, not only from the target's own file.
-foreach(lib ringtune_core ringtune_objectives ringtune_tuner)
+foreach(lib ringtune_core ringtune_objectives ringtune_config ringtune_eval)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
 add_executable(ringtune_config_fuzzer config_fuzzer.cc)
-target_link_libraries(ringtune_config_fuzzer PRIVATE ringtune_tuner)
+target_link_libraries(ringtune_config_fuzzer PRIVATE ringtune::eval)
 target_compile_options(ringtune_config_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
 target_link_options(ringtune_config_fuzzer PRIVATE -fsanitize=fuzzer)

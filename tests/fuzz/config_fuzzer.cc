@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "tuner/config.h"
-#include "tuner/scenarios.h"
+#include "ringtune/config/config.h"
+#include "ringtune/eval/scenarios.h"
 
 namespace {
 

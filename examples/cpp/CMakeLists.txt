@@ -1,0 +1,12 @@
+# A program that uses ringtune as a library, built against an installed ringtune:
+#   cmake --install build --prefix /opt/ringtune
+#   cmake -S examples/cpp -B build-example -DCMAKE_PREFIX_PATH=/opt/ringtune
+#   cmake --build build-example && build-example/ringtune_example
+cmake_minimum_required(VERSION 3.18)
+project(ringtune_example LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(ringtune REQUIRED)
+add_executable(ringtune_example example.cc)
+target_link_libraries(ringtune_example PRIVATE ringtune::ringtune)

@@ -1,0 +1,37 @@
+// The library's error types. Every ringtune library throws only these (and std::bad_alloc);
+// each what() is the whole message, ready to show a person. A front end maps them to its own
+// conventions (the ringtune CLI: ConfigError and ResumeError exit 2, IoError exits 1).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace ringtune {
+
+/// Base of every ringtune error.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// A config (or gains, or an override) the user wrote is wrong. The message names the JSON
+/// path, the value and the rule it breaks, e.g. "tuner.bounds.mu1: min 5 > max 1".
+class ConfigError : public Error {
+ public:
+  explicit ConfigError(const std::string& what) : Error(what) {}
+};
+
+/// Reading or writing a file failed (unwritable directory, full disk, ...). Names the path.
+class IoError : public Error {
+ public:
+  explicit IoError(const std::string& what) : Error(what) {}
+};
+
+/// A journal cannot be resumed by this run: a different config, seed, budget or build, or a
+/// journal that does not match the run's evaluations.
+class ResumeError : public Error {
+ public:
+  explicit ResumeError(const std::string& what) : Error(what) {}
+};
+
+}  // namespace ringtune

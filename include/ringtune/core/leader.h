@@ -1,0 +1,77 @@
+// Leader motion models: deterministic functions of time.
+//
+// Every kind returns position, velocity, acceleration and the angles (gamma, chi) of
+// R = Rz(chi) * Ry(gamma) at any time t, analytically, so the simulator never integrates the
+// leader. Velocity is V * R * e1 (spec section 1). Note that with the paper's Ry, a positive
+// gamma points e1 *down* (v_z = -V sin(gamma)) although the inertial z axis points up.
+//
+//   straight: constant V along (gamma0, chi0).
+//   sturn:    gamma = 0, chi(t) = chi0 + A sin(2 pi t / P). The position integral has no
+//             elementary form; it is evaluated exactly through the Jacobi-Anger expansion
+//             cos(A sin w t) = J0(A) + 2 sum_n J_2n(A) cos(2n w t),
+//             sin(A sin w t) = 2 sum_n J_(2n-1)(A) sin((2n-1) w t),
+//             with the Bessel coefficients computed once, at construction, and the series
+//             truncated where |J_n(A)| < 1e-18.
+//   turn:     constant course rate, chi(t) = chi0 + omega t, constant gamma0 (a level circle
+//             for gamma0 = 0, a helix otherwise).
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "ringtune/core/types.h"
+
+namespace ringtune {
+
+enum class LeaderKind { kStraight, kSturn, kTurn };
+
+const char* LeaderKindName(LeaderKind kind);
+
+/// User-facing leader parameters. Angles in rad, lengths in m, times in s.
+struct LeaderParams {
+  LeaderKind kind = LeaderKind::kStraight;
+  Vec3 position{-300.0, -500.0, 1000.0};  ///< p_l(0), m
+  double speed = 30.0;                    ///< V, m/s
+  double gamma0 = 0.0;                    ///< flight-path angle, rad (straight, turn)
+  double chi0 = 0.0;                      ///< initial course, rad
+  double amplitude = 0.6;                 ///< sturn: A, rad
+  double period = 40.0;                   ///< sturn: P, s
+  double turn_rate = 0.05;                ///< turn: omega, rad/s
+};
+
+/// Leader kinematics at one instant.
+struct LeaderState {
+  Vec3 p = Vec3::Zero();  ///< m
+  Vec3 v = Vec3::Zero();  ///< m/s
+  Vec3 a = Vec3::Zero();  ///< m/s^2
+  Mat3 R = Mat3::Identity();
+  double gamma = 0.0;
+  double chi = 0.0;
+};
+
+/// A leader model ready to evaluate. Construction precomputes what the kind needs (the Bessel
+/// coefficients of the sturn); Eval() is pure, allocation-free and thread-safe.
+class LeaderModel {
+ public:
+  static constexpr int kMaxTerms = 64;
+
+  LeaderModel() : LeaderModel(LeaderParams{}) {}
+  explicit LeaderModel(const LeaderParams& params);
+
+  const LeaderParams& params() const { return params_; }
+  LeaderState Eval(double t) const;
+
+ private:
+  LeaderParams params_;
+  // Precomputed at construction (Eval() is in the simulator's innermost loop): the rotation
+  // and velocity of a straight leader, and the sines and cosines of the constant angles.
+  Mat3 rotation0_ = Mat3::Identity();
+  Vec3 velocity0_ = Vec3::Zero();
+  double cos_gamma0_ = 1.0, sin_gamma0_ = 0.0;
+  double cos_chi0_ = 1.0, sin_chi0_ = 0.0;
+  // sturn: J_n(A) for n = 0..terms_-1.
+  std::array<double, kMaxTerms> bessel_{};
+  int terms_ = 0;
+};
+
+}  // namespace ringtune

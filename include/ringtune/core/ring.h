@@ -1,0 +1,86 @@
+// Ring residuals (7)-(8), their Jacobian (10) and the reference velocity (11).
+//
+// All functions are pure and inline: they sit in the innermost loop of the simulator.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "ringtune/core/types.h"
+
+namespace ringtune {
+
+/// Which frame the ring's residuals are written in (spec section 1).
+enum class RingFrame {
+  kInertial,  ///< q = p_d - R c^L (the paper's choice)
+  kLeader,    ///< q = R^T p_d - c^L (the ring's plane turns with the leader)
+};
+
+struct RingParams {
+  Vec3 center{-10.0, 0.0, 0.0};  ///< c^L, m, in the leader frame
+  double radius = 10.0;          ///< Rr, m
+  RingFrame frame = RingFrame::kInertial;
+};
+
+/// Residuals at one relative position.
+struct RingResidual {
+  Vec3 q = Vec3::Zero();  ///< offset from the ring centre, in the ring's frame, m
+  double f1 = 0.0;        ///< q_x^2, m^2
+  double f2 = 0.0;        ///< q_y^2 + q_z^2 - Rr^2, m^2
+};
+
+/// q, f1 and f2 for a relative position p_d = p_f - p_l (inertial) and leader rotation R.
+inline RingResidual EvalRing(const RingParams& ring, const Mat3& R, const Vec3& p_d) {
+  RingResidual r;
+  if (ring.frame == RingFrame::kInertial) {
+    r.q = p_d - R * ring.center;
+  } else {
+    r.q = R.transpose() * p_d - ring.center;
+  }
+  r.f1 = r.q.x() * r.q.x();
+  r.f2 = r.q.y() * r.q.y() + r.q.z() * r.q.z() - ring.radius * ring.radius;
+  return r;
+}
+
+/// J of (10), without the factor 2 (so the true df/dp_d is 2 J). In the leader frame J = J_q R^T.
+inline Mat23 RingJacobian(const RingParams& ring, const Mat3& R, const RingResidual& r) {
+  Mat23 jq;
+  jq << r.q.x(), 0.0, 0.0,  //
+      0.0, r.q.y(), r.q.z();
+  if (ring.frame == RingFrame::kInertial) return jq;
+  return jq * R.transpose();
+}
+
+/// Distance from the point q (ring frame) to the nearest point of the ring, m.
+inline double RingError(const RingParams& ring, const Vec3& q) {
+  const double rho = std::sqrt(q.y() * q.y() + q.z() * q.z());
+  const double dr = rho - ring.radius;
+  return std::sqrt(q.x() * q.x() + dr * dr);
+}
+
+/// The reference velocity (11), v_ref = -(mu1 I + mu2 J^T J)^-1 J^T f, with the optional norm
+/// cap |v_ref| <= vref_max (pass +inf for none).
+///
+/// The 3x3 system is solved exactly, not inverted numerically. In the ring's coordinates
+/// J_q^T J_q is block-diagonal: an x block q_x^2 and a y-z block g g^T with g = (q_y, q_z). So
+/// M = mu1 I + mu2 J_q^T J_q is diagonal in x and a rank-one update of mu1 I in y-z, and
+/// Sherman-Morrison gives M^-1 g = g / (mu1 + mu2 |g|^2) with no loss of symmetry:
+///   v_q = -( q_x f1 / (mu1 + mu2 q_x^2),  g f2 / (mu1 + mu2 |g|^2) ).
+/// In the leader frame J = J_q R^T and M^-1 = R (mu1 I + mu2 J_q^T J_q)^-1 R^T, so v_ref = R v_q.
+/// Tests check this against a general symmetric solve of the full system.
+/// @pre mu1 > 0, mu2 >= 0.
+inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingResidual& r,
+                              double mu1, double mu2, double vref_max) {
+  const double qx = r.q.x(), qy = r.q.y(), qz = r.q.z();
+  const double ax = r.f1 / (mu1 + mu2 * qx * qx);
+  const double ayz = r.f2 / (mu1 + mu2 * (qy * qy + qz * qz));
+  Vec3 v(-qx * ax, -qy * ayz, -qz * ayz);
+  if (ring.frame == RingFrame::kLeader) v = R * v;
+  if (vref_max < std::numeric_limits<double>::infinity()) {
+    const double n2 = v.squaredNorm();
+    if (n2 > vref_max * vref_max) v *= vref_max / std::sqrt(n2);
+  }
+  return v;
+}
+
+}  // namespace ringtune

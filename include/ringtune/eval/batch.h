@@ -1,0 +1,78 @@
+// ringtune::eval: scenario batches evaluated in parallel, the only OpenMP loop in ringtune.
+//
+// A Batch resolves a config's scenarios into Plants once. Run() simulates every scenario for
+// one Gains, each thread streaming its scenarios into stack-allocated metric accumulators,
+// and writes each scenario's Metrics at its index. Aggregation then reduces the metrics in
+// scenario order, on one thread. So the result is bit-identical at every thread count.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ringtune/objectives/aggregate.h"
+#include "ringtune/objectives/metrics.h"
+#include "ringtune/objectives/residuals.h"
+#include "ringtune/config/config.h"
+#include "ringtune/eval/plant.h"
+
+namespace ringtune {
+
+class Batch {
+ public:
+  explicit Batch(const Config& config);
+
+  size_t size() const { return plants_.size(); }
+  const std::vector<ScenarioSpec>& scenarios() const { return specs_; }
+  const Plant& plant(size_t i) const { return plants_[i]; }
+  const MetricSettings& metric_settings(size_t i) const { return settings_[i]; }
+
+  /// Simulates every scenario with `gains` on `threads` OpenMP threads (>= 1).
+  /// @pre per_scenario->size() == size() (so the loop allocates nothing).
+  /// With `residual_settings`, also streams each scenario's least-squares residuals into
+  /// (*residuals)[i * ResidualsPerScenario() ...]. @pre residuals->size() == size() * that.
+  void Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario,
+           const ResidualSettings* residual_settings = nullptr,
+           std::vector<double>* residuals = nullptr) const;
+
+  /// Residuals per scenario (all scenarios share the sim settings).
+  int ResidualsPerScenario(const ResidualSettings& rs) const {
+    return ResidualCount(rs, plants_.front().sim);
+  }
+
+ private:
+  std::vector<ScenarioSpec> specs_;
+  std::vector<Plant> plants_;
+  std::vector<MetricSettings> settings_;
+};
+
+/// One gains vector scored over a batch: the one in-memory shape of an evaluation, from the
+/// batch loop to a tuning problem's archive and the report. Evaluate() fills the batch part;
+/// a TuningProblem (ringtune/tune/problem.h) fills id and the scored part.
+struct Evaluation {
+  long id = -1;                       ///< evaluation index in a tuning run (-1: not counted)
+  Gains gains;                        ///< the gains evaluated
+  std::vector<Metrics> per_scenario;  ///< in scenario order (empty when replayed from a journal)
+  std::vector<double> aggregate;      ///< kNumMetrics values, registry order
+  long settled = 0;                   ///< scenarios that settled
+  long diverged = 0;                  ///< scenarios that diverged (penalised)
+  std::vector<double> residuals;      ///< least-squares residuals, if requested
+
+  // Scored by a tuning problem:
+  std::vector<double> objectives;     ///< tuner.objectives order
+  std::vector<double> constraints;    ///< tuner.constraints order: the constrained metric
+  double violation = 0.0;             ///< sum of relative constraint excesses
+  bool feasible = true;
+};
+
+/// Reduces per-scenario metrics with each metric's aggregation, in scenario order.
+std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
+                                     const AggregationSpec& aggregation);
+
+/// Run() then AggregateMetrics().
+Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
+                    int threads, const ResidualSettings* residual_settings = nullptr);
+
+/// The default thread count: OpenMP's (OMP_NUM_THREADS, else the number of cores).
+int DefaultThreads();
+
+}  // namespace ringtune

@@ -1,0 +1,54 @@
+// Least-squares residuals of one run, for the Ceres driver (streamed like the metrics).
+//
+// Per scenario there are K + 2 residuals, all dimensionless, K = floor(T / sample_every) + 1:
+//
+//   tracking   r_j = w_t * max(0, e(t_j) - e(0) exp(-t_j / tau)) / (Rr sqrt(K)),
+//              t_j = j * sample_every (snapped to the step grid), j = 0..K-1: the ring error
+//              may decay at least as fast as the desired exponential, never slower.
+//   saturation r   = w_s * sqrt( (dt/T) * sum_{k<N} sum_i max(0, |u_d,i|/ubar_i - 1)^2 ):
+//              the RMS relative excess of the designed control over its limits.
+//   f2         r   = w_f * sqrt(f2_oscillation_energy / T) / Rr^2: the RMS of f2 after its
+//              first crossing (spec section 3's energy), relative to Rr^2.
+//
+// A diverged run (or a non-finite value) gets every residual = its weight * kResidualPenalty.
+#pragma once
+
+#include "ringtune/core/simulate.h"
+#include "ringtune/objectives/metrics.h"
+
+namespace ringtune {
+
+constexpr double kResidualPenalty = 1e3;
+
+struct ResidualSettings {
+  double decay_time = 10.0;    ///< tau, s
+  double sample_every = 0.5;   ///< s
+  double weight_tracking = 1.0;
+  double weight_saturation = 1.0;
+  double weight_f2 = 1.0;
+};
+
+/// K + 2 for a horizon T.
+int ResidualCount(const ResidualSettings& rs, const SimSettings& sim);
+
+/// Streams samples into the residuals of one scenario, written to out[0 .. count).
+class ResidualAccumulator {
+ public:
+  ResidualAccumulator(const ResidualSettings& rs, const Plant& plant, double* out);
+  void operator()(const Sample& s);
+  /// Completes the residuals given the run's status and its metrics (for the f2 energy).
+  void Finish(const SimStatus& status, const Metrics& metrics);
+
+ private:
+  ResidualSettings rs_;
+  double dt_, T_, radius_;
+  long stride_;   // steps between tracking samples
+  int k_count_;   // K
+  Vec3 ubar_;
+  double* out_;
+  double e0_ = 0.0;
+  double sat_sum_ = 0.0;
+  bool finite_ = true;
+};
+
+}  // namespace ringtune

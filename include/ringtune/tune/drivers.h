@@ -1,0 +1,57 @@
+// The optimiser drivers. Each runs on a TuningProblem (which counts, archives and journals
+// every evaluation) within a share of its budget, and returns one summary per optimiser run.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ringtune/tune/problem.h"
+
+namespace ringtune {
+
+/// One optimiser run.
+struct RunSummary {
+  DriverKind driver = DriverKind::kNlopt;
+  std::string algorithm;           ///< the NLopt algorithm, or "LEVENBERG_MARQUARDT"
+  std::vector<double> weights;     ///< Chebyshev weights (empty for Ceres)
+  long start = 0;                  ///< multi-start index
+  double best_value = 0.0;         ///< best scalarised value (Ceres: final cost 0.5 |r|^2)
+  long best_id = -1;               ///< evaluation id of the best point
+  Gains best_gains;
+  StopReason stop = StopReason::kNone;  ///< why the run ended early, if it did
+  /// The optimiser's own termination text (NLopt's result, Ceres' termination and message),
+  /// or StopReasonName(stop) when the run was stopped.
+  std::string termination;
+  long evaluations = 0;
+};
+
+/// What one driver call did: its runs, and whether the whole search must stop.
+struct DriverResult {
+  std::vector<RunSummary> runs;
+  StopReason stop = StopReason::kNone;  ///< kBudget or kInterrupted ends the search
+};
+
+/// The driver interface: a driver spends at most `budget` of the problem's evaluations,
+/// starting from `start` where it has a single start point.
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  virtual DriverKind kind() const = 0;
+  virtual DriverResult Run(TuningProblem* problem, const Gains& start, long budget) const = 0;
+};
+
+/// The driver of a kind (NloptDriver or CeresDriver below).
+std::unique_ptr<Driver> MakeDriver(DriverKind kind);
+
+/// True if the NLopt algorithm takes inequality constraints natively.
+bool NloptHasNativeConstraints(const std::string& algorithm);
+
+/// One NLopt run per (weight vector, start), sharing `budget` evaluations equally. Stops early
+/// (returning the runs so far) when the problem's budget is spent or a stop was requested.
+DriverResult RunNlopt(TuningProblem* problem, long budget);
+
+/// One Ceres Levenberg-Marquardt run from `start`, at most `budget` evaluations.
+DriverResult RunCeres(TuningProblem* problem, const Gains& start, long budget);
+
+}  // namespace ringtune

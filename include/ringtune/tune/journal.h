@@ -1,0 +1,35 @@
+// The append-only evaluation journal behind --resume.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace ringtune {
+
+/// One JSON line per finished evaluation, flushed (and fsync'ed) as it is written. A truncated
+/// last line (a kill mid-write) is dropped on replay.
+class Journal {
+ public:
+  /// Opens `path`. With resume, loads its records (checking the header against `header`:
+  /// ResumeError if it differs) and truncates a torn last line; without, starts a new file
+  /// with `header`. IoError if the file cannot be read or written.
+  Journal(const std::string& path, const nlohmann::json& header, bool resume);
+  ~Journal();
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  const std::string& path() const { return path_; }
+  /// The records read on resume, in order.
+  const std::vector<nlohmann::json>& replay() const { return replay_; }
+  void Append(const nlohmann::json& record);
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::vector<nlohmann::json> replay_;
+};
+
+}  // namespace ringtune

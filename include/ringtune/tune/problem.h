@@ -1,0 +1,123 @@
+// The tuning problem every driver sees: a search space over the gains and one checking,
+// counting, journaling evaluation wrapper around the scenario batch (after pagmo's problem).
+//
+// Normalisation. Objective i is normalised as f_i / s_i with s_i = the baseline gains' value
+// of that objective on the same batch, or 1 (in the metric's unit) where the baseline's value
+// is 0. So 1 means "as bad as the baseline" and the ideal point is 0 (every metric is >= 0).
+// The scalarised objective of weight vector w is the augmented Chebyshev
+//   g(x) = max_i w_i f_i(x)/s_i + rho * sum_i w_i f_i(x)/s_i,
+// plus, for an algorithm without native constraints, the penalty
+//   100 * sum_j max(0, (c_j(x) - max_j) / max(max_j, 1e-9)).
+// The hypervolume is computed in the same normalised space with the reference point 1.1 in
+// every coordinate (10 % worse than the baseline).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ringtune/config/config.h"
+#include "ringtune/eval/batch.h"
+#include "ringtune/tune/journal.h"
+#include "ringtune/tune/pareto.h"
+#include "ringtune/tune/space.h"
+#include "ringtune/tune/stop.h"
+
+namespace ringtune {
+
+/// Thrown out of TuningProblem::Evaluate() when the budget is spent or a stop was requested.
+/// Drivers catch it and end their run with that reason.
+struct StopRequest {
+  StopReason reason;
+};
+
+/// What the problem evaluates: gains -> an Evaluation (aggregate, counts and, when asked,
+/// residuals). The default is the scenario batch; tests substitute analytic functions.
+using Evaluator = std::function<Evaluation(const Gains& gains, bool want_residuals)>;
+
+/// Objective, constraint and normalisation view of evaluations under one tuner section.
+class Scoring {
+ public:
+  explicit Scoring(const TunerSpec& tuner);
+
+  /// Fills e->objectives, constraints, violation and feasible from e->aggregate.
+  void Score(Evaluation* e) const;
+  /// Sets the scales from the baseline's (scored) objectives.
+  void SetScales(const Evaluation& baseline);
+  const std::vector<double>& scales() const { return scales_; }
+  /// Objectives divided by the scales (see the header comment).
+  std::vector<double> Normalized(const std::vector<double>& objectives) const;
+
+ private:
+  std::vector<int> objective_index_, constraint_index_;
+  std::vector<double> constraint_max_;
+  std::vector<double> scales_;
+};
+
+class TuningProblem {
+ public:
+  /// Evaluates over `batch` on `threads` threads.
+  TuningProblem(const Config& config, const Batch& batch, int threads, Journal* journal);
+  /// Evaluates with `evaluator`, whose residual vectors have `residual_count` entries.
+  TuningProblem(const Config& config, Evaluator evaluator, long residual_count, int threads,
+                Journal* journal);
+
+  const Config& config() const { return config_; }
+  const SearchSpace& space() const { return space_; }
+  const ParetoArchive& archive() const { return archive_; }
+  /// The full evaluation behind an archive entry (by its id).
+  const Evaluation& front_record(long id) const { return front_.at(id); }
+  const std::vector<double>& scales() const { return scoring_.scales(); }
+  const Evaluation& baseline() const { return baseline_; }
+  long evaluations() const { return next_id_; }
+  long budget() const { return config_.tuner.budget; }
+  long remaining() const { return budget() - next_id_; }
+  long replayed() const { return replayed_; }
+  int threads() const { return threads_; }
+  const ResidualSettings& residual_settings() const { return residual_settings_; }
+  /// Residuals of one evaluation with want_residuals: every scenario's, stacked.
+  long residual_count() const { return residual_count_; }
+
+  /// Asks for a stop before the next evaluation once the token is set.
+  void set_stop_token(StopToken token) { stop_ = token; }
+
+  /// Scores gains over the batch. Every call is one evaluation: counted, archived, journaled.
+  /// Throws StopRequest when the budget is spent or a stop was requested; ResumeError when a
+  /// replayed journal does not match this run.
+  Evaluation Evaluate(const Gains& gains, bool want_residuals = false);
+
+  /// Objectives divided by the scales (see the header comment).
+  std::vector<double> Normalized(const std::vector<double>& objectives) const {
+    return scoring_.Normalized(objectives);
+  }
+  /// g(x) for weights w; with `penalize`, plus the constraint penalty.
+  double Scalarize(const Evaluation& r, const std::vector<double>& w, double rho,
+                   bool penalize) const;
+  /// Hypervolume of the archive's feasible front in the normalised space.
+  double Hypervolume() const;
+
+  /// Called after each evaluation (progress display).
+  std::function<void(const TuningProblem&, const Evaluation&)> on_evaluation;
+
+ private:
+  const Config& config_;
+  Evaluator evaluator_;
+  long residual_count_;
+  int threads_;
+  Journal* journal_;
+  SearchSpace space_;
+  Scoring scoring_;
+  StopToken stop_;
+  long next_id_ = 0;
+  long replayed_ = 0;
+  Evaluation baseline_;
+  ParetoArchive archive_;
+  std::map<long, Evaluation> front_;  ///< the evaluations in the archive, by id
+  ResidualSettings residual_settings_;
+};
+
+/// Hypervolume reference point in the normalised space.
+constexpr double kHypervolumeReference = 1.1;
+
+}  // namespace ringtune

@@ -1,0 +1,34 @@
+// The search space: which gains are searched, in which coordinates, within which bounds.
+#pragma once
+
+#include <vector>
+
+#include "ringtune/config/config.h"
+
+namespace ringtune {
+
+/// The searched gains and their bounds. y is the optimiser's coordinate: log(gain) for a
+/// log-scale gain, the gain itself otherwise.
+class SearchSpace {
+ public:
+  SearchSpace(const TunerSpec& tuner, const Gains& config_gains);
+
+  int dim() const { return static_cast<int>(free_.size()); }
+  const std::vector<int>& free_gains() const { return free_; }
+  const std::vector<double>& lower() const { return lower_; }
+  const std::vector<double>& upper() const { return upper_; }
+  /// The gains of y (clamped into the bounds); gains not searched are fixed or the config's.
+  Gains Decode(const double* y) const;
+  /// y of the given gains, clipped into the bounds.
+  std::vector<double> Encode(const Gains& g) const;
+  /// The gains every point starts from (fixed values applied to the config's gains).
+  const Gains& base() const { return base_; }
+
+ private:
+  Gains base_;
+  std::vector<int> free_;
+  std::vector<bool> log_;
+  std::vector<double> lower_, upper_;
+};
+
+}  // namespace ringtune

@@ -1,0 +1,84 @@
+// ringtune::tune: a tuning run from a config to a typed summary (after Ceres's
+// Solver::Options / Solve / Summary). The report module turns a summary into JSON and text;
+// nothing here writes a file except the journal.
+//
+//   ringtune::Config config = ringtune::LoadConfig("builtin:paper_tune");
+//   ringtune::TuneOptions options;
+//   options.threads = 2;
+//   const ringtune::TuneSummary summary = ringtune::Tune(config, options);
+//   if (summary.knee >= 0) use(summary.front[summary.knee].record.gains);
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ringtune/config/config.h"
+#include "ringtune/tune/drivers.h"
+#include "ringtune/tune/problem.h"
+
+namespace ringtune {
+
+/// How to run a search (what is not in the config).
+struct TuneOptions {
+  int threads = 0;             ///< OpenMP threads for the batch; 0: DefaultThreads()
+  StopToken stop;              ///< a set token ends the search with a partial summary
+  Journal* journal = nullptr;  ///< journal every evaluation (and replay it on resume)
+  /// Called after every evaluation (e.g. a progress line).
+  std::function<void(const TuningProblem&, const Evaluation&)> on_evaluation;
+};
+
+/// What the drivers did on a problem.
+struct TuneOutcome {
+  std::vector<RunSummary> runs;
+  bool partial = false;                 ///< interrupted before the drivers finished
+  StopReason stop = StopReason::kNone;  ///< kNone, kBudget or kInterrupted
+  double wall_time_s = 0.0;
+};
+
+/// One point of a tuned front.
+struct FrontPoint {
+  Evaluation record;               ///< the evaluation (gains, aggregate, objectives, ...)
+  std::vector<double> normalized;  ///< objectives / scales
+  bool dominates_baseline = false;
+  std::vector<std::string> flags;  ///< "diverged:N", "infeasible"
+};
+
+/// The result of a tuning run: everything its report says, as C++ values.
+struct TuneSummary {
+  Config config;                   ///< the config the run used (its resolved form included)
+  int threads = 1;
+  long evaluations = 0;
+  long replayed = 0;               ///< of which replayed from a journal
+  double wall_time_s = 0.0;
+  bool partial = false;
+  StopReason stop = StopReason::kNone;
+  Evaluation baseline;             ///< tuner.baseline on the batch (not counted)
+  std::vector<double> scales;      ///< the normalisation: objective i is divided by scales[i]
+  std::vector<FrontPoint> front;   ///< the archive, sorted by objectives then id
+  int knee = -1;                   ///< index into front, or -1 if no point is feasible
+  double hypervolume = 0.0;        ///< of the feasible front, normalised, reference 1.1
+  std::vector<RunSummary> runs;
+
+  bool has_knee() const { return knee >= 0; }
+};
+
+/// Runs the configured drivers in order on the problem: NLopt gets the budget less Ceres'
+/// share, Ceres (if listed and enabled) min(budget/4, (2n+2)(max_iterations+1)) evaluations,
+/// starting from the knee of the archive so far (or the baseline if it runs first).
+TuneOutcome RunTune(TuningProblem* problem);
+
+/// The knee rule: the feasible front point nearest (Euclidean) to the ideal point 0 in the
+/// normalised objective space; -1 if the front is empty. Index into the archive's entries.
+int KneeOf(const TuningProblem& problem);
+
+/// The summary of a problem after RunTune().
+TuneSummary Summarize(const TuningProblem& problem, const TuneOutcome& outcome, int threads);
+
+/// Builds the batch, runs RunTune() and summarises: the whole tuning run.
+TuneSummary Tune(const Config& config, const TuneOptions& options = {});
+
+/// The header a journal of this config must start with (what a resume must match).
+nlohmann::json JournalHeader(const Config& config);
+
+}  // namespace ringtune

@@ -1,0 +1,54 @@
+// ringtune compare CONFIG [--budget N] [--out FILE] [--threads N] [--seed S] [--set k=v ...]
+//
+// The gradient family (mu2 = 0, with its v_ref cap) against the damped family (mu2 searched,
+// no cap), on the same batch: first at their configured gains (compare.gradient and
+// compare.damped), then each tuned with the same budget and seed. Both fronts are normalised
+// by the same scales (tuner.baseline's objectives on the batch), so their hypervolumes are
+// comparable. Report schema "ringtune.compare/1".
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "ringtune/report/report.h"
+#include "ringtune/tune/compare.h"
+#include "tuner/cli/cli.h"
+#include "tuner/cli/commands.h"
+
+namespace ringtune {
+
+namespace {
+
+int Run(const SearchRunOptions& o) {
+  const Config config = LoadSearchConfig(o);
+  const std::string out = o.out.empty() ? "results/" + config.name + "-compare.json" : o.out;
+  CheckWritable(out);
+  TuneOptions options;
+  options.threads = ThreadsOf(o);
+  const CompareSummary summary =
+      Compare(config, options, [](const Config& fc, const char* family) {
+        std::fprintf(stderr, "compare: tuning the %s family (budget %ld, seed %ld)...\n", family,
+                     fc.tuner.budget, fc.tuner.seed);
+      });
+  for (const FamilySummary* f : {&summary.gradient, &summary.damped}) {
+    std::fprintf(stderr, "compare: %s: %ld evaluations, %zu front points, HV %.6g\n",
+                 f->name.c_str(), f->tuned.evaluations, f->tuned.front.size(),
+                 f->tuned.hypervolume);
+  }
+  WriteFileAtomic(out, CompareReportJson(summary).dump(2) + "\n");
+  std::fputs((CompareTable(summary) + fmt::format("report {}\n", out)).c_str(), stdout);
+  std::fflush(stdout);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddCompareCommand(CLI::App* app, int* status) {
+  auto o = std::make_shared<SearchRunOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "compare", "Gradient (mu2 = 0) vs damped reference: configured, then both tuned");
+  AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-compare.json)",
+                      "Evaluations per family (overrides tuner.budget)");
+  cmd->callback([o, status]() { *status = Run(*o); });
+}
+
+}  // namespace ringtune

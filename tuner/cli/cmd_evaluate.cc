@@ -1,0 +1,156 @@
+// ringtune evaluate CONFIG --gains mu1=..,mu2=..,k=..,k2=..,k3=.. [--threads N] [--json FILE]
+// ringtune evaluate CONFIG --stdin   (one JSON object of gains per line in, one result line out)
+// ringtune scenarios CONFIG [--json FILE]
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "ringtune/config/config.h"
+#include "ringtune/eval/batch.h"
+#include "ringtune/eval/scenarios.h"
+#include "ringtune/report/report.h"
+#include "tuner/cli/cli.h"
+#include "tuner/cli/commands.h"
+
+namespace ringtune {
+
+Gains ParseGainsList(const std::string& text, const Gains& base) {
+  nlohmann::json obj = nlohmann::json::object();
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos
+                                                                           : comma - start);
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--gains: '" + item + "' must be NAME=VALUE (e.g. mu1=10,mu2=2)");
+    }
+    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size()) {
+      throw UsageError("--gains: " + name + "=" + value + ": '" + value + "' is not a number");
+    }
+    obj[name] = x;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  try {
+    return GainsFromJson(obj, base, "");
+  } catch (const ConfigError& e) {
+    throw UsageError(std::string("--gains: ") + e.what());
+  }
+}
+
+namespace {
+
+struct EvaluateOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string gains;
+  int threads = 0;
+  std::string json;
+  bool stdin_mode = false;
+};
+
+int RunStdin(const Config& config, const Batch& batch, int threads) {
+  std::string line;
+  long n = 0;
+  while (std::getline(std::cin, line)) {
+    ++n;  // physical line number, blank lines included
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    nlohmann::json result;
+    result["line"] = n;
+    try {
+      nlohmann::json obj;
+      try {
+        obj = nlohmann::json::parse(line);
+      } catch (const nlohmann::json::exception& e) {
+        throw ConfigError("stdin line " + std::to_string(n) + ": not valid JSON");
+      }
+      const std::string where = "stdin line " + std::to_string(n);
+      if (!obj.is_object()) throw ConfigError(where + ": " + Show(obj) + " must be an object");
+      Gains g;
+      try {
+        g = GainsFromJson(obj, config.gains, "");
+      } catch (const ConfigError& e) {
+        throw ConfigError(where + ": " + e.what());
+      }
+      const nlohmann::json line = EvaluationLineJson(Evaluate(batch, config.aggregation, g, threads));
+      result.update(line);
+    } catch (const ConfigError& e) {
+      result["error"] = e.what();
+    }
+    std::fputs((result.dump() + "\n").c_str(), stdout);
+    std::fflush(stdout);
+  }
+  return kExitOk;
+}
+
+int Run(const EvaluateOptions& o) {
+  const Config config = LoadConfig(o.config, o.sets);
+  if (o.stdin_mode && !o.gains.empty()) throw UsageError("--stdin and --gains exclude each other");
+  if (!o.stdin_mode && o.gains.empty()) throw UsageError("evaluate needs --gains or --stdin");
+  const int threads = o.threads > 0 ? o.threads : DefaultThreads();
+  const Batch batch(config);
+  if (o.stdin_mode) return RunStdin(config, batch, threads);
+
+  const Gains gains = ParseGainsList(o.gains, config.gains);
+  if (!o.json.empty()) CheckWritable(o.json);
+  const Evaluation e = Evaluate(batch, config.aggregation, gains, threads);
+  std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", config.name,
+                         batch.size(), e.settled, e.diverged, threads)
+                 .c_str(),
+             stdout);
+  std::fputs(fmt::format("gains: {}\n", GainsJson(gains).dump()).c_str(), stdout);
+  std::fputs(AggregateTable(e, config.aggregation).c_str(), stdout);
+  std::fflush(stdout);
+  if (!o.json.empty()) {
+    WriteFileAtomic(o.json, EvaluateReportJson(config, batch, e).dump(2) + "\n");
+  }
+  return kExitOk;
+}
+
+struct ScenariosOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string json;
+};
+
+int RunScenarios(const ScenariosOptions& o) {
+  const Config config = LoadConfig(o.config, o.sets);
+  const std::vector<ScenarioSpec> list = ResolveScenarios(config);
+  std::fputs(fmt::format("{}: {} scenarios\n", config.name, list.size()).c_str(), stdout);
+  std::fputs(ScenarioTable(list).c_str(), stdout);
+  if (!o.json.empty()) WriteFileAtomic(o.json, ScenariosReportJson(config, list).dump(2) + "\n");
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddEvaluateCommand(CLI::App* app, int* status) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app->add_subcommand("evaluate", "Score gains over a config's scenario batch");
+  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME")->required();
+  AddSetOption(cmd, &o->sets);
+  cmd->add_option("--gains", o->gains,
+                  "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..]; unnamed "
+                  "gains keep the config's values");
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--json", o->json, "Write aggregate and per-scenario metrics to this file");
+  cmd->add_flag("--stdin", o->stdin_mode,
+                "Read one JSON object of gains per line, write one JSON result per line");
+  cmd->callback([o, status]() { *status = Run(*o); });
+
+  auto so = std::make_shared<ScenariosOptions>();
+  CLI::App* sc = app->add_subcommand("scenarios", "List a config's resolved scenario batch");
+  sc->add_option("CONFIG", so->config, "Config file, or builtin:NAME")->required();
+  AddSetOption(sc, &so->sets);
+  sc->add_option("--json", so->json, "Write the resolved scenarios to this file");
+  sc->callback([so, status]() { *status = RunScenarios(*so); });
+}
+
+}  // namespace ringtune

@@ -1,0 +1,336 @@
+// ringtune plot INPUT [INPUT ...] --out DIR
+//
+// Detects each INPUT's kind by its content (a simulate CSV, a simulate JSON, a Pareto report or
+// a compare report), then runs the matplotlib script the tool ships (tuner/plot/ringtune_plot.py)
+// with posix_spawn: `PYTHON SCRIPT KIND --out DIR --unit METRIC=UNIT ... -- INPUT ...`.
+//
+// The script is looked for in this order: $RINGTUNE_PLOT_SCRIPT; <bin>/../share/ringtune/;
+// next to the binary; the source tree's copy (compiled in). The interpreter: $RINGTUNE_PYTHON
+// if set, else `python3` on PATH, then /usr/bin/python3. An interpreter whose matplotlib cannot
+// be imported (the script exits 3) is skipped for the next one.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "tuner/cli/cli.h"
+#include "tuner/cli/commands.h"
+#include "ringtune/report/io.h"
+#include "ringtune/eval/trace.h"
+
+extern char** environ;
+
+#ifndef RINGTUNE_PLOT_SCRIPT
+#define RINGTUNE_PLOT_SCRIPT ""
+#endif
+
+namespace ringtune {
+
+namespace {
+
+constexpr const char* kScriptName = "ringtune_plot.py";
+constexpr int kScriptNoMatplotlib = 3;  ///< the script's exit status when the import fails
+
+enum class InputKind { kCsv, kSimulateJson, kPareto, kCompare };
+
+const char* KindArg(InputKind k) {
+  switch (k) {
+    case InputKind::kCsv:
+      return "csv";
+    case InputKind::kSimulateJson:
+      return "simulate";
+    case InputKind::kPareto:
+      return "pareto";
+    case InputKind::kCompare:
+      return "compare";
+  }
+  return "?";
+}
+
+const char* KindName(InputKind k) {
+  switch (k) {
+    case InputKind::kCsv:
+      return "a simulate CSV";
+    case InputKind::kSimulateJson:
+      return "a simulate JSON";
+    case InputKind::kPareto:
+      return "a Pareto report";
+    case InputKind::kCompare:
+      return "a compare report";
+  }
+  return "?";
+}
+
+struct PlotOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+
+UsageError NotPlottable(const std::string& path, const std::string& why) {
+  return UsageError(fmt::format(
+      "plot: '{}' is not a simulate CSV, a Pareto report or a compare report ({})", path, why));
+}
+
+/// Reads the whole file; UsageError naming the path if it cannot be read.
+std::string ReadInput(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    throw UsageError(fmt::format("plot: cannot read INPUT '{}': {}", path, std::strerror(errno)));
+  }
+  if (S_ISDIR(st.st_mode)) {
+    throw UsageError(fmt::format("plot: cannot read INPUT '{}': Is a directory", path));
+  }
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    throw UsageError(fmt::format("plot: cannot read INPUT '{}': {}", path, std::strerror(errno)));
+  }
+  std::string text;
+  char buf[1 << 16];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw UsageError(fmt::format("plot: cannot read INPUT '{}'", path));
+  return text;
+}
+
+InputKind DetectKind(const std::string& path) {
+  const std::string text = ReadInput(path);
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) throw NotPlottable(path, "the file is empty");
+
+  if (text[first] == '{' || text[first] == '[') {
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded()) throw NotPlottable(path, "not valid JSON");
+    if (!j.is_object() || !j.contains("schema") || !j.at("schema").is_string()) {
+      throw NotPlottable(path, "a JSON without a \"schema\" string");
+    }
+    const std::string schema = j.at("schema").get<std::string>();
+    auto require_array = [&](const char* key, const char* what) {
+      if (!j.contains(key) || !(j.at(key).is_array() || j.at(key).is_object()) ||
+          j.at(key).empty()) {
+        throw UsageError(fmt::format("plot: '{}' is {} without a non-empty \"{}\"", path, what,
+                                     key));
+      }
+    };
+    if (schema == "ringtune.simulate/1") return InputKind::kSimulateJson;
+    if (schema == "ringtune.pareto/1") {
+      require_array("objectives", "a Pareto report");
+      require_array("pareto", "a Pareto report");
+      return InputKind::kPareto;
+    }
+    if (schema == "ringtune.compare/1") {
+      require_array("families", "a compare report");
+      return InputKind::kCompare;
+    }
+    throw NotPlottable(path, fmt::format("its \"schema\" is \"{}\"", schema));
+  }
+
+  const size_t eol = text.find('\n');
+  std::string header = text.substr(0, eol);
+  if (!header.empty() && header.back() == '\r') header.pop_back();
+  if (header != CsvHeader()) {
+    throw NotPlottable(path, "neither JSON nor a CSV with the simulate --csv header");
+  }
+  if (eol == std::string::npos ||
+      text.find_first_not_of(" \t\r\n", eol) == std::string::npos) {
+    throw UsageError(fmt::format("plot: '{}' is a simulate CSV with no rows", path));
+  }
+  return InputKind::kCsv;
+}
+
+bool IsFile(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string ExecutableDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+/// The script's path, or IoError listing where it was looked for.
+std::string FindScript() {
+  const char* env = std::getenv("RINGTUNE_PLOT_SCRIPT");
+  if (env != nullptr && *env != '\0') {
+    if (!IsFile(env)) {
+      throw IoError(fmt::format("plot: RINGTUNE_PLOT_SCRIPT='{}' is not a file", env));
+    }
+    return env;
+  }
+  std::vector<std::string> candidates;
+  const std::string dir = ExecutableDir();
+  if (!dir.empty()) {
+    candidates.push_back(dir + "/../share/ringtune/" + kScriptName);
+    candidates.push_back(dir + "/" + kScriptName);
+  }
+  if (*RINGTUNE_PLOT_SCRIPT != '\0') candidates.push_back(RINGTUNE_PLOT_SCRIPT);
+  std::string tried;
+  for (const std::string& c : candidates) {
+    if (IsFile(c)) return c;
+    tried += (tried.empty() ? "" : ", ") + c;
+  }
+  throw IoError(fmt::format(
+      "plot: cannot find the plotting script {} (looked in: {}); set RINGTUNE_PLOT_SCRIPT to its "
+      "path",
+      kScriptName, tried));
+}
+
+struct ChildResult {
+  int spawn_error = 0;  ///< errno of a failed spawn (the interpreter was not found), else 0
+  int status = -1;      ///< exit status, or 128 + signal
+  std::string err;      ///< everything the child wrote to stderr
+};
+
+/// Runs argv[0] (searched on PATH if it has no '/') with stdout inherited and stderr captured.
+ChildResult Run(const std::vector<std::string>& argv) {
+  ChildResult r;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    throw IoError(fmt::format("plot: pipe: {}", std::strerror(errno)));
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = -1;
+  const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (rc != 0) {
+    ::close(fds[0]);
+    r.spawn_error = rc;
+    return r;
+  }
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n > 0) {
+      r.err.append(buf, static_cast<size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  ::close(fds[0]);
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0) {
+    if (errno != EINTR) throw IoError(fmt::format("plot: waitpid: {}", std::strerror(errno)));
+  }
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  // An exec failure reported by the child itself (older posix_spawn implementations).
+  if (r.status == 127 && r.err.empty()) r.spawn_error = ENOENT;
+  return r;
+}
+
+std::string FirstLine(const std::string& s) {
+  std::string line = s.substr(0, s.find('\n'));
+  return line;
+}
+
+int RunPlot(const PlotOptions& o) {
+  std::vector<InputKind> kinds;
+  for (const std::string& in : o.inputs) kinds.push_back(DetectKind(in));
+  if (o.inputs.size() > 1) {
+    for (size_t i = 0; i < kinds.size(); ++i) {
+      if (kinds[i] != InputKind::kCsv) {
+        throw UsageError(fmt::format(
+            "plot: several INPUTs are overlaid only if they are all simulate CSVs; '{}' is {}",
+            o.inputs[i], KindName(kinds[i])));
+      }
+    }
+  }
+  const std::string script = FindScript();
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (!std::filesystem::is_directory(o.out)) {
+    throw IoError(fmt::format("plot: cannot create directory '{}': {}", o.out,
+                              ec ? ec.message() : std::string("not a directory")));
+  }
+  CheckWritable(o.out + "/" + "fig.png");
+
+  std::vector<std::string> interpreters;
+  const char* env = std::getenv("RINGTUNE_PYTHON");
+  if (env != nullptr && *env != '\0') {
+    interpreters.push_back(env);
+  } else {
+    interpreters = {"python3", "/usr/bin/python3"};
+  }
+  std::vector<std::string> args = {"", script, KindArg(kinds[0]), "--out", o.out};
+  for (int i = 0; i < kNumMetrics; ++i) {
+    args.push_back("--unit");
+    args.push_back(MetricNames()[i] + "=" + MetricUnit(MetricNames()[i]));
+  }
+  args.push_back("--");
+  for (const std::string& in : o.inputs) args.push_back(in);
+
+  std::string tried, no_matplotlib, import_error;
+  for (const std::string& python : interpreters) {
+    args[0] = python;
+    const ChildResult r = Run(args);
+    tried += (tried.empty() ? "" : ", ") + python;
+    if (r.spawn_error != 0) continue;
+    if (r.status == kScriptNoMatplotlib) {
+      no_matplotlib += (no_matplotlib.empty() ? "" : ", ") + python;
+      if (import_error.empty()) import_error = FirstLine(r.err);
+      continue;
+    }
+    if (r.status != 0) {
+      std::fprintf(stderr, "ringtune: plot: the plotting script failed (exit status %d):\n%s",
+                   r.status, r.err.c_str());
+      if (!r.err.empty() && r.err.back() != '\n') std::fputc('\n', stderr);
+      return kExitFailure;
+    }
+    std::fputs(r.err.c_str(), stderr);  // the script's warnings, if any
+    return kExitOk;
+  }
+  if (!no_matplotlib.empty()) {
+    std::fprintf(stderr,
+                 "ringtune: plot: matplotlib cannot be imported by %s (%s); install it "
+                 "(Debian: apt-get install python3-matplotlib), or set RINGTUNE_PYTHON to a "
+                 "python3 that has it\n",
+                 no_matplotlib.c_str(), import_error.c_str());
+  } else {
+    std::fprintf(stderr,
+                 "ringtune: plot: python3 not found (tried %s); install python3 and matplotlib "
+                 "(Debian: apt-get install python3 python3-matplotlib), or set RINGTUNE_PYTHON\n",
+                 tried.c_str());
+  }
+  return kExitFailure;
+}
+
+}  // namespace
+
+void AddPlotCommand(CLI::App* app, int* status) {
+  auto o = std::make_shared<PlotOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "plot", "Draw PNG figures of a simulate CSV/JSON, a Pareto report or a compare report");
+  cmd->add_option("INPUT", o->inputs,
+                  "simulate --csv file(s) (several are overlaid), a simulate --json file, a "
+                  "tune report or a compare report")
+      ->required();
+  cmd->add_option("--out", o->out, "Directory for the PNGs (created if missing)")->required();
+  cmd->footer(
+      "The figures are drawn by ringtune_plot.py with matplotlib (python3-matplotlib). "
+      "RINGTUNE_PLOT_SCRIPT overrides the script's path, RINGTUNE_PYTHON the interpreter.");
+  cmd->callback([o, status]() { *status = RunPlot(*o); });
+}
+
+}  // namespace ringtune

@@ -1,0 +1,176 @@
+// ringtune tune CONFIG [--out FILE] [--threads N] [--budget N] [--seed S] [--resume] [--set k=v]
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <ctime>
+#include <memory>
+
+#include "ringtune/eval/scenarios.h"
+#include "ringtune/report/report.h"
+#include "ringtune/tune/tune.h"
+#include "tuner/cli/cli.h"
+#include "tuner/cli/commands.h"
+
+namespace ringtune {
+
+namespace {
+
+struct TuneCommandOptions : SearchRunOptions {
+  bool resume = false;
+};
+
+/// Set by the SIGINT handler; the library sees it through a StopToken.
+std::atomic<bool> g_sigint{false};
+
+extern "C" void OnSigint(int) { g_sigint.store(true); }
+
+std::string UtcStamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+/// Progress on stderr: one redrawn line on a TTY, a plain line every few seconds otherwise.
+class Progress {
+ public:
+  explicit Progress(double every) : tty_(isatty(fileno(stderr)) != 0), every_(every) {
+    start_ = last_ = std::chrono::steady_clock::now();
+  }
+  void Update(const TuningProblem& p, const Evaluation& r) {
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    const bool done = p.evaluations() >= p.budget();
+    if (!done && since < (tty_ ? 0.25 : every_)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const long fresh = p.evaluations() - p.replayed();
+    const double rate = fresh > 0 ? static_cast<double>(fresh) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(p.remaining()) / rate : 0.0;
+    long dominating = 0;
+    std::vector<double> best(p.scales().size(), kInf);  // per objective, over the front
+    for (const ArchiveEntry& e : p.archive().entries()) {
+      if (!e.feasible) continue;
+      if (Dominates(e.f, p.baseline().objectives)) ++dominating;
+      const std::vector<double> n = p.Normalized(e.f);
+      for (size_t i = 0; i < n.size(); ++i) best[i] = std::min(best[i], n[i]);
+    }
+    std::string best_text;
+    for (double b : best) {
+      best_text += (best_text.empty() ? "" : "/") +
+                   (std::isfinite(b) ? fmt::format("{:.3g}", b) : std::string("-"));
+    }
+    const std::string line = fmt::format(
+        "tune: {}/{} evals ({} replayed), best/baseline {}, front {} ({} dominate the "
+        "baseline), HV {:.4f}, {:.0f} evals/s, ETA {:.0f} s",
+        p.evaluations(), p.budget(), p.replayed(), best_text, p.archive().size(), dominating,
+        p.Hypervolume(), rate, eta);
+    (void)r;
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  }
+  void Finish() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool tty_;
+  double every_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+int Run(const TuneCommandOptions& o) {
+  const Config config = LoadSearchConfig(o);
+  if (o.resume && o.out.empty()) {
+    throw UsageError("--resume needs --out FILE (the journal FILE.journal is next to it)");
+  }
+  const std::string out = o.out.empty() ? "results/" + config.name + "-" + UtcStamp() + ".json"
+                                        : o.out;
+  CheckWritable(out);  // before any work
+  const int threads = ThreadsOf(o);
+
+  // The journal header pins what a resume must match.
+  Journal journal(out + ".journal", JournalHeader(config), o.resume);
+
+  Progress progress(config.tuner.progress_every);
+  TuneOptions options;
+  options.threads = threads;
+  options.journal = &journal;
+  options.stop = StopToken(&g_sigint);
+  options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { progress.Update(p, r); };
+  std::string objectives;
+  for (const std::string& n : config.tuner.objectives) objectives += (objectives.empty() ? "" : "/") + n;
+  std::fprintf(stderr,
+               "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s\n"
+               "tune: best/baseline = each objective's best front value over the baseline's "
+               "(%s)\n",
+               config.name.c_str(), ResolveScenarios(config).size(),
+               SearchSpace(config.tuner, config.gains).dim(), config.tuner.budget, threads,
+               o.resume ? fmt::format(", resuming {} journaled evaluations",
+                                      journal.replay().size()).c_str()
+                        : "",
+               objectives.c_str());
+
+  g_sigint.store(false);
+  auto previous = std::signal(SIGINT, OnSigint);
+  const TuneSummary summary = Tune(config, options);
+  std::signal(SIGINT, previous);
+  progress.Finish();
+
+  WriteFileAtomic(out, TuneReportJson(summary).dump(2) + "\n");
+  std::fputs(FrontTable(summary).c_str(), stdout);
+  std::fputs(fmt::format("{} evaluations in {:.1f} s; hypervolume {:.6g}; report {}{}\n",
+                         summary.evaluations, summary.wall_time_s, summary.hypervolume, out,
+                         summary.partial ? " (PARTIAL: interrupted; --resume continues it)" : "")
+                 .c_str(),
+             stdout);
+  std::fflush(stdout);
+  return summary.partial ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& out_help,
+                         const std::string& budget_help) {
+  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:paper_tune)");
+  AddSetOption(cmd, &o->sets);
+  cmd->add_option("--out", o->out, out_help);
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--budget", o->budget, budget_help)->check(CLI::Range(1L, 1000000000L));
+  cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")
+      ->check(CLI::Range(0L, 9007199254740992L));
+}
+
+Config LoadSearchConfig(const SearchRunOptions& o) {
+  Config config = LoadConfig(o.config, o.sets);
+  if (o.budget > 0 || o.seed >= 0) {
+    if (o.budget > 0) config.tuner.budget = o.budget;
+    if (o.seed >= 0) config.tuner.seed = o.seed;
+    Resolve(&config);
+  }
+  return config;
+}
+
+int ThreadsOf(const SearchRunOptions& o) { return o.threads > 0 ? o.threads : DefaultThreads(); }
+
+void AddTuneCommand(CLI::App* app, int* status) {
+  auto o = std::make_shared<TuneCommandOptions>();
+  CLI::App* cmd = app->add_subcommand("tune", "Search the gains and write a Pareto report");
+  AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-<UTC time>.json)",
+                      "Total evaluations (overrides tuner.budget)");
+  cmd->add_flag("--resume", o->resume, "Replay FILE.journal and continue an interrupted run");
+  cmd->callback([o, status]() { *status = Run(*o); });
+}
+
+}  // namespace ringtune

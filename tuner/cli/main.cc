@@ -1,0 +1,3 @@
+#include "tuner/cli/cli.h"
+
+int main(int argc, char** argv) { return ringtune::RunCli(argc, argv); }

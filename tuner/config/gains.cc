@@ -1,0 +1,60 @@
+// The gain registry (names, order, access by index) and gains as JSON.
+#include <string>
+
+#include "ringtune/config/config.h"
+#include "ringtune/config/config_io.h"
+#include "tuner/config/sections.h"
+
+namespace ringtune {
+
+const char* GainName(int i) { return GainNameImpl(i); }
+
+double GainAt(const Gains& g, int i) {
+  switch (i) {
+    case 0: return g.mu1;
+    case 1: return g.mu2;
+    case 2: return g.k;
+    case 3: return g.k2;
+    case 4: return g.k3;
+    default: return g.vref_max;
+  }
+}
+
+void SetGain(Gains* g, int i, double value) {
+  switch (i) {
+    case 0: g->mu1 = value; break;
+    case 1: g->mu2 = value; break;
+    case 2: g->k = value; break;
+    case 3: g->k2 = value; break;
+    case 4: g->k3 = value; break;
+    default: g->vref_max = value; break;
+  }
+}
+
+Gains GainsFromJson(const nlohmann::json& object, const Gains& base, const std::string& path) {
+  if (!object.is_object()) throw ConfigError(path + ": " + Show(object) + " must be an object");
+  Gains g = base;
+  JsonReader reader(&object, path);
+  VisitGains(&reader, &g);
+  reader.Finish();
+  return g;
+}
+
+nlohmann::json GainsJson(const Gains& gains) {
+  nlohmann::json j = nlohmann::json::object();
+  Gains g = gains;
+  JsonWriter writer(&j);
+  VisitGains(&writer, &g);
+  return j;
+}
+
+const char* DriverName(DriverKind d) { return d == DriverKind::kCeres ? "ceres" : "nlopt"; }
+
+bool ParseDriverKind(const std::string& name, DriverKind* kind) {
+  if (name == "nlopt") *kind = DriverKind::kNlopt;
+  else if (name == "ceres") *kind = DriverKind::kCeres;
+  else return false;
+  return true;
+}
+
+}  // namespace ringtune

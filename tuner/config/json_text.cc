@@ -1,0 +1,217 @@
+#include "tuner/config/json_text.h"
+
+#include <sys/stat.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "ringtune/config/config_io.h"
+
+namespace ringtune {
+
+/// Replaces every byte that is not part of a well-formed UTF-8 sequence with U+FFFD, so that a
+/// message (which may quote a file name, an argument or a parse error's raw bytes) can always
+/// be embedded in JSON output.
+std::string ValidUtf8(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) {
+      len = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;  // no overlong forms
+      if (c == 0xED) hi = 0x9F;  // no surrogates
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;  // <= U+10FFFF
+    }
+    bool ok = len > 0 && i + len <= s.size();
+    for (size_t j = 1; ok && j < len; ++j) {
+      const unsigned char b = static_cast<unsigned char>(s[i + j]);
+      ok = j == 1 ? (b >= lo && b <= hi) : (b >= 0x80 && b <= 0xBF);
+    }
+    if (ok) {
+      out.append(s, i, len);
+      i += len;
+    } else {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
+/// Configs are small; this bound stops `ringtune simulate /dev/zero` from eating the memory.
+constexpr std::streamsize kMaxConfigBytes = 64 << 20;
+
+std::string ReadFile(const std::string& path) {
+  struct stat st;
+  if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw ConfigError("cannot read config '" + path + "': " + std::strerror(EISDIR));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError("cannot read config '" + path + "': " + std::strerror(errno));
+  }
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (static_cast<std::streamsize>(text.size()) > kMaxConfigBytes) {
+      throw ConfigError("cannot read config '" + path + "': larger than 64 MiB");
+    }
+  }
+  if (in.bad()) throw ConfigError("cannot read config '" + path + "': read error");
+  return text;
+}
+
+/// The deepest nesting a config may use (it needs 4: scenarios.generators[i].wind.constant).
+/// Deeper documents are refused at parse time: printing or copying them recurses.
+constexpr size_t kMaxJsonDepth = 64;
+
+/// Follows nlohmann's parser callbacks to know the JSON path of the value being parsed, and
+/// rejects what nlohmann would accept silently: a key repeated in one object (nlohmann keeps
+/// the last) and nesting deeper than kMaxJsonDepth.
+class JsonScanner {
+ public:
+  JsonScanner(std::string origin, std::string base)
+      : origin_(std::move(origin)), base_(std::move(base)) {}
+
+  /// The JSON path of the value being parsed (with_key: including the current object key).
+  std::string Path(bool with_key = true) const {
+    std::string p = base_;
+    for (size_t i = 0; i < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      if (!f.object) {
+        p += "[" + std::to_string(f.index) + "]";
+      } else if (f.has_key && (with_key || i + 1 < stack_.size())) {
+        p += (p.empty() ? "" : ".") + f.key;
+      }
+    }
+    return p;
+  }
+
+  bool operator()(int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        if (stack_.size() >= kMaxJsonDepth) {
+          std::string where = Path();
+          if (where.size() > 60) where = where.substr(0, 57) + "...";
+          throw ConfigError(origin_ + ": " + (where.empty() ? "" : where + ": ") +
+                            "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        }
+        stack_.emplace_back();
+        stack_.back().object = event == Event::object_start;
+        break;
+      case Event::key: {
+        Frame& f = stack_.back();
+        f.key = parsed.get<std::string>();
+        f.has_key = true;
+        if (!f.keys.insert(f.key).second) {
+          const std::string object = Path(false);
+          throw ConfigError(origin_ + ": duplicate key " + Show(parsed) + " in " +
+                            (object.empty() ? "the top-level object" : object) +
+                            " (a key may appear only once in an object)");
+        }
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        stack_.pop_back();
+        ElementDone();
+        break;
+      case Event::value:
+        ElementDone();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object = false;
+    bool has_key = false;
+    std::string key;
+    size_t index = 0;  // arrays: the index of the element being parsed
+    std::set<std::string> keys;
+  };
+  void ElementDone() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+  }
+
+  std::string origin_, base_;
+  std::vector<Frame> stack_;
+};
+
+/// Parses JSON text with JsonScanner's checks. `origin` prefixes the messages, `base` is the
+/// JSON path of the text's root ("" for a whole config). A syntax error is left to the caller
+/// (nlohmann::json::parse_error); a number too large for a double is a ConfigError naming its
+/// path.
+nlohmann::json ParseJson(const std::string& text, const std::string& origin,
+                         const std::string& base) {
+  JsonScanner scanner(origin, base);
+  try {
+    return nlohmann::json::parse(
+        text, [&scanner](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+          return scanner(depth, event, parsed);
+        });
+  } catch (const nlohmann::json::out_of_range& e) {
+    // "[json.exception.out_of_range.406] number overflow parsing '1e400'"
+    const std::string what = e.what();
+    const size_t open = what.find('\''), close = what.rfind('\'');
+    const std::string token =
+        open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
+    const std::string path = scanner.Path();
+    throw ConfigError((path.empty() ? origin : path) + ": " + token +
+                      " must be a finite number (too large for a double)");
+  }
+}
+
+std::string StemOf(const std::string& source) {
+  std::string s = source;
+  if (s.rfind("builtin:", 0) == 0) return s.substr(8);
+  const size_t slash = s.find_last_of('/');
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const size_t dot = s.rfind('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s;
+}
+
+std::string CleanJsonError(const std::string& what) {
+  // "[json.exception.parse_error.101] parse error at line 1, ..." -> "parse error at line 1, ..."
+  const size_t close = what.find("] ");
+  return close == std::string::npos ? what : what.substr(close + 2);
+}
+
+/// A hint when a parse error is at a bare NaN or Infinity (as Python's json.dump writes them).
+/// `byte` is the parse error's position: the 1-based index of the last character read.
+std::string NonFiniteLiteralHint(const std::string& text, size_t byte) {
+  if (byte == 0 || byte > text.size()) return "";
+  auto word_char = [](char c) {
+    return std::isalpha(static_cast<unsigned char>(c)) != 0 || c == '+' || c == '-';
+  };
+  size_t begin = byte - 1, end = byte - 1;
+  while (begin > 0 && word_char(text[begin - 1])) --begin;
+  while (end < text.size() && word_char(text[end])) ++end;
+  std::string word = text.substr(begin, end - begin);
+  for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!word.empty() && (word[0] == '-' || word[0] == '+')) word = word.substr(1);
+  if (word != "nan" && word != "inf" && word != "infinity") return "";
+  return " (NaN and Infinity are not JSON numbers; every number must be finite)";
+}
+
+}  // namespace ringtune

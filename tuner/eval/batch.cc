@@ -1,0 +1,78 @@
+#include "ringtune/eval/batch.h"
+
+#include <omp.h>
+
+#include <cassert>
+
+#include "ringtune/eval/scenarios.h"
+
+namespace ringtune {
+
+Batch::Batch(const Config& config) : specs_(ResolveScenarios(config)) {
+  plants_.reserve(specs_.size());
+  settings_.reserve(specs_.size());
+  for (const ScenarioSpec& s : specs_) {
+    plants_.push_back(MakePlant(config, s));
+    settings_.push_back(MakeMetricSettings(plants_.back(), SettleTolerance(config, s.ring_radius)));
+  }
+}
+
+void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario,
+                const ResidualSettings* residual_settings, std::vector<double>* residuals) const {
+  assert(per_scenario->size() == plants_.size());
+  assert(threads >= 1);
+  const long n = static_cast<long>(plants_.size());
+  Metrics* out = per_scenario->data();
+  const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
+  assert(residual_settings == nullptr || static_cast<long>(residuals->size()) == n * per);
+  double* res = residual_settings ? residuals->data() : nullptr;
+  // The one parallel loop. Each iteration owns its accumulators (the per-thread workspace,
+  // on the stack) and writes only out[i] and its residual slice; nothing is reduced here.
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    MetricsAccumulator acc(settings_[i], plants_[i].ring);
+    if (res == nullptr) {
+      out[i] = acc.Finish(Simulate(plants_[i], gains, acc));
+    } else {
+      ResidualAccumulator racc(*residual_settings, plants_[i], res + i * per);
+      const SimStatus status = Simulate(plants_[i], gains, [&](const Sample& s) {
+        acc(s);
+        racc(s);
+      });
+      out[i] = acc.Finish(status);
+      racc.Finish(status, out[i]);
+    }
+  }
+}
+
+std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
+                                     const AggregationSpec& aggregation) {
+  std::vector<double> agg(kNumMetrics);
+  std::vector<double> column(per_scenario.size());
+  for (int m = 0; m < kNumMetrics; ++m) {
+    for (size_t i = 0; i < per_scenario.size(); ++i) column[i] = MetricAt(per_scenario[i], m);
+    agg[m] = Aggregate(aggregation.For(m), column);
+  }
+  return agg;
+}
+
+Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
+                    int threads, const ResidualSettings* residual_settings) {
+  Evaluation e;
+  e.gains = gains;
+  e.per_scenario.resize(batch.size());
+  if (residual_settings) {
+    e.residuals.resize(batch.size() * batch.ResidualsPerScenario(*residual_settings));
+  }
+  batch.Run(gains, threads, &e.per_scenario, residual_settings, &e.residuals);
+  e.aggregate = AggregateMetrics(e.per_scenario, aggregation);
+  for (const Metrics& m : e.per_scenario) {
+    e.settled += m.settled ? 1 : 0;
+    e.diverged += m.diverged ? 1 : 0;
+  }
+  return e;
+}
+
+int DefaultThreads() { return omp_get_max_threads(); }
+
+}  // namespace ringtune

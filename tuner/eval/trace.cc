@@ -1,0 +1,43 @@
+#include "ringtune/eval/trace.h"
+
+#include <fmt/format.h>
+
+namespace ringtune {
+
+const char* CsvHeader() {
+  return "t,pl_x,pl_y,pl_z,pf_x,pf_y,pf_z,vf_x,vf_y,vf_z,q_x,q_y,q_z,f1,f2,ring_error,"
+         "vref_x,vref_y,vref_z,s_x,s_y,s_z,xi_x,xi_y,xi_z,ud_x,ud_y,ud_z,u_x,u_y,u_z";
+}
+
+void CsvRecorder::operator()(const Sample& s) {
+  if (s.k % every_ != 0 && s.k != last_) return;
+  auto v3 = [this](const Vec3& v) {
+    fmt::format_to(std::back_inserter(rows_), ",{:.12g},{:.12g},{:.12g}", v.x(), v.y(), v.z());
+  };
+  fmt::format_to(std::back_inserter(rows_), "{:.12g}", s.t);
+  v3(s.leader.p);
+  v3(s.x.p);
+  v3(s.x.v);
+  v3(s.out.ring.q);
+  fmt::format_to(std::back_inserter(rows_), ",{:.12g},{:.12g},{:.12g}", s.out.ring.f1,
+                 s.out.ring.f2, s.ring_error);
+  v3(s.out.vref);
+  v3(s.out.s);
+  v3(s.x.xi);
+  v3(s.out.ud);
+  v3(s.out.u);
+  rows_ += '\n';
+}
+
+std::string CsvRecorder::Text() const { return std::string(CsvHeader()) + "\n" + rows_; }
+
+void SeriesExtremes::operator()(const Sample& s) {
+  f1_min = std::min(f1_min, s.out.ring.f1);
+  f1_max = std::max(f1_max, s.out.ring.f1);
+  f2_min = std::min(f2_min, s.out.ring.f2);
+  f2_max = std::max(f2_max, s.out.ring.f2);
+  u_min = u_min.cwiseMin(s.out.u);
+  u_max = u_max.cwiseMax(s.out.u);
+}
+
+}  // namespace ringtune

@@ -1,0 +1,325 @@
+#include "ringtune/report/report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "ringtune/eval/scenarios.h"
+
+namespace ringtune {
+
+nlohmann::json AggregationJson(const AggregationSpec& a) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < kNumMetrics; ++i) j[MetricNames()[i]] = AggregationName(a.For(i));
+  return j;
+}
+
+nlohmann::json AggregateJson(const std::vector<double>& aggregate) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < kNumMetrics; ++i) j[MetricNames()[i]] = aggregate[i];
+  return j;
+}
+
+nlohmann::json MetricsJson(const Metrics& m) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < kNumMetrics; ++i) j[MetricNames()[i]] = MetricAt(m, i);
+  j["settled"] = m.settled;
+  j["diverged"] = m.diverged;
+  j["termination"] = TerminationName(m.termination);
+  j["t_end"] = m.t_end;
+  return j;
+}
+
+namespace {
+
+nlohmann::json ObjectivesJson(const std::vector<std::string>& names, const std::vector<double>& f) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t i = 0; i < names.size(); ++i) j[names[i]] = f[i];
+  return j;
+}
+
+nlohmann::json RunJson(const RunSummary& r) {
+  return {{"driver", DriverName(r.driver)}, {"algorithm", r.algorithm},
+          {"weights", r.weights},           {"start", r.start},
+          {"best_value", r.best_value},     {"best_id", r.best_id},
+          {"best_gains", GainsJson(r.best_gains)}, {"termination", r.termination},
+          {"evaluations", r.evaluations}};
+}
+
+nlohmann::json BaselineJson(const TuneSummary& s) {
+  const Evaluation& b = s.baseline;
+  return {{"gains", GainsJson(b.gains)},
+          {"objectives", ObjectivesJson(s.config.tuner.objectives, b.objectives)},
+          {"feasible", b.feasible},
+          {"aggregate", AggregateJson(b.aggregate)}};
+}
+
+nlohmann::json FrontJson(const TuneSummary& s) {
+  const std::vector<std::string>& names = s.config.tuner.objectives;
+  nlohmann::json front = nlohmann::json::array();
+  for (const FrontPoint& p : s.front) {
+    front.push_back({{"id", p.record.id},
+                     {"gains", GainsJson(p.record.gains)},
+                     {"objectives", ObjectivesJson(names, p.record.objectives)},
+                     {"normalized", ObjectivesJson(names, p.normalized)},
+                     {"feasible", p.record.feasible},
+                     {"violation", p.record.violation},
+                     {"dominates_baseline", p.dominates_baseline},
+                     {"flags", p.flags}});
+  }
+  return front;
+}
+
+nlohmann::json KneeJson(const TuneSummary& s) {
+  if (!s.has_knee()) return nullptr;
+  const FrontPoint& k = s.front[s.knee];
+  return {{"index", s.knee},
+          {"id", k.record.id},
+          {"gains", GainsJson(k.record.gains)},
+          {"objectives", ObjectivesJson(s.config.tuner.objectives, k.record.objectives)},
+          {"rule", "the feasible front point nearest (Euclidean) to the ideal point 0 in "
+                   "the normalised objective space"}};
+}
+
+nlohmann::json HypervolumeJson(const TuneSummary& s) {
+  const std::vector<std::string>& names = s.config.tuner.objectives;
+  std::vector<double> ref_units;
+  for (double scale : s.scales) ref_units.push_back(kHypervolumeReference * scale);
+  return {{"value", s.hypervolume},
+          {"reference_point", std::vector<double>(names.size(), kHypervolumeReference)},
+          {"reference_point_units", ObjectivesJson(names, ref_units)},
+          {"normalization",
+           {{"rule", "f_i / s_i, s_i = the baseline's value of objective i on this batch (1 "
+                     "where that value is 0); ideal point 0"},
+            {"scales", ObjectivesJson(names, s.scales)}}}};
+}
+
+nlohmann::json RunsJson(const TuneSummary& s) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const RunSummary& rs : s.runs) runs.push_back(RunJson(rs));
+  return runs;
+}
+
+}  // namespace
+
+nlohmann::json TuneReportJson(const TuneSummary& s) {
+  const Config& c = s.config;
+  const TunerSpec& t = c.tuner;
+  nlohmann::json r;
+  r["schema"] = "ringtune.pareto/1";
+  r["tool"] = ToolJson();
+  r["config"] = c.resolved;
+  r["seed"] = t.seed;
+  r["threads"] = s.threads;
+  r["evaluations"] = s.evaluations;
+  r["wall_time_s"] = s.wall_time_s;
+  r["objectives"] = t.objectives;
+  nlohmann::json agg = nlohmann::json::object();
+  for (const std::string& name : t.objectives) {
+    agg[name] = AggregationName(c.aggregation.For(MetricIndex(name)));
+  }
+  r["aggregation"] = agg;
+  nlohmann::json cons = nlohmann::json::array();
+  for (const ConstraintSpec& cs : t.constraints) cons.push_back({{"metric", cs.metric}, {"max", cs.max}});
+  r["constraints"] = cons;
+  r["partial"] = s.partial;
+  r["stop"] = StopReasonName(s.stop);
+  r["baseline"] = BaselineJson(s);
+  r["pareto"] = FrontJson(s);
+  r["knee"] = KneeJson(s);
+  r["hypervolume"] = HypervolumeJson(s);
+  r["runs"] = RunsJson(s);
+  return r;
+}
+
+namespace {
+
+nlohmann::json ConfiguredJson(const std::vector<std::string>& names, const ConfiguredPoint& p) {
+  return {{"gains", GainsJson(p.gains)},
+          {"objectives", ObjectivesJson(names, p.objectives)},
+          {"settled", p.settled},
+          {"diverged", p.diverged}};
+}
+
+nlohmann::json BestJson(const std::vector<std::string>& names, const FamilySummary& f) {
+  nlohmann::json best = nlohmann::json::object();
+  for (size_t i = 0; i < names.size(); ++i) {
+    const double b = i < f.best.size() ? f.best[i] : std::nan("");
+    best[names[i]] = std::isnan(b) ? nlohmann::json(nullptr) : nlohmann::json(b);
+  }
+  return best;
+}
+
+nlohmann::json VerdictsJson(const std::vector<std::string>& names, const std::vector<Verdict>& v) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t i = 0; i < names.size(); ++i) j[names[i]] = VerdictName(v[i]);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json CompareReportJson(const CompareSummary& s) {
+  const std::vector<std::string>& names = s.config.tuner.objectives;
+  nlohmann::json families = nlohmann::json::array();
+  for (const FamilySummary* f : {&s.gradient, &s.damped}) {
+    const TuneSummary& t = f->tuned;
+    families.push_back({{"name", f->name},
+                        {"configured", ConfiguredJson(names, f->configured)},
+                        {"baseline", BaselineJson(t)},
+                        {"pareto", FrontJson(t)},
+                        {"knee", KneeJson(t)},
+                        {"hypervolume", HypervolumeJson(t)},
+                        {"best", BestJson(names, *f)},
+                        {"evaluations", t.evaluations},
+                        {"runs", RunsJson(t)},
+                        {"search_space", t.config.resolved["tuner"]}});
+  }
+  nlohmann::json report;
+  report["schema"] = "ringtune.compare/1";
+  report["tool"] = ToolJson();
+  report["config"] = s.config.resolved;
+  report["seed"] = s.config.tuner.seed;
+  report["budget"] = s.config.tuner.budget;
+  report["threads"] = s.threads;
+  report["objectives"] = names;
+  report["normalization"] = families[1]["hypervolume"]["normalization"];
+  report["configured"] = {{"gradient", ConfiguredJson(names, s.gradient.configured)},
+                          {"damped", ConfiguredJson(names, s.damped.configured)},
+                          {"verdict", VerdictsJson(names, s.configured_verdict)}};
+  report["families"] = families;
+  report["tuned_verdict"] = VerdictsJson(names, s.tuned_verdict);
+  report["hypervolume_verdict"] = {{"gradient", s.gradient.tuned.hypervolume},
+                                   {"damped", s.damped.tuned.hypervolume},
+                                   {"winner", VerdictName(s.hypervolume_verdict)}};
+  return report;
+}
+
+nlohmann::json EvaluationLineJson(const Evaluation& e) {
+  nlohmann::json result;
+  result["gains"] = GainsJson(e.gains);
+  result["aggregate"] = AggregateJson(e.aggregate);
+  result["settled"] = e.settled;
+  result["diverged"] = e.diverged;
+  return result;
+}
+
+nlohmann::json EvaluateReportJson(const Config& config, const Batch& batch, const Evaluation& e) {
+  nlohmann::json out;
+  out["schema"] = "ringtune.evaluate/1";
+  out["tool"] = ToolJson();
+  out["config"] = config.resolved;
+  out["gains"] = GainsJson(e.gains);
+  out["scenarios"] = batch.size();
+  out["aggregation"] = AggregationJson(config.aggregation);
+  out["aggregate"] = AggregateJson(e.aggregate);
+  out["settled"] = e.settled;
+  out["diverged"] = e.diverged;
+  nlohmann::json per = nlohmann::json::array();
+  for (size_t i = 0; i < e.per_scenario.size(); ++i) {
+    nlohmann::json m = MetricsJson(e.per_scenario[i]);
+    m["name"] = batch.scenarios()[i].name;
+    per.push_back(m);
+  }
+  out["per_scenario"] = per;
+  return out;
+}
+
+nlohmann::json SimulateReportJson(const Config& config, const SimStatus& status,
+                                  const Metrics& m, const SeriesExtremes& x) {
+  nlohmann::json out;
+  out["schema"] = "ringtune.simulate/1";
+  out["tool"] = ToolJson();
+  out["config"] = config.resolved;
+  out["termination"] = TerminationName(status.termination);
+  out["steps"] = status.steps;
+  out["metrics"] = MetricsJson(m);
+  out["extremes"] = {{"f1", {x.f1_min, x.f1_max}},
+                     {"f2", {x.f2_min, x.f2_max}},
+                     {"u_min", {x.u_min.x(), x.u_min.y(), x.u_min.z()}},
+                     {"u_max", {x.u_max.x(), x.u_max.y(), x.u_max.z()}}};
+  return out;
+}
+
+nlohmann::json ScenariosReportJson(const Config& config, const std::vector<ScenarioSpec>& list) {
+  nlohmann::json arr = nlohmann::json::array();
+  for (const ScenarioSpec& s : list) arr.push_back(ScenarioJson(s));
+  return {{"schema", "ringtune.scenarios/1"}, {"config", config.name}, {"scenarios", arr}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Text
+
+std::string FrontTable(const TuneSummary& s) {
+  const std::vector<std::string>& names = s.config.tuner.objectives;
+  std::string t = fmt::format("{:>5} {:>6}  {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}", "", "id", "mu1",
+                              "mu2", "k", "k2", "k3", "vref_max");
+  for (const std::string& n : names) t += fmt::format(" {:>14}", n.substr(0, 14));
+  t += "  flags\n";
+  auto row = [&](const std::string& label, const Evaluation& e, bool counted,
+                 const std::string& flags) {
+    const Gains& g = e.gains;
+    const std::string vm = std::isinf(g.vref_max) ? "-" : fmt::format("{:.3g}", g.vref_max);
+    std::string line = fmt::format("{:>5} {:>6}  {:>9.4g} {:>9.4g} {:>9.4g} {:>9.4g} {:>9.4g} {:>8}",
+                                   label, counted ? std::to_string(e.id) : "-", g.mu1, g.mu2,
+                                   g.k, g.k2, g.k3, vm);
+    for (double f : e.objectives) line += fmt::format(" {:>14.5g}", f);
+    return line + "  " + flags + "\n";
+  };
+  t += row("base", s.baseline, false, "baseline gains");
+  const size_t shown = std::min<size_t>(s.front.size(), 30);
+  for (size_t i = 0; i < s.front.size(); ++i) {
+    const FrontPoint& p = s.front[i];
+    const bool is_knee = static_cast<int>(i) == s.knee;
+    if (i >= shown && !is_knee) continue;
+    std::string flags;
+    if (is_knee) flags += "knee ";
+    if (p.dominates_baseline) flags += "dominates-baseline ";
+    if (!p.record.feasible) flags += "infeasible ";
+    for (const std::string& f : p.flags) flags += f + " ";
+    t += row(std::to_string(i), p.record, true, flags);
+  }
+  if (s.front.size() > shown) {
+    t += fmt::format("({} of {} front points shown; all are in the report)\n", shown,
+                     s.front.size());
+  }
+  return t;
+}
+
+std::string CompareTable(const CompareSummary& s) {
+  const std::vector<std::string>& names = s.config.tuner.objectives;
+  std::string t = fmt::format("{} ({} scenarios): gradient (mu2 = 0, capped) vs damped\n",
+                              s.config.name, s.scenarios);
+  t += fmt::format("  {:<22} {:>13} {:>13} {:>9}   {:>13} {:>13} {:>9}\n", "objective",
+                   "gradient", "damped", "verdict", "gradient", "damped", "verdict");
+  t += fmt::format("  {:<22} {:>37}   {:>37}\n", "", "-- configured gains --",
+                   "-- best on tuned front --");
+  auto num = [](double v) { return std::isnan(v) ? std::string("-") : fmt::format("{:.5g}", v); };
+  auto best = [](const FamilySummary& f, size_t i) {
+    return i < f.best.size() ? f.best[i] : std::nan("");
+  };
+  for (size_t i = 0; i < names.size(); ++i) {
+    t += fmt::format("  {:<22} {:>13} {:>13} {:>9}   {:>13} {:>13} {:>9}\n", names[i],
+                     num(s.gradient.configured.objectives[i]),
+                     num(s.damped.configured.objectives[i]), VerdictName(s.configured_verdict[i]),
+                     num(best(s.gradient, i)), num(best(s.damped, i)),
+                     VerdictName(s.tuned_verdict[i]));
+  }
+  t += fmt::format("  {:<22} {:>13} {:>13} {:>9}   {:>13.5g} {:>13.5g} {:>9}\n", "hypervolume",
+                   "", "", "", s.gradient.tuned.hypervolume, s.damped.tuned.hypervolume,
+                   VerdictName(s.hypervolume_verdict));
+  return t;
+}
+
+std::string AggregateTable(const Evaluation& e, const AggregationSpec& agg) {
+  std::string t = fmt::format("  {:<22} {:<10} {:>14}  {}\n", "metric", "over batch", "value",
+                              "unit");
+  for (int i = 0; i < kNumMetrics; ++i) {
+    const std::string& name = MetricNames()[i];
+    t += fmt::format("  {:<22} {:<10} {:>14.6g}  {}\n", name, AggregationName(agg.For(i)),
+                     e.aggregate[i], MetricUnit(name));
+  }
+  return t;
+}
+
+}  // namespace ringtune

@@ -1,0 +1,193 @@
+#include "ringtune/tune/problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <utility>
+
+#include "ringtune/config/errors.h"
+
+namespace ringtune {
+
+// ---------------------------------------------------------------------------------------------
+// Scoring
+
+Scoring::Scoring(const TunerSpec& tuner) {
+  for (const std::string& name : tuner.objectives) objective_index_.push_back(MetricIndex(name));
+  for (const ConstraintSpec& c : tuner.constraints) {
+    constraint_index_.push_back(MetricIndex(c.metric));
+    constraint_max_.push_back(c.max);
+  }
+  scales_.assign(objective_index_.size(), 1.0);
+}
+
+void Scoring::Score(Evaluation* e) const {
+  e->objectives.clear();
+  e->constraints.clear();
+  e->violation = 0.0;
+  for (int m : objective_index_) e->objectives.push_back(e->aggregate[m]);
+  for (size_t j = 0; j < constraint_index_.size(); ++j) {
+    const double v = e->aggregate[constraint_index_[j]];
+    const double max = constraint_max_[j];
+    e->constraints.push_back(v);
+    if (v > max) e->violation += (v - max) / std::max(max, 1e-9);
+  }
+  e->feasible = e->violation == 0.0;
+}
+
+void Scoring::SetScales(const Evaluation& baseline) {
+  for (size_t i = 0; i < scales_.size(); ++i) {
+    scales_[i] = baseline.objectives[i] > 0.0 ? baseline.objectives[i] : 1.0;
+  }
+}
+
+std::vector<double> Scoring::Normalized(const std::vector<double>& objectives) const {
+  std::vector<double> n(objectives.size());
+  for (size_t i = 0; i < n.size(); ++i) n[i] = objectives[i] / scales_[i];
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------------
+// TuningProblem
+
+namespace {
+
+nlohmann::json RecordJson(const Evaluation& r) {
+  nlohmann::json j = {{"id", r.id},
+                      {"gains", GainsJson(r.gains)},
+                      {"aggregate", r.aggregate},
+                      {"settled", r.settled},
+                      {"diverged", r.diverged}};
+  if (!r.residuals.empty()) j["residuals"] = r.residuals;
+  return j;
+}
+
+bool SameBits(const Gains& a, const Gains& b) {
+  for (int i = 0; i < kNumGains; ++i) {
+    const double x = GainAt(a, i), y = GainAt(b, i);
+    if (std::memcmp(&x, &y, sizeof x) != 0) return false;
+  }
+  return true;
+}
+
+ResidualSettings ResidualSettingsOf(const CeresSpec& cs) {
+  return ResidualSettings{cs.decay_time, cs.sample_every, cs.weight_tracking,
+                          cs.weight_saturation, cs.weight_f2};
+}
+
+/// The archive's decision vector: the six gains in registry order ("no cap" is +inf).
+std::vector<double> DecisionVector(const Gains& g) {
+  std::vector<double> x(kNumGains);
+  for (int i = 0; i < kNumGains; ++i) x[i] = GainAt(g, i);
+  return x;
+}
+
+}  // namespace
+
+TuningProblem::TuningProblem(const Config& config, const Batch& batch, int threads,
+                             Journal* journal)
+    : TuningProblem(
+          config,
+          [&batch, &config, threads](const Gains& g, bool want_residuals) {
+            const ResidualSettings rs = ResidualSettingsOf(config.tuner.ceres);
+            return ringtune::Evaluate(batch, config.aggregation, g, threads,
+                                      want_residuals ? &rs : nullptr);
+          },
+          static_cast<long>(batch.size()) *
+              batch.ResidualsPerScenario(ResidualSettingsOf(config.tuner.ceres)),
+          threads, journal) {}
+
+TuningProblem::TuningProblem(const Config& config, Evaluator evaluator, long residual_count,
+                             int threads, Journal* journal)
+    : config_(config),
+      evaluator_(std::move(evaluator)),
+      residual_count_(residual_count),
+      threads_(threads),
+      journal_(journal),
+      space_(config.tuner, config.gains),
+      scoring_(config.tuner),
+      residual_settings_(ResidualSettingsOf(config.tuner.ceres)) {
+  // The baseline: scored once, not counted, not archived; its objectives set the scales.
+  baseline_ = evaluator_(config.tuner.baseline, false);
+  baseline_.gains = config.tuner.baseline;
+  scoring_.Score(&baseline_);
+  scoring_.SetScales(baseline_);
+}
+
+Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
+  if (stop_.requested()) throw StopRequest{StopReason::kInterrupted};
+  if (next_id_ >= budget()) throw StopRequest{StopReason::kBudget};
+  const long id = next_id_;
+
+  Evaluation r;
+  bool replayed = false;
+  if (journal_ != nullptr && static_cast<size_t>(id) < journal_->replay().size()) {
+    const nlohmann::json& rec = journal_->replay()[id];
+    const Gains jg = GainsFromJson(rec.at("gains"), Gains{}, "journal");
+    if (!SameBits(jg, gains) || (want_residuals && !rec.contains("residuals"))) {
+      throw ResumeError("cannot resume: journal '" + journal_->path() +
+                        "' does not match this run at evaluation " + std::to_string(id) +
+                        "; rerun without --resume");
+    }
+    r.aggregate = rec.at("aggregate").get<std::vector<double>>();
+    r.settled = rec.at("settled").get<long>();
+    r.diverged = rec.at("diverged").get<long>();
+    if (rec.contains("residuals")) r.residuals = rec.at("residuals").get<std::vector<double>>();
+    replayed = true;
+    ++replayed_;
+  } else {
+    r = evaluator_(gains, want_residuals);
+  }
+  r.id = id;
+  r.gains = gains;
+  scoring_.Score(&r);
+  if (!want_residuals) r.residuals.clear();
+  if (journal_ != nullptr && !replayed) journal_->Append(RecordJson(r));
+  ++next_id_;
+
+  ArchiveEntry entry;
+  entry.x = DecisionVector(gains);
+  entry.f = r.objectives;
+  entry.id = id;
+  entry.feasible = r.feasible;
+  entry.violation = r.violation;
+  if (r.diverged > 0) entry.flags.push_back("diverged:" + std::to_string(r.diverged));
+  if (!r.feasible) entry.flags.push_back("infeasible");
+  if (archive_.Insert(entry)) {
+    // Keep the full evaluation of every archived entry (without its residuals), and only those.
+    std::map<long, Evaluation> kept;
+    for (const ArchiveEntry& e : archive_.entries()) {
+      if (e.id == id) {
+        Evaluation stored = r;
+        stored.residuals.clear();
+        kept.emplace(id, std::move(stored));
+      } else {
+        kept.emplace(e.id, std::move(front_.at(e.id)));
+      }
+    }
+    front_.swap(kept);
+  }
+  if (on_evaluation) on_evaluation(*this, r);
+  return r;
+}
+
+double TuningProblem::Scalarize(const Evaluation& r, const std::vector<double>& w, double rho,
+                                bool penalize) const {
+  double g = AugmentedChebyshev(Normalized(r.objectives), w, rho);
+  if (penalize) g += 100.0 * r.violation;
+  // Objectives are finite by construction (penalties); keep the optimiser's input finite.
+  return std::isfinite(g) ? g : std::numeric_limits<double>::max();
+}
+
+double TuningProblem::Hypervolume() const {
+  std::vector<std::vector<double>> pts;
+  for (const ArchiveEntry& e : archive_.entries()) {
+    if (e.feasible) pts.push_back(Normalized(e.f));
+  }
+  if (pts.empty()) return 0.0;
+  return ringtune::Hypervolume(
+      pts, std::vector<double>(config_.tuner.objectives.size(), kHypervolumeReference));
+}
+
+}  // namespace ringtune

@@ -1,0 +1,98 @@
+#include "ringtune/tune/tune.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "ringtune/config/version.h"
+
+namespace ringtune {
+
+TuneOutcome RunTune(TuningProblem* problem) {
+  const TunerSpec& t = problem->config().tuner;
+  TuneOutcome out;
+  const int n = problem->space().dim();
+  const bool ceres_on = t.ceres.enabled && std::find(t.drivers.begin(), t.drivers.end(),
+                                                     DriverKind::kCeres) != t.drivers.end();
+  const long ceres_share =
+      ceres_on ? std::min(problem->budget() / 4, (2L * n + 2) * (t.ceres.max_iterations + 1)) : 0;
+  for (const DriverKind kind : t.drivers) {
+    long share = 0;
+    Gains start = t.baseline;
+    if (kind == DriverKind::kNlopt) {
+      share = problem->remaining() - (ceres_on ? ceres_share : 0);
+      if (share <= 0) continue;
+    } else {
+      if (!ceres_on) continue;
+      const int knee = KneeOf(*problem);
+      if (knee >= 0) start = problem->front_record(problem->archive().entries()[knee].id).gains;
+      share = std::min(ceres_share, problem->remaining());
+      if (share < 2L * n + 2) continue;
+    }
+    const DriverResult r = MakeDriver(kind)->Run(problem, start, share);
+    out.runs.insert(out.runs.end(), r.runs.begin(), r.runs.end());
+    if (r.stop == StopReason::kInterrupted) {
+      out.partial = true;
+      out.stop = r.stop;
+      break;
+    }
+    if (r.stop == StopReason::kBudget) out.stop = r.stop;
+  }
+  return out;
+}
+
+int KneeOf(const TuningProblem& problem) {
+  std::vector<std::vector<double>> pts;
+  std::vector<int> index;
+  const auto& entries = problem.archive().entries();
+  for (size_t i = 0; i < entries.size(); ++i) {
+    if (!entries[i].feasible) continue;
+    pts.push_back(problem.Normalized(entries[i].f));
+    index.push_back(static_cast<int>(i));
+  }
+  const int k = KneeIndex(pts);
+  return k < 0 ? -1 : index[k];
+}
+
+TuneSummary Summarize(const TuningProblem& p, const TuneOutcome& outcome, int threads) {
+  TuneSummary s;
+  s.config = p.config();
+  s.threads = threads;
+  s.evaluations = p.evaluations();
+  s.replayed = p.replayed();
+  s.wall_time_s = outcome.wall_time_s;
+  s.partial = outcome.partial;
+  s.stop = outcome.stop;
+  s.baseline = p.baseline();
+  s.scales = p.scales();
+  for (const ArchiveEntry& e : p.archive().entries()) {
+    FrontPoint point;
+    point.record = p.front_record(e.id);
+    point.normalized = p.Normalized(e.f);
+    point.dominates_baseline = Dominates(e.f, s.baseline.objectives);
+    point.flags = e.flags;
+    s.front.push_back(std::move(point));
+  }
+  s.knee = KneeOf(p);
+  s.hypervolume = p.Hypervolume();
+  s.runs = outcome.runs;
+  return s;
+}
+
+TuneSummary Tune(const Config& config, const TuneOptions& options) {
+  const int threads = options.threads > 0 ? options.threads : DefaultThreads();
+  const Batch batch(config);
+  const auto t0 = std::chrono::steady_clock::now();
+  TuningProblem problem(config, batch, threads, options.journal);
+  problem.set_stop_token(options.stop);
+  problem.on_evaluation = options.on_evaluation;
+  TuneOutcome outcome = RunTune(&problem);
+  outcome.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return Summarize(problem, outcome, threads);
+}
+
+nlohmann::json JournalHeader(const Config& config) {
+  return {{"journal", "ringtune.journal/1"}, {"config", config.resolved}, {"tool", ToolJson()}};
+}
+
+}  // namespace ringtune
