@@ -39,5 +39,5 @@
 #include "ringtune/tune/problem.h"
 #include "ringtune/tune/sanity.h"
 #include "ringtune/tune/tune.h"
-#include "ringtune/report/io.h"
+#include "ringtune/config/io.h"
 #include "ringtune/report/report.h"

@@ -13,6 +13,11 @@
 
 namespace ringtune {
 
+std::vector<std::string> InputsOf(const std::string& source) {
+  if (source.rfind("builtin:", 0) == 0) return {};
+  return {source};
+}
+
 int RunCli(int argc, char** argv) {
   CLI::App app{"ringtune: gain tuning for ring-formation flight control"};
   app.require_subcommand(1);
@@ -41,6 +46,9 @@ int RunCli(int argc, char** argv) {
     std::fprintf(stderr, "ringtune: config error: %s\n", e.what());
     return kExitUsage;
   } catch (const UsageError& e) {
+    std::fprintf(stderr, "ringtune: %s\n", e.what());
+    return kExitUsage;
+  } catch (const OutputError& e) {
     std::fprintf(stderr, "ringtune: %s\n", e.what());
     return kExitUsage;
   } catch (const ResumeError& e) {

@@ -20,8 +20,9 @@ namespace {
 
 int Run(const SearchRunOptions& o) {
   const Config config = LoadSearchConfig(o);
-  const std::string out = o.out.empty() ? "results/" + config.name + "-compare.json" : o.out;
-  CheckWritable(out);
+  const std::string out =
+      o.out.empty() ? "results/" + SafeStem(config.name) + "-compare.json" : o.out;
+  CheckWritable(out, InputsOf(o.config), "--out");
   TuneOptions options;
   options.threads = ThreadsOf(o);
   const CompareSummary summary =

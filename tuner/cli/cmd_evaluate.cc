@@ -98,7 +98,7 @@ int Run(const EvaluateOptions& o) {
   if (o.stdin_mode) return RunStdin(config, batch, threads);
 
   const Gains gains = ParseGainsList(o.gains, config.gains);
-  if (!o.json.empty()) CheckWritable(o.json);
+  if (!o.json.empty()) CheckWritable(o.json, InputsOf(o.config), "--json");
   const Evaluation e = Evaluate(batch, config.aggregation, gains, threads);
   std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", config.name,
                          batch.size(), e.settled, e.diverged, threads)
@@ -121,6 +121,7 @@ struct ScenariosOptions {
 
 int RunScenarios(const ScenariosOptions& o) {
   const Config config = LoadConfig(o.config, o.sets);
+  if (!o.json.empty()) CheckWritable(o.json, InputsOf(o.config), "--json");
   const std::vector<ScenarioSpec> list = ResolveScenarios(config);
   std::fputs(fmt::format("{}: {} scenarios\n", config.name, list.size()).c_str(), stdout);
   std::fputs(ScenarioTable(list).c_str(), stdout);

@@ -28,7 +28,7 @@
 
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
-#include "ringtune/report/io.h"
+#include "ringtune/config/io.h"
 #include "ringtune/eval/trace.h"
 
 extern char** environ;

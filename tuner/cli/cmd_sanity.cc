@@ -27,7 +27,7 @@ struct SanityOptions {
 
 int Run(const SanityOptions& o) {
   const Config config = LoadConfig(o.config, o.sets);
-  if (!o.out.empty()) CheckWritable(o.out);
+  if (!o.out.empty()) CheckWritable(o.out, InputsOf(o.config), "--out");
   TuneOptions options;
   options.threads = o.threads > 0 ? o.threads : DefaultThreads();
   const SanitySummary summary = Sanity(config, options);

@@ -56,8 +56,14 @@ std::string Summary(const Config& config, const Plant& plant, const SimStatus& s
 
 int Run(const SimulateOptions& o) {
   const Config config = LoadConfig(o.config, o.sets);
-  if (!o.csv.empty()) CheckWritable(o.csv);
-  if (!o.json.empty()) CheckWritable(o.json);
+  const std::vector<std::string> inputs = InputsOf(o.config);
+  if (!o.csv.empty()) CheckWritable(o.csv, inputs, "--csv");
+  if (!o.json.empty()) {
+    if (o.json == o.csv) throw OutputError("--json and --csv name the same file '" + o.csv + "'");
+    std::vector<std::string> others = inputs;
+    if (!o.csv.empty()) others.push_back(o.csv);
+    CheckWritable(o.json, others, "--json");
+  }
 
   const Plant plant = MakePlant(config, BaseScenario(config));
   MetricsAccumulator metrics(

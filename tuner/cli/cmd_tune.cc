@@ -1,5 +1,7 @@
-// ringtune tune CONFIG [--out FILE] [--threads N] [--budget N] [--seed S] [--resume] [--set k=v]
+// ringtune tune CONFIG [--out FILE] [--threads N] [--budget N] [--seed S] [--resume|--force]
+//               [--set k=v]
 #include <fmt/format.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -21,12 +23,64 @@ namespace {
 
 struct TuneCommandOptions : SearchRunOptions {
   bool resume = false;
+  bool force = false;
 };
 
-/// Set by the SIGINT handler; the library sees it through a StopToken.
-std::atomic<bool> g_sigint{false};
+/// Set by the SIGINT, SIGTERM and SIGHUP handler; the library sees it through a StopToken.
+std::atomic<bool> g_stop{false};
+/// The signal that set g_stop.
+std::atomic<int> g_signal{0};
 
-extern "C" void OnSigint(int) { g_sigint.store(true); }
+extern "C" void OnStopSignal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+/// Installs OnStopSignal for SIGINT, SIGTERM and SIGHUP, and restores the previous handlers.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop.store(false);
+    g_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = OnStopSignal;
+    sigemptyset(&sa.sa_mask);
+    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &sa, &previous_[i]);
+  }
+  ~StopSignals() {
+    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &previous_[i], nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+  /// 128 + the signal that stopped the run (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
+  static int ExitStatus() {
+    const int sig = g_signal.load();
+    return sig > 0 ? 128 + sig : kExitInterrupted;
+  }
+
+ private:
+  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction previous_[3];
+};
+
+/// The default report path results/<stem>-<UTC time>[-N].json: the first whose report and
+/// journal are both absent, the journal reserved with O_EXCL so that two runs started in the
+/// same second get different names.
+std::string DefaultReportPath(const Config& config, const std::string& stamp) {
+  const std::string base = "results/" + SafeStem(config.name) + "-" + stamp;
+  for (int n = 1; n < 1000; ++n) {
+    const std::string out = base + (n == 1 ? "" : "-" + std::to_string(n)) + ".json";
+    if (::access(out.c_str(), F_OK) == 0) continue;
+    const int fd = ::open((out + ".journal").c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::close(fd);
+      return out;
+    }
+    if (errno != EEXIST) return out;  // let the writability check report the real error
+  }
+  throw OutputError("no free default report name under " + base + "-N.json; use --out");
+}
 
 std::string UtcStamp() {
   const std::time_t now = std::time(nullptr);
@@ -94,19 +148,23 @@ int Run(const TuneCommandOptions& o) {
   if (o.resume && o.out.empty()) {
     throw UsageError("--resume needs --out FILE (the journal FILE.journal is next to it)");
   }
-  const std::string out = o.out.empty() ? "results/" + config.name + "-" + UtcStamp() + ".json"
-                                        : o.out;
-  CheckWritable(out);  // before any work
+  // Signals stop the run from here on: before the journal and before any simulation.
+  StopSignals signals;
+  const std::vector<std::string> inputs = InputsOf(o.config);
+  if (!o.out.empty()) CheckOutputPath(o.out, inputs, "--out");
+  const std::string out = o.out.empty() ? DefaultReportPath(config, UtcStamp()) : o.out;
+  CheckWritable(out, inputs, "--out");  // before any work
+  CheckOutputPath(out + ".journal", inputs, "journal");
   const int threads = ThreadsOf(o);
 
-  // The journal header pins what a resume must match.
-  Journal journal(out + ".journal", JournalHeader(config), o.resume);
+  // The journal header pins what a resume must match. It is locked until the run ends.
+  Journal journal(out + ".journal", JournalHeader(config), o.resume, o.force);
 
   Progress progress(config.tuner.progress_every);
   TuneOptions options;
   options.threads = threads;
   options.journal = &journal;
-  options.stop = StopToken(&g_sigint);
+  options.stop = StopToken(&g_stop);
   options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { progress.Update(p, r); };
   std::string objectives;
   for (const std::string& n : config.tuner.objectives) objectives += (objectives.empty() ? "" : "/") + n;
@@ -121,10 +179,7 @@ int Run(const TuneCommandOptions& o) {
                         : "",
                objectives.c_str());
 
-  g_sigint.store(false);
-  auto previous = std::signal(SIGINT, OnSigint);
   const TuneSummary summary = Tune(config, options);
-  std::signal(SIGINT, previous);
   progress.Finish();
 
   WriteFileAtomic(out, TuneReportJson(summary).dump(2) + "\n");
@@ -135,7 +190,7 @@ int Run(const TuneCommandOptions& o) {
                  .c_str(),
              stdout);
   std::fflush(stdout);
-  return summary.partial ? kExitInterrupted : kExitOk;
+  return summary.partial ? StopSignals::ExitStatus() : kExitOk;
 }
 
 }  // namespace
@@ -170,6 +225,9 @@ void AddTuneCommand(CLI::App* app, int* status) {
   AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-<UTC time>.json)",
                       "Total evaluations (overrides tuner.budget)");
   cmd->add_flag("--resume", o->resume, "Replay FILE.journal and continue an interrupted run");
+  cmd->add_flag("--force", o->force,
+                "Start over even if FILE.journal holds an earlier run (it is replaced)");
+  cmd->get_option("--resume")->excludes(cmd->get_option("--force"));
   cmd->callback([o, status]() { *status = Run(*o); });
 }
 

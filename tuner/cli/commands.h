@@ -45,6 +45,9 @@ void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& 
 /// Loads the config with --set applied, then --budget and --seed as typed edits.
 struct Config;
 Config LoadSearchConfig(const SearchRunOptions& o);
+/// The input files of a run reading config `source` (none for builtin:NAME): what no output
+/// may overwrite.
+std::vector<std::string> InputsOf(const std::string& source);
 /// The thread count to use: --threads, else DefaultThreads().
 int ThreadsOf(const SearchRunOptions& o);
 

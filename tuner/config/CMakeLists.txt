@@ -8,7 +8,7 @@ add_custom_command(OUTPUT ${RINGTUNE_EMBEDDED}
   DEPENDS ${RINGTUNE_CONFIG_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_configs.cmake
   COMMENT "Embedding configs/*.json")
 
-ringtune_add_library(config builtin.cc config_io.cc gains.cc json_text.cc load.cc overrides.cc
+ringtune_add_library(config builtin.cc config_io.cc gains.cc io.cc json_text.cc load.cc overrides.cc
   validate.cc version.cc ${RINGTUNE_EMBEDDED})
 target_link_libraries(ringtune_config PUBLIC ringtune_objectives nlohmann_json::nlohmann_json
   PRIVATE NLopt::nlopt)

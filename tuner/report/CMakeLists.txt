@@ -1,4 +1,4 @@
 # ringtune::report: the only code that writes JSON reports (from typed summaries), the text
 # tables, and atomic file output.
-ringtune_add_library(report io.cc report.cc)
+ringtune_add_library(report report.cc)
 target_link_libraries(ringtune_report PUBLIC ringtune_tune PRIVATE fmt::fmt)

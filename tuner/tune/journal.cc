@@ -1,25 +1,85 @@
 #include "ringtune/tune/journal.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <cstdlib>
 #include <fstream>
-#include <iterator>
+#include <sstream>
 
 #include "ringtune/config/errors.h"
 
 namespace ringtune {
 
 
-Journal::Journal(const std::string& path, const nlohmann::json& header, bool resume)
+namespace {
+
+/// The pid holding a flock on the file with inode `ino`, from /proc/locks, or -1.
+long LockHolder(ino_t ino) {
+  std::ifstream locks("/proc/locks");
+  std::string line;
+  while (std::getline(locks, line)) {
+    // "1: FLOCK  ADVISORY  WRITE 12345 08:01:1234567 0 EOF"
+    std::istringstream in(line);
+    std::string n, kind, mode, access, dev_ino;
+    long pid = -1;
+    if (!(in >> n >> kind >> mode >> access >> pid >> dev_ino) || kind != "FLOCK") continue;
+    const size_t colon = dev_ino.rfind(':');
+    if (colon == std::string::npos) continue;
+    if (std::strtoull(dev_ino.c_str() + colon + 1, nullptr, 10) == ino) return pid;
+  }
+  return -1;
+}
+
+/// Closes the descriptor unless released (the constructor may throw after opening it).
+struct FdGuard {
+  int fd;
+  ~FdGuard() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace
+
+Journal::Journal(const std::string& path, const nlohmann::json& header, bool resume, bool force)
     : path_(path) {
-  if (resume) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      throw IoError("cannot resume: cannot read journal '" + path + "': " + std::strerror(errno));
+  // Never through a symlink, never a new file on resume, and locked for the whole run.
+  const int flags = O_RDWR | O_NOFOLLOW | O_CLOEXEC | (resume ? 0 : O_CREAT);
+  FdGuard fd{::open(path.c_str(), flags, 0644)};
+  if (fd.fd < 0) {
+    if (errno == ELOOP) {
+      throw OutputError("journal '" + path + "' is a symlink (ringtune does not write through "
+                        "links); refusing to use it");
     }
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    throw IoError((resume ? "cannot resume: cannot read journal '" : "cannot write journal '") +
+                  path + "': " + std::strerror(errno));
+  }
+  struct stat st;
+  if (::fstat(fd.fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    throw OutputError("journal '" + path + "' is not a regular file; refusing to use it");
+  }
+  if (::flock(fd.fd, LOCK_EX | LOCK_NB) != 0) {
+    const long holder = LockHolder(st.st_ino);
+    throw OutputError("journal '" + path + "' is in use by another ringtune run" +
+                      (holder > 0 ? " (pid " + std::to_string(holder) + ")" : std::string()) +
+                      "; wait for it to finish or choose another --out");
+  }
+  if (resume) {
+    std::string text;
+    char buf[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(fd.fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        throw IoError("cannot resume: cannot read journal '" + path + "': " + std::strerror(errno));
+      }
+      if (n == 0) break;
+      text.append(buf, static_cast<size_t>(n));
+    }
     size_t good = 0;  // bytes of complete, valid lines
     size_t start = 0;
     bool first = true;
@@ -35,8 +95,8 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
       if (first) {
         if (rec != header) {
           throw ResumeError("cannot resume: journal '" + path +
-                           "' was written by a different config, seed, budget or ringtune build; rerun "
-                           "without --resume");
+                            "' was written by a different config, seed, budget or ringtune "
+                            "build; rerun without --resume");
         }
         first = false;
       } else {
@@ -48,17 +108,25 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
     if (first) {
       throw ResumeError("cannot resume: journal '" + path + "' has no header line");
     }
-    if (::truncate(path.c_str(), static_cast<off_t>(good)) != 0) {
+    if (::ftruncate(fd.fd, static_cast<off_t>(good)) != 0) {
       throw IoError("cannot resume: cannot truncate journal '" + path + "': " +
                     std::strerror(errno));
     }
-    file_ = std::fopen(path.c_str(), "ab");
   } else {
-    file_ = std::fopen(path.c_str(), "wb");
+    if (st.st_size > 0 && !force) {
+      throw OutputError("journal '" + path + "' already exists (" + std::to_string(st.st_size) +
+                        " bytes of an earlier run); --resume continues that run, --force "
+                        "starts over");
+    }
+    if (::ftruncate(fd.fd, 0) != 0) {
+      throw IoError("cannot write journal '" + path + "': " + std::strerror(errno));
+    }
   }
+  file_ = ::fdopen(fd.fd, "a");
   if (file_ == nullptr) {
     throw IoError("cannot write journal '" + path + "': " + std::strerror(errno));
   }
+  fd.fd = -1;  // file_ owns it now; the lock goes with it
   if (!resume) Append(header);
 }
 

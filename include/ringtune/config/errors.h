@@ -1,6 +1,7 @@
 // The library's error types. Every ringtune library throws only these (and std::bad_alloc);
 // each what() is the whole message, ready to show a person. A front end maps them to its own
-// conventions (the ringtune CLI: ConfigError and ResumeError exit 2, IoError exits 1).
+// conventions (the ringtune CLI: ConfigError, OutputError and ResumeError exit 2, IoError
+// exits 1).
 #pragma once
 
 #include <stdexcept>
@@ -25,6 +26,14 @@ class ConfigError : public Error {
 class IoError : public Error {
  public:
   explicit IoError(const std::string& what) : Error(what) {}
+};
+
+/// An output path that ringtune refuses to write: not a regular file (a directory, a device,
+/// a FIFO, a socket, a symlink), an input of the same run, or a journal that is in use by
+/// another run or would be clobbered. Nothing was written.
+class OutputError : public Error {
+ public:
+  explicit OutputError(const std::string& what) : Error(what) {}
 };
 
 /// A journal cannot be resumed by this run: a different config, seed, budget or build, or a

@@ -13,7 +13,7 @@
 #include "ringtune/config/version.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/trace.h"
-#include "ringtune/report/io.h"
+#include "ringtune/config/io.h"
 #include "ringtune/tune/compare.h"
 #include "ringtune/tune/sanity.h"
 #include "ringtune/tune/tune.h"

@@ -13,10 +13,13 @@ namespace ringtune {
 /// last line (a kill mid-write) is dropped on replay.
 class Journal {
  public:
-  /// Opens `path`. With resume, loads its records (checking the header against `header`:
-  /// ResumeError if it differs) and truncates a torn last line; without, starts a new file
-  /// with `header`. IoError if the file cannot be read or written.
-  Journal(const std::string& path, const nlohmann::json& header, bool resume);
+  /// Opens `path` and holds an exclusive lock (flock) on it until destroyed: a second run on
+  /// the same journal gets OutputError naming the holder's pid. With resume, loads its records
+  /// (checking the header against `header`: ResumeError if it differs) and truncates a torn
+  /// last line. Without, starts a new file with `header`, refusing (OutputError) to clobber an
+  /// existing non-empty journal unless `force`. A symlink or a file that is not regular is
+  /// refused (OutputError). IoError if the file cannot be read or written.
+  Journal(const std::string& path, const nlohmann::json& header, bool resume, bool force = false);
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;

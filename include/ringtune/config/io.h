@@ -1,0 +1,39 @@
+// File output: one path policy for every file ringtune writes, and writes that never leave a
+// half-written file behind.
+//
+// The policy. An output path must be absent or a regular file. ringtune refuses (OutputError,
+// before any work) a path that is a directory, a device, a FIFO, a socket or a symlink (it
+// never writes through a symlink: the link would be replaced and its target left stale), and a
+// path that is an input of the same run (the same file, however it is spelled). Names derived
+// from config text go through SafeStem() first, so a config cannot choose where its report goes.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ringtune/config/errors.h"
+
+namespace ringtune {
+
+/// A file-name stem from text a user wrote (a config's name): letters, digits, '.', '_' and
+/// '-' are kept, every other byte becomes '_', leading dots are dropped, at most 64 bytes;
+/// "config" if nothing is left. So "../../victim.txt\0" gives "_.._victim.txt_".
+std::string SafeStem(const std::string& text);
+
+/// Throws OutputError if `path` breaks the policy above; `inputs` are the run's input files
+/// (paths that do not exist are ignored). `what` names the option in messages ("--out").
+void CheckOutputPath(const std::string& path, const std::vector<std::string>& inputs = {},
+                     const std::string& what = "output");
+
+/// CheckOutputPath(), then IoError if a file cannot be created in the directory of `path`
+/// (checked before a long run starts, by creating and removing a probe file).
+void CheckWritable(const std::string& path, const std::vector<std::string>& inputs = {},
+                   const std::string& what = "output");
+
+/// Writes `content` to `path` atomically: to a temporary file in the same directory, flushed
+/// and fsync'ed, then renamed over `path`. The path policy is checked again just before the
+/// rename. On failure the temporary is removed, any previous `path` is untouched, and IoError
+/// (or OutputError) is thrown.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+}  // namespace ringtune
