@@ -2,7 +2,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -32,6 +34,13 @@ int RunCli(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    // Every command's stdout is checked: a full disk or a closed pipe is a failure, not a
+    // silent success.
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "ringtune: cannot write to stdout%s\n",
+                   errno != 0 ? (std::string(": ") + std::strerror(errno)).c_str() : "");
+      return kExitFailure;
+    }
     return status;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

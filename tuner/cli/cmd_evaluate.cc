@@ -3,11 +3,15 @@
 // ringtune scenarios CONFIG [--json FILE]
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
-#include <iostream>
+#include <cstring>
+#include <limits>
 #include <memory>
 
 #include "ringtune/config/config.h"
+#include "ringtune/config/json.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/report/report.h"
@@ -25,13 +29,37 @@ Gains ParseGainsList(const std::string& text, const Gains& base) {
                                                                            : comma - start);
     const size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0) {
-      throw UsageError("--gains: '" + item + "' must be NAME=VALUE (e.g. mu1=10,mu2=2)");
+      throw UsageError("--gains: '" + Clip(item) + "' must be NAME=VALUE (e.g. mu1=10,mu2=2)");
     }
     const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
-    char* end = nullptr;
-    const double x = std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size()) {
-      throw UsageError("--gains: " + name + "=" + value + ": '" + value + "' is not a number");
+    const std::string where = "--gains: " + Clip(name + "=" + value);
+    if (obj.contains(name)) throw UsageError("--gains: " + Clip(name) + " is given twice");
+    // A JSON number: no hex, no "inf", no leading '+', nothing after it.
+    nlohmann::json x;
+    try {
+      x = ParseJsonText(value, where);
+    } catch (const ConfigError&) {
+      x = nullptr;
+    }
+    if (value.empty() || !x.is_number()) {
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(value.c_str(), &end);
+      if (!value.empty() && end == value.c_str() + value.size() && errno == ERANGE &&
+          std::isinf(v) && value.find_first_of("xXnN") == std::string::npos) {
+        throw UsageError(where + ": " + Clip(value) +
+                         " must be a finite number (too large for a double)");
+      }
+      throw UsageError(where + ": '" + Clip(value) + "' is not a number");
+    }
+    // JSON parsers read a number too small for a double as 0 (or a subnormal): refuse it.
+    const double v = x.get<double>();
+    const size_t e = value.find_first_of("eE");
+    const bool nonzero_digits =
+        value.substr(0, e).find_first_of("123456789") != std::string::npos;
+    if (nonzero_digits && std::fabs(v) < std::numeric_limits<double>::min()) {
+      throw UsageError(where + ": " + Clip(value) + " is too small for a double (it would be " +
+                       "read as " + ShowNumber(v) + ")");
     }
     obj[name] = x;
     if (comma == std::string::npos) break;
@@ -55,37 +83,53 @@ struct EvaluateOptions {
   bool stdin_mode = false;
 };
 
+/// Reads one line (without its '\n') of at most `max` bytes; a longer line is read to its
+/// end, dropped and reported through *too_long. False at the end of the input.
+bool ReadLine(std::FILE* in, std::string* line, size_t max, bool* too_long) {
+  line->clear();
+  *too_long = false;
+  int c;
+  bool any = false;
+  while ((c = std::fgetc(in)) != EOF) {
+    any = true;
+    if (c == '\n') return true;
+    if (line->size() < max) {
+      line->push_back(static_cast<char>(c));
+    } else {
+      *too_long = true;
+    }
+  }
+  return any;
+}
+
+/// Writes a whole line to stdout and flushes it; IoError if stdout refuses it (a full disk, a
+/// closed pipe).
+void PutLine(const std::string& text) {
+  if (std::fputs(text.c_str(), stdout) == EOF || std::fflush(stdout) != 0) {
+    throw IoError(std::string("cannot write to stdout: ") + std::strerror(errno));
+  }
+}
+
 int RunStdin(const Config& config, const Batch& batch, int threads) {
   std::string line;
+  bool too_long = false;
   long n = 0;
-  while (std::getline(std::cin, line)) {
+  while (ReadLine(stdin, &line, kMaxJsonInputBytes, &too_long)) {
     ++n;  // physical line number, blank lines included
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (!too_long && line.find_first_not_of(" \t\r") == std::string::npos) continue;
     nlohmann::json result;
     result["line"] = n;
+    const std::string where = "stdin line " + std::to_string(n);
     try {
-      nlohmann::json obj;
-      try {
-        obj = nlohmann::json::parse(line);
-      } catch (const nlohmann::json::exception& e) {
-        throw ConfigError("stdin line " + std::to_string(n) + ": not valid JSON");
-      }
-      const std::string where = "stdin line " + std::to_string(n);
-      if (!obj.is_object()) throw ConfigError(where + ": " + Show(obj) + " must be an object");
-      Gains g;
-      try {
-        g = GainsFromJson(obj, config.gains, "");
-      } catch (const ConfigError& e) {
-        throw ConfigError(where + ": " + e.what());
-      }
-      const nlohmann::json line = EvaluationLineJson(Evaluate(batch, config.aggregation, g, threads));
-      result.update(line);
+      if (too_long) throw ConfigError(where + ": longer than the limit of 64 MiB");
+      const Gains g = GainsFromJsonText(line, config.gains, where);
+      result.update(EvaluationLineJson(Evaluate(batch, config.aggregation, g, threads)));
     } catch (const ConfigError& e) {
       result["error"] = e.what();
     }
-    std::fputs((result.dump() + "\n").c_str(), stdout);
-    std::fflush(stdout);
+    PutLine(result.dump() + "\n");
   }
+  if (std::ferror(stdin)) throw IoError(std::string("cannot read stdin: ") + std::strerror(errno));
   return kExitOk;
 }
 

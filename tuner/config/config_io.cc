@@ -1,5 +1,7 @@
 #include "ringtune/config/config_io.h"
 
+#include "ringtune/config/json.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -86,7 +88,7 @@ JsonReader::JsonReader(const nlohmann::json* object, std::string path)
     : object_(object), path_(std::move(path)) {}
 
 std::string JsonReader::PathOf(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
+  return path_.empty() ? Clip(key) : path_ + "." + Clip(key);
 }
 
 bool JsonReader::Has(const std::string& key) const {

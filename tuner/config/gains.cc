@@ -3,6 +3,7 @@
 
 #include "ringtune/config/config.h"
 #include "ringtune/config/config_io.h"
+#include "ringtune/config/json.h"
 #include "tuner/config/sections.h"
 
 namespace ringtune {
@@ -38,6 +39,21 @@ Gains GainsFromJson(const nlohmann::json& object, const Gains& base, const std::
   VisitGains(&reader, &g);
   reader.Finish();
   return g;
+}
+
+Gains GainsFromJsonText(const std::string& text, const Gains& base, const std::string& where) {
+  nlohmann::json obj;
+  try {
+    obj = ParseJsonText(text, where);
+  } catch (const JsonSyntaxError&) {
+    throw JsonSyntaxError(where + ": not valid JSON");
+  }
+  if (!obj.is_object()) throw ConfigError(where + ": " + Show(obj) + " must be an object");
+  try {
+    return GainsFromJson(obj, base, "");
+  } catch (const ConfigError& e) {
+    throw ConfigError(where + ": " + e.what());
+  }
 }
 
 nlohmann::json GainsJson(const Gains& gains) {

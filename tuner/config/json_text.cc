@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ringtune/config/config_io.h"
+#include "ringtune/config/json.h"
 
 namespace ringtune {
 
@@ -54,7 +55,7 @@ std::string ValidUtf8(const std::string& s) {
 }
 
 /// Configs are small; this bound stops `ringtune simulate /dev/zero` from eating the memory.
-constexpr std::streamsize kMaxConfigBytes = 64 << 20;
+constexpr std::streamsize kMaxConfigBytes = static_cast<std::streamsize>(kMaxJsonInputBytes);
 
 std::string ReadFile(const std::string& path) {
   struct stat st;
@@ -163,6 +164,15 @@ class JsonScanner {
 /// path.
 nlohmann::json ParseJson(const std::string& text, const std::string& origin,
                          const std::string& base) {
+  const size_t nul = text.find('\0');
+  if (nul != std::string::npos) {
+    throw ConfigError(origin + ": contains a NUL byte at offset " + std::to_string(nul) +
+                      " (JSON text has none)");
+  }
+  if (text.size() > kMaxJsonInputBytes) {
+    throw ConfigError(origin + ": " + std::to_string(text.size()) + " bytes, more than the " +
+                      "limit of 64 MiB");
+  }
   JsonScanner scanner(origin, base);
   try {
     return nlohmann::json::parse(
@@ -179,6 +189,31 @@ nlohmann::json ParseJson(const std::string& text, const std::string& origin,
     throw ConfigError((path.empty() ? origin : path) + ": " + token +
                       " must be a finite number (too large for a double)");
   }
+}
+
+nlohmann::json ParseJsonText(const std::string& text, const std::string& origin) {
+  try {
+    return ParseJson(text, origin, "");
+  } catch (const JsonSyntaxError&) {
+    throw;
+  } catch (const ConfigError& e) {
+    // Every message starts with the origin (the scanner names only the path of a number).
+    const std::string what = e.what();
+    if (what.rfind(origin + ":", 0) == 0) throw;
+    throw ConfigError(origin + ": " + what);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw JsonSyntaxError(ValidUtf8(origin + ": not valid JSON: " + CleanJsonError(e.what()) +
+                                    NonFiniteLiteralHint(text, e.byte)));
+  } catch (const nlohmann::json::exception& e) {
+    throw JsonSyntaxError(ValidUtf8(origin + ": not valid JSON: " + CleanJsonError(e.what())));
+  }
+}
+
+std::string Clip(const std::string& text, size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  size_t cut = max_bytes > 3 ? max_bytes - 3 : 0;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "...";
 }
 
 std::string StemOf(const std::string& source) {

@@ -3,6 +3,7 @@
 
 #include "ringtune/config/config.h"
 #include "ringtune/config/config_io.h"
+#include "ringtune/config/json.h"
 #include "tuner/config/json_text.h"
 
 namespace ringtune {
@@ -12,17 +13,17 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
   const nlohmann::json* defaults = &kDefaults;
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ConfigError("--set " + assignment + ": expected path=value");
+    throw ConfigError("--set " + Clip(assignment) + ": expected path=value");
   }
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   if (ValidUtf8(assignment) != assignment) {
-    throw ConfigError("--set " + ValidUtf8(path) + ": not valid UTF-8");
+    throw ConfigError("--set " + Clip(ValidUtf8(path)) + ": not valid UTF-8");
   }
   nlohmann::json value;
   try {
     // Messages about the value name it by the path as written after --set.
-    value = ParseJson(text, "--set " + path, path);
+    value = ParseJson(text, "--set " + Clip(path), path);
   } catch (const nlohmann::json::exception&) {
     value = text;  // a bare word such as sturn
   }
@@ -33,13 +34,13 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
     const size_t dot = path.find('.', start);
     const std::string seg = path.substr(start, dot == std::string::npos ? std::string::npos
                                                                         : dot - start);
-    if (seg.empty()) throw ConfigError("--set " + assignment + ": empty path segment");
+    if (seg.empty()) throw ConfigError("--set " + Clip(assignment) + ": empty path segment");
     const bool last = dot == std::string::npos;
     const std::string here = walked.empty() ? seg : walked + "." + seg;
     if (node->is_array()) {
       const bool numeric = seg.find_first_not_of("0123456789") == std::string::npos;
       if (!numeric || seg.size() > 9 || std::stoul(seg) >= node->size()) {
-        throw ConfigError("--set " + path + ": " + walked + " is an array of " +
+        throw ConfigError("--set " + Clip(path) + ": " + Clip(walked) + " is an array of " +
                           std::to_string(node->size()) + ", index '" + seg + "' is not in it");
       }
       node = &(*node)[std::stoul(seg)];
@@ -47,7 +48,7 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc) {
     } else {
       if (node->is_null()) *node = nlohmann::json::object();
       if (!node->is_object()) {
-        throw ConfigError("--set " + path + ": " + walked + " is " + Show(*node) +
+        throw ConfigError("--set " + Clip(path) + ": " + Clip(walked) + " is " + Show(*node) +
                           ", not an object");
       }
       // An array the file leaves at its default starts from the default, so that

@@ -41,7 +41,13 @@ void VisitLeader(A* a, LeaderParams* p) {
     only("period", LeaderKind::kSturn);
     only("turn_rate", LeaderKind::kTurn);
     if (p->kind == LeaderKind::kSturn && a->Has("gamma0")) {
-      a->Fail("gamma0", "does not apply to leader kind sturn (it flies level, gamma = 0)");
+      // gamma0 = 0 is what an S-turn flies anyway, so `--set leader.kind=sturn` works on a
+      // config that writes "gamma0": 0 for its straight leader.
+      double gamma0 = 0.0;
+      a->Number("gamma0", &gamma0, Rule::Closed(-1.5, 1.5));
+      if (gamma0 != 0.0) {
+        a->Fail("gamma0", "does not apply to leader kind sturn (it flies level, gamma = 0)");
+      }
     }
   }
   if (p->kind != LeaderKind::kSturn) a->Number("gamma0", &p->gamma0, Rule::Closed(-1.5, 1.5));

@@ -6,12 +6,15 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "ringtune/config/config.h"
 #include "ringtune/config/errors.h"
+#include "ringtune/config/json.h"
 
 namespace ringtune {
 
@@ -33,6 +36,75 @@ long LockHolder(ino_t ino) {
     if (std::strtoull(dev_ino.c_str() + colon + 1, nullptr, 10) == ino) return pid;
   }
   return -1;
+}
+
+[[noreturn]] void BadRecord(const std::string& where, const std::string& what) {
+  throw ResumeError("cannot resume: " + where + ": " + what + "; rerun without --resume");
+}
+
+long CountOf(const nlohmann::json& rec, const char* key, const std::string& where) {
+  const nlohmann::json& v = rec.at(key);
+  if (!v.is_number_integer() || v.get<long long>() < 0) {
+    BadRecord(where, std::string(key) + ": " + Clip(v.dump()) + " must be a count (an integer >= 0)");
+  }
+  return static_cast<long>(v.get<long long>());
+}
+
+std::vector<double> NumbersOf(const nlohmann::json& v, const std::string& key, size_t size,
+                              const std::string& where) {
+  const std::string rule = size > 0 ? "an array of " + std::to_string(size) + " finite numbers"
+                                    : "an array of finite numbers";
+  if (!v.is_array() || (size > 0 && v.size() != size)) {
+    BadRecord(where, key + ": " + Clip(v.dump()) + " must be " + rule);
+  }
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (const nlohmann::json& x : v) {
+    if (!x.is_number() || !std::isfinite(x.get<double>())) {
+      BadRecord(where, key + ": " + Clip(v.dump()) + " must be " + rule);
+    }
+    out.push_back(x.get<double>());
+  }
+  return out;
+}
+
+/// One evaluation record, checked: exactly the keys the journal writes, each of its type.
+Evaluation RecordOf(const nlohmann::json& rec, long index, const std::string& where) {
+  if (!rec.is_object()) BadRecord(where, Clip(rec.dump()) + " must be an object");
+  for (auto it = rec.begin(); it != rec.end(); ++it) {
+    const std::string& k = it.key();
+    if (k != "id" && k != "gains" && k != "aggregate" && k != "settled" && k != "diverged" &&
+        k != "residuals") {
+      BadRecord(where, Clip(k) + ": unknown key");
+    }
+  }
+  for (const char* k : {"id", "gains", "aggregate", "settled", "diverged"}) {
+    if (!rec.contains(k)) BadRecord(where, std::string(k) + ": missing");
+  }
+  Evaluation e;
+  e.id = CountOf(rec, "id", where);
+  if (e.id != index) {
+    BadRecord(where, "id: " + std::to_string(e.id) + " must be " + std::to_string(index) +
+                         " (the records are in evaluation order)");
+  }
+  const nlohmann::json& g = rec.at("gains");
+  if (!g.is_object()) BadRecord(where, "gains: " + Clip(g.dump()) + " must be an object");
+  for (int i = 0; i < kNumGains; ++i) {
+    if (!g.contains(GainName(i))) BadRecord(where, std::string("gains.") + GainName(i) + ": missing");
+  }
+  try {
+    e.gains = GainsFromJson(g, Gains{}, "gains");
+  } catch (const ConfigError& err) {
+    BadRecord(where, err.what());
+  }
+  e.aggregate = NumbersOf(rec.at("aggregate"), "aggregate", kNumMetrics, where);
+  e.settled = CountOf(rec, "settled", where);
+  e.diverged = CountOf(rec, "diverged", where);
+  if (rec.contains("residuals")) {
+    e.residuals = NumbersOf(rec.at("residuals"), "residuals", 0, where);
+    if (e.residuals.empty()) BadRecord(where, "residuals: [] must not be empty");
+  }
+  return e;
 }
 
 /// Closes the descriptor unless released (the constructor may throw after opening it).
@@ -83,14 +155,19 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
     size_t good = 0;  // bytes of complete, valid lines
     size_t start = 0;
     bool first = true;
+    long line_no = 0;
     while (start < text.size()) {
       const size_t nl = text.find('\n', start);
       if (nl == std::string::npos) break;  // a torn last line: dropped
+      ++line_no;
+      const std::string where = "journal '" + path + "' line " + std::to_string(line_no);
       nlohmann::json rec;
       try {
-        rec = nlohmann::json::parse(text.substr(start, nl - start));
-      } catch (const nlohmann::json::exception&) {
+        rec = ParseJsonText(text.substr(start, nl - start), where);
+      } catch (const JsonSyntaxError&) {
         break;  // a torn line: drop it and everything after
+      } catch (const ConfigError& e) {
+        throw ResumeError(std::string("cannot resume: ") + e.what() + "; rerun without --resume");
       }
       if (first) {
         if (rec != header) {
@@ -100,7 +177,7 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
         }
         first = false;
       } else {
-        replay_.push_back(rec);
+        replay_.push_back(RecordOf(rec, static_cast<long>(replay_.size()), where));
       }
       start = nl + 1;
       good = start;

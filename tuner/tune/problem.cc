@@ -123,17 +123,18 @@ Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
   Evaluation r;
   bool replayed = false;
   if (journal_ != nullptr && static_cast<size_t>(id) < journal_->replay().size()) {
-    const nlohmann::json& rec = journal_->replay()[id];
-    const Gains jg = GainsFromJson(rec.at("gains"), Gains{}, "journal");
-    if (!SameBits(jg, gains) || (want_residuals && !rec.contains("residuals"))) {
+    const Evaluation& rec = journal_->replay()[id];
+    const bool residuals_ok = !want_residuals || static_cast<long>(rec.residuals.size()) ==
+                                                     residual_count_;
+    if (!SameBits(rec.gains, gains) || !residuals_ok) {
       throw ResumeError("cannot resume: journal '" + journal_->path() +
                         "' does not match this run at evaluation " + std::to_string(id) +
                         "; rerun without --resume");
     }
-    r.aggregate = rec.at("aggregate").get<std::vector<double>>();
-    r.settled = rec.at("settled").get<long>();
-    r.diverged = rec.at("diverged").get<long>();
-    if (rec.contains("residuals")) r.residuals = rec.at("residuals").get<std::vector<double>>();
+    r.aggregate = rec.aggregate;
+    r.settled = rec.settled;
+    r.diverged = rec.diverged;
+    r.residuals = rec.residuals;
     replayed = true;
     ++replayed_;
   } else {

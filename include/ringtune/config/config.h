@@ -254,6 +254,10 @@ void ApplyOverride(const std::string& assignment, nlohmann::json* doc);
 /// Gains from a JSON object with any of mu1, mu2, k, k2, k3, vref_max (the rest from `base`),
 /// validated exactly as the config's gains section; `path` prefixes messages.
 Gains GainsFromJson(const nlohmann::json& object, const Gains& base, const std::string& path);
+/// Gains from one line of JSON text (an object as for GainsFromJson), read by ParseJsonText's
+/// rules. `where` starts every message ("stdin line 3"); a syntax error reads exactly
+/// "WHERE: not valid JSON" (JsonSyntaxError). The rest come from `base`.
+Gains GainsFromJsonText(const std::string& text, const Gains& base, const std::string& where);
 /// The gains as a JSON object with the six names (vref_max null when there is no cap).
 nlohmann::json GainsJson(const Gains& gains);
 

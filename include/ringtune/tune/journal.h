@@ -1,4 +1,8 @@
 // The append-only evaluation journal behind --resume.
+//
+// Line 1 is the header (the run's identity: resolved config, tool and build); every further
+// line is one finished evaluation {"id", "gains", "aggregate", "settled", "diverged"[,
+// "residuals"]}. Lines are read with ParseJsonText's rules (ringtune/config/json.h).
 #pragma once
 
 #include <cstdio>
@@ -6,6 +10,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "ringtune/eval/batch.h"
 
 namespace ringtune {
 
@@ -25,14 +31,16 @@ class Journal {
   Journal& operator=(const Journal&) = delete;
 
   const std::string& path() const { return path_; }
-  /// The records read on resume, in order.
-  const std::vector<nlohmann::json>& replay() const { return replay_; }
+  /// The records read on resume, in order: id, gains, aggregate, settled, diverged and (for a
+  /// Ceres evaluation) residuals. Each was checked when read: a record of the wrong shape is a
+  /// ResumeError naming its line, never a crash or a silent value.
+  const std::vector<Evaluation>& replay() const { return replay_; }
   void Append(const nlohmann::json& record);
 
  private:
   std::string path_;
   std::FILE* file_ = nullptr;
-  std::vector<nlohmann::json> replay_;
+  std::vector<Evaluation> replay_;
 };
 
 }  // namespace ringtune
