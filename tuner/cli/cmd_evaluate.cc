@@ -47,14 +47,15 @@ Gains ParseGainsList(const std::string& text, const Gains& base) {
       const double v = std::strtod(value.c_str(), &end);
       if (!value.empty() && end == value.c_str() + value.size() && errno == ERANGE &&
           std::isinf(v) && value.find_first_of("xXnN") == std::string::npos) {
-        throw UsageError(where + ": " + Clip(value) +
-                         " must be a finite number (too large for a double)");
+        x = v;  // too large for a double: the gains rule says "inf must be a finite number"
+      } else {
+        throw UsageError(where + ": '" + Clip(value) + "' is not a number");
       }
-      throw UsageError(where + ": '" + Clip(value) + "' is not a number");
     }
     // JSON parsers read a number too small for a double as 0 (or a subnormal): refuse it.
     const double v = x.get<double>();
     const size_t e = value.find_first_of("eE");
+    // (v is +-inf for a number too large: GainsFromJson below names it.)
     const bool nonzero_digits =
         value.substr(0, e).find_first_of("123456789") != std::string::npos;
     if (nonzero_digits && std::fabs(v) < std::numeric_limits<double>::min()) {
@@ -183,7 +184,7 @@ void AddEvaluateCommand(CLI::App* app, int* status) {
   cmd->add_option("--gains", o->gains,
                   "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..]; unnamed "
                   "gains keep the config's values");
-  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
+  cmd->add_option("--threads", o->threads, "Threads (default: the number of cores; OMP_NUM_THREADS is not used)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--json", o->json, "Write aggregate and per-scenario metrics to this file");
   cmd->add_flag("--stdin", o->stdin_mode,

@@ -16,7 +16,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +31,7 @@
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
 #include "ringtune/config/io.h"
+#include "ringtune/config/json.h"
 #include "ringtune/eval/trace.h"
 
 extern char** environ;
@@ -106,14 +109,77 @@ std::string ReadInput(const std::string& path) {
   return text;
 }
 
+/// Every entry of a front must be an object with gains and a number for each objective.
+void CheckFront(const std::string& path, const nlohmann::json& front,
+                const nlohmann::json& objectives, const std::string& where) {
+  if (!front.is_array()) {
+    throw UsageError(fmt::format("plot: '{}': {} must be an array of front points", path, where));
+  }
+  for (size_t i = 0; i < front.size(); ++i) {
+    const nlohmann::json& p = front[i];
+    bool ok = p.is_object() && p.contains("objectives") && p.at("objectives").is_object();
+    for (size_t k = 0; ok && k < objectives.size(); ++k) {
+      ok = objectives[k].is_string() && p.at("objectives").contains(objectives[k].get<std::string>()) &&
+           p.at("objectives").at(objectives[k].get<std::string>()).is_number();
+    }
+    if (!ok) {
+      throw UsageError(fmt::format(
+          "plot: '{}': {}[{}] is not a front point (an object with a number in \"objectives\" "
+          "for each objective)", path, where, i));
+    }
+  }
+}
+
+/// Every CSV row must have the header's 31 fields, each a number (nan and inf included: a
+/// diverged run writes them).
+void CheckCsvRows(const std::string& path, const std::string& text, size_t start) {
+  const size_t columns = static_cast<size_t>(
+      std::count(CsvHeader(), CsvHeader() + std::strlen(CsvHeader()), ',') + 1);
+  long line_no = 1;
+  while (start < text.size()) {
+    ++line_no;
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string row = text.substr(start, end - start);
+    start = end + 1;
+    if (!row.empty() && row.back() == '\r') row.pop_back();
+    if (row.find_first_not_of(" \t") == std::string::npos) continue;
+    size_t fields = 0, pos = 0;
+    for (;;) {
+      const size_t comma = row.find(',', pos);
+      const std::string field = row.substr(pos, comma == std::string::npos ? std::string::npos
+                                                                              : comma - pos);
+      ++fields;
+      char* stop = nullptr;
+      std::strtod(field.c_str(), &stop);
+      if (field.empty() || stop != field.c_str() + field.size()) {
+        throw UsageError(fmt::format("plot: '{}' line {}: field {} '{}' is not a number", path,
+                                     line_no, fields, Clip(field, 40)));
+      }
+      if (comma == std::string::npos) break;
+      pos = comma + 1;
+    }
+    if (fields != columns) {
+      throw UsageError(fmt::format("plot: '{}' line {}: {} fields, expected {} (the header's)",
+                                   path, line_no, fields, columns));
+    }
+  }
+}
+
 InputKind DetectKind(const std::string& path) {
   const std::string text = ReadInput(path);
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw NotPlottable(path, "the file is empty");
 
   if (text[first] == '{' || text[first] == '[') {
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded()) throw NotPlottable(path, "not valid JSON");
+    nlohmann::json j;
+    try {
+      j = ParseJsonText(text, "plot: '" + path + "'");
+    } catch (const JsonSyntaxError&) {
+      throw NotPlottable(path, "not valid JSON");
+    } catch (const ConfigError& e) {
+      throw UsageError(e.what());  // a duplicate key, too deep, a NUL byte, a huge number
+    }
     if (!j.is_object() || !j.contains("schema") || !j.at("schema").is_string()) {
       throw NotPlottable(path, "a JSON without a \"schema\" string");
     }
@@ -129,10 +195,24 @@ InputKind DetectKind(const std::string& path) {
     if (schema == "ringtune.pareto/1") {
       require_array("objectives", "a Pareto report");
       require_array("pareto", "a Pareto report");
+      CheckFront(path, j.at("pareto"), j.at("objectives"), "pareto");
       return InputKind::kPareto;
     }
     if (schema == "ringtune.compare/1") {
       require_array("families", "a compare report");
+      if (!j.contains("objectives")) {
+        throw UsageError(fmt::format("plot: '{}' is a compare report without \"objectives\"", path));
+      }
+      const nlohmann::json& families = j.at("families");
+      for (size_t i = 0; i < families.size(); ++i) {
+        const std::string where = fmt::format("families[{}]", i);
+        if (!families[i].is_object() || !families[i].contains("pareto")) {
+          throw UsageError(fmt::format(
+              "plot: '{}' is a compare report whose {} is not a family (an object with "
+              "\"pareto\")", path, where));
+        }
+        CheckFront(path, families[i].at("pareto"), j.at("objectives"), where + ".pareto");
+      }
       return InputKind::kCompare;
     }
     throw NotPlottable(path, fmt::format("its \"schema\" is \"{}\"", schema));
@@ -244,6 +324,17 @@ std::string FirstLine(const std::string& s) {
   return line;
 }
 
+/// True if `dir` holds a non-empty PNG written at or after `since`.
+bool WrotePng(const std::string& dir, std::filesystem::file_time_type since) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (e.path().extension() != ".png" || !e.is_regular_file(ec)) continue;
+    const auto t = e.last_write_time(ec);
+    if (!ec && t >= since - std::chrono::seconds(1) && e.file_size(ec) > 0) return true;
+  }
+  return false;
+}
+
 int RunPlot(const PlotOptions& o) {
   std::vector<InputKind> kinds;
   for (const std::string& in : o.inputs) kinds.push_back(DetectKind(in));
@@ -255,6 +346,11 @@ int RunPlot(const PlotOptions& o) {
             o.inputs[i], KindName(kinds[i])));
       }
     }
+  }
+  for (size_t i = 0; i < kinds.size(); ++i) {
+    if (kinds[i] != InputKind::kCsv) continue;
+    const std::string text = ReadInput(o.inputs[i]);
+    CheckCsvRows(o.inputs[i], text, text.find('\n') + 1);
   }
   const std::string script = FindScript();
 
@@ -269,11 +365,21 @@ int RunPlot(const PlotOptions& o) {
   std::vector<std::string> interpreters;
   const char* env = std::getenv("RINGTUNE_PYTHON");
   if (env != nullptr && *env != '\0') {
+    struct stat st {};
+    if (std::strchr(env, '/') != nullptr) {
+      // (A missing file falls through to "python3 not found" below.)
+      if (::stat(env, &st) == 0 && (!S_ISREG(st.st_mode) || ::access(env, X_OK) != 0)) {
+        throw UsageError(fmt::format("plot: RINGTUNE_PYTHON='{}' is {}, not a python3 interpreter",
+                                     Clip(env), S_ISDIR(st.st_mode) ? "a directory" : "not an executable file"));
+      }
+    }
     interpreters.push_back(env);
   } else {
     interpreters = {"python3", "/usr/bin/python3"};
   }
-  std::vector<std::string> args = {"", script, KindArg(kinds[0]), "--out", o.out};
+  // A DIR starting with '-' would be taken for an option: pass it as ./-DIR.
+  const std::string out_arg = !o.out.empty() && o.out[0] == '-' ? "./" + o.out : o.out;
+  std::vector<std::string> args = {"", script, KindArg(kinds[0]), "--out", out_arg};
   for (int i = 0; i < kNumMetrics; ++i) {
     args.push_back("--unit");
     args.push_back(MetricNames()[i] + "=" + MetricUnit(MetricNames()[i]));
@@ -281,6 +387,7 @@ int RunPlot(const PlotOptions& o) {
   args.push_back("--");
   for (const std::string& in : o.inputs) args.push_back(in);
 
+  const std::filesystem::file_time_type started = std::filesystem::file_time_type::clock::now();
   std::string tried, no_matplotlib, import_error;
   for (const std::string& python : interpreters) {
     args[0] = python;
@@ -299,6 +406,12 @@ int RunPlot(const PlotOptions& o) {
       return kExitFailure;
     }
     std::fputs(r.err.c_str(), stderr);  // the script's warnings, if any
+    if (!WrotePng(o.out, started)) {
+      std::fprintf(stderr,
+                   "ringtune: plot: %s exited 0 but wrote no PNG into '%s' (is it a python3 "
+                   "interpreter?)\n", python.c_str(), o.out.c_str());
+      return kExitFailure;
+    }
     return kExitOk;
   }
   if (!no_matplotlib.empty()) {

@@ -69,8 +69,10 @@ int Run(const SimulateOptions& o) {
   MetricsAccumulator metrics(
       MakeMetricSettings(plant, SettleTolerance(config, plant.ring.radius)), plant.ring);
   SeriesExtremes extremes;
-  CsvRecorder csv(o.every, plant.sim.Steps());
   const bool want_csv = !o.csv.empty();
+  std::unique_ptr<AtomicFile> csv_file;
+  if (want_csv) csv_file = std::make_unique<AtomicFile>(o.csv);
+  CsvRecorder csv(o.every, plant.sim.Steps(), csv_file.get());
   const SimStatus status = Simulate(plant, config.gains, [&](const Sample& s) {
     metrics(s);
     extremes(s);
@@ -80,7 +82,10 @@ int Run(const SimulateOptions& o) {
 
   std::fputs(Summary(config, plant, status, extremes, m).c_str(), stdout);
   std::fflush(stdout);
-  if (want_csv) WriteFileAtomic(o.csv, csv.Text());
+  if (want_csv) {
+    csv.Finish();
+    csv_file->Commit();
+  }
   if (!o.json.empty()) {
     WriteFileAtomic(o.json, SimulateReportJson(config, status, m, extremes).dump(2) + "\n");
   }

@@ -200,7 +200,7 @@ void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& 
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:paper_tune)");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--out", o->out, out_help);
-  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or cores)")
+  cmd->add_option("--threads", o->threads, "Threads (default: the number of cores; OMP_NUM_THREADS is not used)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--budget", o->budget, budget_help)->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")

@@ -21,6 +21,8 @@ std::string DirOf(const std::string& path) {
 
 std::string Errno() { return std::strerror(errno); }
 
+constexpr size_t kBufferBytes = 64 << 10;
+
 /// A path for a message: at most 200 bytes.
 std::string Quoted(const std::string& path) {
   return "'" + (path.size() > 200 ? path.substr(0, 200) + "..." : path) + "'";
@@ -72,40 +74,81 @@ void CheckOutputPath(const std::string& path, const std::vector<std::string>& in
   }
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
+AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   CheckOutputPath(path);
   std::string tmpl = DirOf(path) + "/.ringtune-XXXXXX";
-  int fd = mkstemp(tmpl.data());
-  if (fd < 0) throw IoError("cannot write '" + path + "': " + Errno());
-  const std::string tmp = tmpl;
+  fd_ = mkstemp(tmpl.data());
+  if (fd_ < 0) throw IoError("cannot write '" + path + "': " + Errno());
+  tmp_ = tmpl;
+  buffer_.reserve(kBufferBytes);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFile::Fail(const std::string& why) {
+  ::close(fd_);
+  ::unlink(tmp_.c_str());
+  fd_ = -1;
+  throw IoError("cannot write '" + path_ + "': " + why);
+}
+
+void AtomicFile::Flush() {
   size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string why = Errno();
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw IoError("cannot write '" + path + "': " + why);
+      Fail(Errno());
     }
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = Errno();
-    ::unlink(tmp.c_str());
-    throw IoError("cannot write '" + path + "': " + why);
+  buffer_.clear();
+}
+
+void AtomicFile::Write(const char* data, size_t size) {
+  if (fd_ < 0) throw IoError("cannot write '" + path_ + "': already committed or failed");
+  if (buffer_.size() + size > kBufferBytes) Flush();
+  if (size > kBufferBytes) {
+    buffer_.assign(data, size);
+    Flush();
+    return;
   }
-  ::chmod(tmp.c_str(), 0644);
-  const std::string problem = KindProblem(path);  // it may have changed during a long run
+  buffer_.append(data, size);
+}
+
+void AtomicFile::Commit() {
+  if (fd_ < 0) throw IoError("cannot write '" + path_ + "': already committed or failed");
+  Flush();
+  if (::fsync(fd_) != 0) Fail(Errno());
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const std::string why = Errno();
+    ::unlink(tmp_.c_str());
+    throw IoError("cannot write '" + path_ + "': " + why);
+  }
+  ::chmod(tmp_.c_str(), 0644);
+  const std::string problem = KindProblem(path_);  // it may have changed during a long run
   if (!problem.empty()) {
-    ::unlink(tmp.c_str());
-    throw OutputError("output " + Quoted(path) + " " + problem + "; refusing to replace it");
+    ::unlink(tmp_.c_str());
+    throw OutputError("output " + Quoted(path_) + " " + problem + "; refusing to replace it");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const std::string why = Errno();
-    ::unlink(tmp.c_str());
-    throw IoError("cannot write '" + path + "': " + why);
+    ::unlink(tmp_.c_str());
+    throw IoError("cannot write '" + path_ + "': " + why);
   }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  AtomicFile file(path);
+  file.Write(content);
+  file.Commit();
 }
 
 void CheckWritable(const std::string& path, const std::vector<std::string>& inputs,

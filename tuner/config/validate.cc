@@ -45,6 +45,12 @@ void CheckSim(const SimSettings& s) {
 }
 
 void CheckScenarios(const ScenariosSpec& sc) {
+  long total = (sc.include_base ? 1 : 0) + static_cast<long>(sc.explicit_list.size());
+  for (const GeneratorSpec& g : sc.generators) total += g.count;
+  if (total > kMaxScenarios) {
+    throw ConfigError("scenarios: " + std::to_string(total) + " scenarios in total, more than " +
+                      "the limit of " + std::to_string(kMaxScenarios));
+  }
   if (!sc.include_base && sc.explicit_list.empty() && sc.generators.empty()) {
     throw ConfigError(
         "scenarios: the batch is empty (include_base is false and there are no explicit "

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cassert>
 
 #include "ringtune/eval/scenarios.h"
@@ -26,9 +27,11 @@ void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scena
   const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
   assert(residual_settings == nullptr || static_cast<long>(residuals->size()) == n * per);
   double* res = residual_settings ? residuals->data() : nullptr;
+  // No more threads than scenarios (or than kMaxThreads): extra ones would only cost memory.
+  const int team = static_cast<int>(std::min<long>({static_cast<long>(threads), n, kMaxThreads}));
   // The one parallel loop. Each iteration owns its accumulators (the per-thread workspace,
   // on the stack) and writes only out[i] and its residual slice; nothing is reduced here.
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+#pragma omp parallel for num_threads(team) schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
     MetricsAccumulator acc(settings_[i], plants_[i].ring);
     if (res == nullptr) {
@@ -73,6 +76,10 @@ Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, cons
   return e;
 }
 
-int DefaultThreads() { return omp_get_max_threads(); }
+int DefaultThreads() {
+  // The cores, not omp_get_max_threads(): OMP_NUM_THREADS does not choose ringtune's thread
+  // count (--threads does), so OMP_NUM_THREADS=100000 cannot start 100000 threads.
+  return std::max(1, std::min(omp_get_num_procs(), kMaxThreads));
+}
 
 }  // namespace ringtune

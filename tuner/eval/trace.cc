@@ -9,6 +9,22 @@ const char* CsvHeader() {
          "vref_x,vref_y,vref_z,s_x,s_y,s_z,xi_x,xi_y,xi_z,ud_x,ud_y,ud_z,u_x,u_y,u_z";
 }
 
+namespace {
+constexpr size_t kChunkBytes = 1 << 20;
+}  // namespace
+
+CsvRecorder::CsvRecorder(long every, long last_step, AtomicFile* out)
+    : every_(every), last_(last_step), out_(out) {
+  rows_.reserve(kChunkBytes + 4096);
+  rows_ += CsvHeader();
+  rows_ += '\n';
+}
+
+void CsvRecorder::Finish() {
+  out_->Write(rows_);
+  rows_.clear();
+}
+
 void CsvRecorder::operator()(const Sample& s) {
   if (s.k % every_ != 0 && s.k != last_) return;
   auto v3 = [this](const Vec3& v) {
@@ -27,9 +43,8 @@ void CsvRecorder::operator()(const Sample& s) {
   v3(s.out.ud);
   v3(s.out.u);
   rows_ += '\n';
+  if (rows_.size() >= kChunkBytes) Finish();
 }
-
-std::string CsvRecorder::Text() const { return std::string(CsvHeader()) + "\n" + rows_; }
 
 void SeriesExtremes::operator()(const Sample& s) {
   f1_min = std::min(f1_min, s.out.ring.f1);

@@ -92,7 +92,11 @@ TuneSummary Tune(const Config& config, const TuneOptions& options) {
 }
 
 nlohmann::json JournalHeader(const Config& config) {
-  return {{"journal", "ringtune.journal/1"}, {"config", config.resolved}, {"tool", ToolJson()}};
+  // The build id, not only the git hash: a binary rebuilt from a changed tree is another build.
+  return {{"journal", "ringtune.journal/1"},
+          {"config", config.resolved},
+          {"tool", ToolJson()},
+          {"build", BuildId()}};
 }
 
 }  // namespace ringtune

@@ -79,6 +79,9 @@ struct GeneratorSpec {
   Range3 ubar{Vec3::Constant(-1.0), Vec3::Constant(-1.0)};  ///< m/s^2; absent keeps the base
 };
 
+/// The most scenarios a batch may hold (base, explicit and generated together).
+constexpr long kMaxScenarios = 100000;
+
 /// scenarios section: the batch every evaluation runs.
 struct ScenariosSpec {
   bool include_base = true;                  ///< the top-level scenario is scenario 0

@@ -30,7 +30,31 @@ void CheckOutputPath(const std::string& path, const std::vector<std::string>& in
 void CheckWritable(const std::string& path, const std::vector<std::string>& inputs = {},
                    const std::string& what = "output");
 
-/// Writes `content` to `path` atomically: to a temporary file in the same directory, flushed
+/// A file written atomically in pieces: the content goes to a temporary file in the target's
+/// directory; Commit() flushes, fsyncs and renames it over `path` (after checking the path
+/// policy again). Destroyed without Commit(), it removes the temporary file and leaves `path`
+/// untouched. Writes are buffered (64 KiB) and every write(2) is checked (IoError).
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  void Write(const char* data, size_t size);
+  void Write(const std::string& text) { Write(text.data(), text.size()); }
+  void Commit();
+
+ private:
+  void Flush();
+  [[noreturn]] void Fail(const std::string& why);
+
+  std::string path_, tmp_;
+  int fd_ = -1;
+  std::string buffer_;
+};
+
+/// Writes `content` to `path` atomically (one AtomicFile): to a temporary file in the same directory, flushed
 /// and fsync'ed, then renamed over `path`. The path policy is checked again just before the
 /// rename. On failure the temporary is removed, any previous `path` is untouched, and IoError
 /// (or OutputError) is thrown.

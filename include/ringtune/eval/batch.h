@@ -72,7 +72,11 @@ std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
 Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
                     int threads, const ResidualSettings* residual_settings = nullptr);
 
-/// The default thread count: OpenMP's (OMP_NUM_THREADS, else the number of cores).
+/// The most threads a batch uses (--threads accepts 1 to this).
+constexpr int kMaxThreads = 4096;
+
+/// The default thread count: the number of cores (omp_get_num_procs), whatever
+/// OMP_NUM_THREADS says; a batch never runs more threads than it has scenarios.
 int DefaultThreads();
 
 }  // namespace ringtune

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "ringtune/config/io.h"
 #include "ringtune/core/simulate.h"
 
 namespace ringtune {
@@ -10,17 +11,20 @@ namespace ringtune {
 /// The CSV header, with the exact column names of the simulate command.
 const char* CsvHeader();
 
-/// Records every `every`-th sample (and always the last one) as a CSV row in memory.
+/// Streams every `every`-th sample (and always the last one) as a CSV row into `out`, with
+/// the header first. Numbers are written with 12 significant digits. Rows are formatted into a
+/// reused buffer and handed to `out` in 1 MiB pieces, so memory does not grow with the run.
 class CsvRecorder {
  public:
-  explicit CsvRecorder(long every, long last_step) : every_(every), last_(last_step) {}
+  CsvRecorder(long every, long last_step, AtomicFile* out);
   void operator()(const Sample& s);
-  /// Header plus rows. Numbers are written with 12 significant digits.
-  std::string Text() const;
+  /// Hands the buffered rows to `out` (call before out->Commit()).
+  void Finish();
 
  private:
   long every_;
   long last_;
+  AtomicFile* out_;
   std::string rows_;
 };
 
