@@ -17,7 +17,7 @@ if(NOT RINGTUNE_SANITIZE)
 endif()
 
 # Coverage feedback must come from the code under test, not only from the target's own file.
-foreach(lib ringtune_core ringtune_objectives ringtune_config ringtune_eval)
+foreach(lib ringtune_core ringtune_objectives ringtune_config ringtune_eval ringtune_tune)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
@@ -25,3 +25,14 @@ add_executable(ringtune_config_fuzzer config_fuzzer.cc)
 target_link_libraries(ringtune_config_fuzzer PRIVATE ringtune::eval)
 target_compile_options(ringtune_config_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
 target_link_options(ringtune_config_fuzzer PRIVATE -fsanitize=fuzzer)
+
+# The journal reader and the stdin line parser (issue H: every JSON input is fuzzed).
+add_executable(ringtune_journal_fuzzer journal_fuzzer.cc)
+target_link_libraries(ringtune_journal_fuzzer PRIVATE ringtune::tune)
+target_compile_options(ringtune_journal_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
+target_link_options(ringtune_journal_fuzzer PRIVATE -fsanitize=fuzzer)
+
+add_executable(ringtune_stdin_fuzzer stdin_fuzzer.cc)
+target_link_libraries(ringtune_stdin_fuzzer PRIVATE ringtune::config)
+target_compile_options(ringtune_stdin_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
+target_link_options(ringtune_stdin_fuzzer PRIVATE -fsanitize=fuzzer)

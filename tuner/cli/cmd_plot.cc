@@ -200,18 +200,24 @@ InputKind DetectKind(const std::string& path) {
     }
     if (schema == "ringtune.compare/1") {
       require_array("families", "a compare report");
-      if (!j.contains("objectives")) {
-        throw UsageError(fmt::format("plot: '{}' is a compare report without \"objectives\"", path));
-      }
+      const nlohmann::json objectives =
+          j.contains("objectives") && j.at("objectives").is_array() ? j.at("objectives")
+                                                                     : nlohmann::json::array();
+      // families: an array, or an object keyed by name; each family's front is "pareto" (or
+      // "front").
       const nlohmann::json& families = j.at("families");
-      for (size_t i = 0; i < families.size(); ++i) {
-        const std::string where = fmt::format("families[{}]", i);
-        if (!families[i].is_object() || !families[i].contains("pareto")) {
+      size_t i = 0;
+      for (auto it = families.begin(); it != families.end(); ++it, ++i) {
+        const std::string where =
+            families.is_object() ? "families." + Clip(it.key(), 40) : fmt::format("families[{}]", i);
+        const nlohmann::json& f = it.value();
+        const char* key = f.is_object() && f.contains("pareto") ? "pareto" : "front";
+        if (!f.is_object() || !f.contains(key)) {
           throw UsageError(fmt::format(
               "plot: '{}' is a compare report whose {} is not a family (an object with "
               "\"pareto\")", path, where));
         }
-        CheckFront(path, families[i].at("pareto"), j.at("objectives"), where + ".pareto");
+        CheckFront(path, f.at(key), objectives, where + "." + key);
       }
       return InputKind::kCompare;
     }

@@ -117,6 +117,44 @@ struct FdGuard {
 
 }  // namespace
 
+std::vector<Evaluation> ParseJournalText(const std::string& text, const nlohmann::json& header,
+                                         const std::string& path, size_t* good_bytes) {
+  std::vector<Evaluation> replay;
+  size_t good = 0;  // bytes of complete, valid lines
+  size_t start = 0;
+  bool first = true;
+  long line_no = 0;
+  while (start < text.size()) {
+    const size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) break;  // a torn last line: dropped
+    ++line_no;
+    const std::string where = "journal '" + path + "' line " + std::to_string(line_no);
+    nlohmann::json rec;
+    try {
+      rec = ParseJsonText(text.substr(start, nl - start), where);
+    } catch (const JsonSyntaxError&) {
+      break;  // a torn line: drop it and everything after
+    } catch (const ConfigError& e) {
+      throw ResumeError(std::string("cannot resume: ") + e.what() + "; rerun without --resume");
+    }
+    if (first) {
+      if (rec != header) {
+        throw ResumeError("cannot resume: journal '" + path +
+                          "' was written by a different config, seed, budget or ringtune "
+                          "build; rerun without --resume");
+      }
+      first = false;
+    } else {
+      replay.push_back(RecordOf(rec, static_cast<long>(replay.size()), where));
+    }
+    start = nl + 1;
+    good = start;
+  }
+  if (first) throw ResumeError("cannot resume: journal '" + path + "' has no header line");
+  if (good_bytes != nullptr) *good_bytes = good;
+  return replay;
+}
+
 Journal::Journal(const std::string& path, const nlohmann::json& header, bool resume, bool force)
     : path_(path) {
   // Never through a symlink, never a new file on resume, and locked for the whole run.
@@ -152,39 +190,8 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
       if (n == 0) break;
       text.append(buf, static_cast<size_t>(n));
     }
-    size_t good = 0;  // bytes of complete, valid lines
-    size_t start = 0;
-    bool first = true;
-    long line_no = 0;
-    while (start < text.size()) {
-      const size_t nl = text.find('\n', start);
-      if (nl == std::string::npos) break;  // a torn last line: dropped
-      ++line_no;
-      const std::string where = "journal '" + path + "' line " + std::to_string(line_no);
-      nlohmann::json rec;
-      try {
-        rec = ParseJsonText(text.substr(start, nl - start), where);
-      } catch (const JsonSyntaxError&) {
-        break;  // a torn line: drop it and everything after
-      } catch (const ConfigError& e) {
-        throw ResumeError(std::string("cannot resume: ") + e.what() + "; rerun without --resume");
-      }
-      if (first) {
-        if (rec != header) {
-          throw ResumeError("cannot resume: journal '" + path +
-                            "' was written by a different config, seed, budget or ringtune "
-                            "build; rerun without --resume");
-        }
-        first = false;
-      } else {
-        replay_.push_back(RecordOf(rec, static_cast<long>(replay_.size()), where));
-      }
-      start = nl + 1;
-      good = start;
-    }
-    if (first) {
-      throw ResumeError("cannot resume: journal '" + path + "' has no header line");
-    }
+    size_t good = 0;
+    replay_ = ParseJournalText(text, header, path, &good);
     if (::ftruncate(fd.fd, static_cast<off_t>(good)) != 0) {
       throw IoError("cannot resume: cannot truncate journal '" + path + "': " +
                     std::strerror(errno));

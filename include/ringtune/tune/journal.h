@@ -15,6 +15,13 @@
 
 namespace ringtune {
 
+/// The records of a journal's text (what a resume replays), checked line by line: the header
+/// must equal `header`, a line that is not JSON ends the journal (a torn tail), and a record
+/// of the wrong shape is a ResumeError naming its line. *good_bytes: the length of the intact
+/// prefix. `path` names the journal in messages.
+std::vector<Evaluation> ParseJournalText(const std::string& text, const nlohmann::json& header,
+                                         const std::string& path, size_t* good_bytes = nullptr);
+
 /// One JSON line per finished evaluation, flushed (and fsync'ed) as it is written. A truncated
 /// last line (a kill mid-write) is dropped on replay.
 class Journal {
