@@ -268,4 +268,21 @@ TEST_P(CliStopSignal, GivesAPartialReportAndKeepsTheJournal) {
 
 INSTANTIATE_TEST_SUITE_P(TermAndHup, CliStopSignal, ::testing::Values(SIGTERM, SIGHUP));
 
+TEST(CliStopSignalEarly, ASigintDuringTheBaselineStillGivesAReport) {
+  // 300 000 steps a scenario: the baseline evaluation alone takes about a second, and the
+  // signal arrives while it runs (the journal header is written just before it starts).
+  const std::string dir = ScratchDir("early");
+  const std::string out = dir + "/r.json", journal = out + ".journal";
+  const pid_t pid = Spawn("tune builtin:paper_tune --set sim.T=3000 --budget 50 --threads 2 "
+                          "--out " + out, dir + "/run");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(WaitForLines(journal, 1, 60)) << ReadAll(dir + "/run.err");
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  EXPECT_EQ(Wait(pid), 130) << ReadAll(dir + "/run.err");
+  const auto partial = nlohmann::json::parse(ReadAll(out));
+  EXPECT_EQ(partial.at("partial"), true);
+  EXPECT_EQ(partial.at("evaluations"), 0);
+  EXPECT_EQ(CountLines(journal), 1);
+}
+
 }  // namespace
