@@ -44,3 +44,14 @@ add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
           -DCXX=${CMAKE_CXX_COMPILER} -DCONFIG=$<CONFIG>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
+
+# The peer benchmark (bench/peer_hv.py) at a tiny budget: it runs ringtune, Optuna's NSGA-II
+# and random search through the real binary, and fails if its hypervolume of ringtune's front
+# differs from the report's (one normalisation for all). Debian's python3, which has optuna.
+add_test(NAME Bench.PeerHypervolumeSmoke
+  COMMAND /bin/sh -c "set -e; out=$(/usr/bin/python3 '${PROJECT_SOURCE_DIR}/bench/peer_hv.py' \
+    --ringtune '$<TARGET_FILE:ringtune>' --budgets 12 --seeds 1 --threads 1 \
+    --methods ringtune nsga2 random --set sim.T=20 --set scenarios.generators.0.count=3); \
+    echo \"$out\"; for m in ringtune nsga2 random; do \
+    echo \"$out\" | grep -Eq \"^$m +[0-9.]+; [0-9.]+, [0-9.]+\"; done")
+set_tests_properties(Bench.PeerHypervolumeSmoke PROPERTIES TIMEOUT 300)
