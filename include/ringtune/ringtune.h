@@ -3,10 +3,11 @@
 // Modules, each a library of its own (ringtune::NAME), depending only on those above it:
 //   core        the closed-loop model and the fixed-step RK4 simulator (Eigen only)
 //   objectives  streaming metrics and their aggregation over scenarios
-//   config      the config schema, validation (IsValid), loading, --set overrides, builtins
+//   config      the config schema, validation (IsValid), loading, --set overrides, builtins,
+//               the JSON reader and file output (the output-path policy, atomic writes)
 //   eval        scenarios, Plant assembly and the parallel batch evaluation
 //   tune        the tuning problem, archive, journal, drivers; Tune / Compare / Sanity
-//   report      JSON reports and text tables built from the summaries; atomic file output
+//   report      JSON reports and text tables built from the summaries
 //
 // A session:
 //   ringtune::Config config = ringtune::LoadConfig("builtin:paper_case2_damped");
@@ -16,7 +17,7 @@
 //   ringtune::Evaluation e = ringtune::Evaluate(batch, config.aggregation, config.gains, 2);
 //   ringtune::TuneSummary summary = ringtune::Tune(config);
 //
-// Errors are ringtune::Error subclasses: ConfigError, IoError, ResumeError.
+// Errors are ringtune::Error subclasses: ConfigError, IoError, OutputError, ResumeError.
 #pragma once
 
 #include "ringtune/core/leader.h"
@@ -29,6 +30,8 @@
 #include "ringtune/objectives/residuals.h"
 #include "ringtune/config/config.h"
 #include "ringtune/config/errors.h"
+#include "ringtune/config/io.h"
+#include "ringtune/config/json.h"
 #include "ringtune/config/version.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/plant.h"
@@ -39,5 +42,4 @@
 #include "ringtune/tune/problem.h"
 #include "ringtune/tune/sanity.h"
 #include "ringtune/tune/tune.h"
-#include "ringtune/config/io.h"
 #include "ringtune/report/report.h"
