@@ -3,6 +3,7 @@
 // of nowhere, or an unbounded resource). The command that reproduces an item is in its test.
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -156,7 +157,11 @@ TEST(Hostile, StdinLinesAreReadByTheConfigRules) {
 // --- 8. OMP_NUM_THREADS ---------------------------------------------------------------------
 
 TEST(Hostile, OmpNumThreadsDoesNotChooseTheThreadCount) {
-  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  // The cores ringtune may use: its affinity mask, as omp_get_num_procs() counts them.
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const long cores = CPU_COUNT(&set);
   const auto r = RunRingtune("evaluate builtin:ci_sanity --gains mu1=5 2>&1; echo; "
                              "OMP_NUM_THREADS=100000 " + std::string(RINGTUNE_BIN) +
                              " evaluate builtin:ci_sanity --gains mu1=5");
