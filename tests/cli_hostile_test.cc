@@ -162,9 +162,8 @@ TEST(Hostile, OmpNumThreadsDoesNotChooseTheThreadCount) {
   CPU_ZERO(&set);
   ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
   const long cores = CPU_COUNT(&set);
-  const auto r = RunRingtune("evaluate builtin:ci_sanity --gains mu1=5 2>&1; echo; "
-                             "OMP_NUM_THREADS=100000 " + std::string(RINGTUNE_BIN) +
-                             " evaluate builtin:ci_sanity --gains mu1=5");
+  const auto r = RunRingtune("--version >/dev/null; OMP_NUM_THREADS=100000 " +
+                             std::string(RINGTUNE_BIN) + " evaluate builtin:ci_sanity --gains mu1=5");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("(" + std::to_string(cores) + " threads)"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("100000 threads"), std::string::npos) << r.out;

@@ -54,18 +54,15 @@ int RunCli(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "ringtune: config error: %s\n", e.what());
     return kExitUsage;
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "ringtune: %s\n", e.what());
-    return kExitUsage;
-  } catch (const OutputError& e) {
-    std::fprintf(stderr, "ringtune: %s\n", e.what());
-    return kExitUsage;
-  } catch (const ResumeError& e) {
-    std::fprintf(stderr, "ringtune: %s\n", e.what());
-    return kExitUsage;
   } catch (const IoError& e) {
     std::fprintf(stderr, "ringtune: %s\n", e.what());
     return kExitFailure;
+  } catch (const Error& e) {  // OutputError, ResumeError: refused before anything was written
+    std::fprintf(stderr, "ringtune: %s\n", e.what());
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "ringtune: %s\n", e.what());
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ringtune: internal error: %s\n", e.what());
     return kExitFailure;

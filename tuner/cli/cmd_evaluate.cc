@@ -34,28 +34,21 @@ Gains ParseGainsList(const std::string& text, const Gains& base) {
     const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
     const std::string where = "--gains: " + Clip(name + "=" + value);
     if (obj.contains(name)) throw UsageError("--gains: " + Clip(name) + " is given twice");
-    // A JSON number: no hex, no "inf", no leading '+', nothing after it.
+    // A JSON number: no hex, no "inf", no leading '+', nothing after it. Read by the one JSON
+    // reader, whose only complaint about a well-formed number is that it is too large.
     nlohmann::json x;
     try {
       x = ParseJsonText(value, where);
+    } catch (const JsonSyntaxError&) {
+      throw UsageError(where + ": '" + Clip(value) + "' is not a number");
     } catch (const ConfigError&) {
-      x = nullptr;
+      // Too large for a double: +-inf, which the gains rule names ("inf must be a finite number").
+      x = value[0] == '-' ? -kInf : kInf;
     }
-    if (value.empty() || !x.is_number()) {
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(value.c_str(), &end);
-      if (!value.empty() && end == value.c_str() + value.size() && errno == ERANGE &&
-          std::isinf(v) && value.find_first_of("xXnN") == std::string::npos) {
-        x = v;  // too large for a double: the gains rule says "inf must be a finite number"
-      } else {
-        throw UsageError(where + ": '" + Clip(value) + "' is not a number");
-      }
-    }
+    if (!x.is_number()) throw UsageError(where + ": '" + Clip(value) + "' is not a number");
     // JSON parsers read a number too small for a double as 0 (or a subnormal): refuse it.
     const double v = x.get<double>();
     const size_t e = value.find_first_of("eE");
-    // (v is +-inf for a number too large: GainsFromJson below names it.)
     const bool nonzero_digits =
         value.substr(0, e).find_first_of("123456789") != std::string::npos;
     if (nonzero_digits && std::fabs(v) < std::numeric_limits<double>::min()) {
@@ -185,7 +178,7 @@ void AddEvaluateCommand(CLI::App* app, int* status) {
                   "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..]; unnamed "
                   "gains keep the config's values");
   cmd->add_option("--threads", o->threads, "Threads (default: the number of cores; OMP_NUM_THREADS is not used)")
-      ->check(CLI::Range(1, 4096));
+      ->check(CLI::Range(1, kMaxThreads));
   cmd->add_option("--json", o->json, "Write aggregate and per-scenario metrics to this file");
   cmd->add_flag("--stdin", o->stdin_mode,
                 "Read one JSON object of gains per line, write one JSON result per line");

@@ -166,8 +166,8 @@ void CheckCsvRows(const std::string& path, const std::string& text, size_t start
   }
 }
 
-InputKind DetectKind(const std::string& path) {
-  const std::string text = ReadInput(path);
+/// The kind of an input, from its text (read once, by ReadInput).
+InputKind DetectKind(const std::string& path, const std::string& text) {
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw NotPlottable(path, "the file is empty");
 
@@ -343,7 +343,11 @@ bool WrotePng(const std::string& dir, std::filesystem::file_time_type since) {
 
 int RunPlot(const PlotOptions& o) {
   std::vector<InputKind> kinds;
-  for (const std::string& in : o.inputs) kinds.push_back(DetectKind(in));
+  std::vector<std::string> texts;
+  for (const std::string& in : o.inputs) {
+    texts.push_back(ReadInput(in));
+    kinds.push_back(DetectKind(in, texts.back()));
+  }
   if (o.inputs.size() > 1) {
     for (size_t i = 0; i < kinds.size(); ++i) {
       if (kinds[i] != InputKind::kCsv) {
@@ -355,8 +359,7 @@ int RunPlot(const PlotOptions& o) {
   }
   for (size_t i = 0; i < kinds.size(); ++i) {
     if (kinds[i] != InputKind::kCsv) continue;
-    const std::string text = ReadInput(o.inputs[i]);
-    CheckCsvRows(o.inputs[i], text, text.find('\n') + 1);
+    CheckCsvRows(o.inputs[i], texts[i], texts[i].find('\n') + 1);
   }
   const std::string script = FindScript();
 

@@ -9,6 +9,7 @@
 
 #include <memory>
 
+#include "ringtune/eval/batch.h"
 #include "ringtune/report/report.h"
 #include "ringtune/tune/sanity.h"
 #include "tuner/cli/cli.h"
@@ -55,7 +56,7 @@ void AddSanityCommand(CLI::App* app, int* status) {
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:ci_sanity)");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--out", o->out, "Also write the Pareto report here");
-  cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 4096));
+  cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, kMaxThreads));
   cmd->callback([o, status]() { *status = Run(*o); });
 }
 

@@ -11,7 +11,7 @@
 #include <ctime>
 #include <memory>
 
-#include "ringtune/eval/scenarios.h"
+#include "ringtune/eval/batch.h"
 #include "ringtune/report/report.h"
 #include "ringtune/tune/tune.h"
 #include "tuner/cli/cli.h"
@@ -166,18 +166,21 @@ int Run(const TuneCommandOptions& o) {
   options.journal = &journal;
   options.stop = StopToken(&g_stop);
   options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { progress.Update(p, r); };
-  std::string objectives;
-  for (const std::string& n : config.tuner.objectives) objectives += (objectives.empty() ? "" : "/") + n;
-  std::fprintf(stderr,
-               "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s\n"
-               "tune: best/baseline = each objective's best front value over the baseline's "
-               "(%s)\n",
-               config.name.c_str(), ResolveScenarios(config).size(),
-               SearchSpace(config.tuner, config.gains).dim(), config.tuner.budget, threads,
-               o.resume ? fmt::format(", resuming {} journaled evaluations",
-                                      journal.replay().size()).c_str()
-                        : "",
-               objectives.c_str());
+  options.on_start = [&](const TuningProblem& p, size_t scenarios) {
+    std::string objectives;
+    for (const std::string& n : config.tuner.objectives) {
+      objectives += (objectives.empty() ? "" : "/") + n;
+    }
+    const std::string resuming =
+        o.resume ? fmt::format(", resuming {} journaled evaluations", journal.replay().size())
+                 : "";
+    std::fprintf(stderr,
+                 "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s\n"
+                 "tune: best/baseline = each objective's best front value over the baseline's "
+                 "(%s)\n",
+                 config.name.c_str(), scenarios, p.space().dim(), p.budget(), threads,
+                 resuming.c_str(), objectives.c_str());
+  };
 
   const TuneSummary summary = Tune(config, options);
   progress.Finish();
@@ -201,7 +204,7 @@ void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& 
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--out", o->out, out_help);
   cmd->add_option("--threads", o->threads, "Threads (default: the number of cores; OMP_NUM_THREADS is not used)")
-      ->check(CLI::Range(1, 4096));
+      ->check(CLI::Range(1, kMaxThreads));
   cmd->add_option("--budget", o->budget, budget_help)->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")
       ->check(CLI::Range(0L, 9007199254740992L));

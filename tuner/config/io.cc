@@ -97,16 +97,20 @@ void AtomicFile::Fail(const std::string& why) {
   throw IoError("cannot write '" + path_ + "': " + why);
 }
 
-void AtomicFile::Flush() {
+void AtomicFile::WriteAll(const char* data, size_t size) {
   size_t done = 0;
-  while (done < buffer_.size()) {
-    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+  while (done < size) {
+    const ssize_t n = ::write(fd_, data + done, size - done);
     if (n < 0) {
       if (errno == EINTR) continue;
       Fail(Errno());
     }
     done += static_cast<size_t>(n);
   }
+}
+
+void AtomicFile::Flush() {
+  WriteAll(buffer_.data(), buffer_.size());
   buffer_.clear();
 }
 
@@ -114,8 +118,7 @@ void AtomicFile::Write(const char* data, size_t size) {
   if (fd_ < 0) throw IoError("cannot write '" + path_ + "': already committed or failed");
   if (buffer_.size() + size > kBufferBytes) Flush();
   if (size > kBufferBytes) {
-    buffer_.assign(data, size);
-    Flush();
+    WriteAll(data, size);  // a large piece goes straight to the file, without a copy
     return;
   }
   buffer_.append(data, size);
@@ -133,10 +136,11 @@ void AtomicFile::Commit() {
     throw IoError("cannot write '" + path_ + "': " + why);
   }
   ::chmod(tmp_.c_str(), 0644);
-  const std::string problem = KindProblem(path_);  // it may have changed during a long run
-  if (!problem.empty()) {
+  try {
+    CheckOutputPath(path_);  // the path may have changed during a long run
+  } catch (const OutputError&) {
     ::unlink(tmp_.c_str());
-    throw OutputError("output " + Quoted(path_) + " " + problem + "; refusing to replace it");
+    throw;
   }
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const std::string why = Errno();

@@ -85,6 +85,7 @@ TuneSummary Tune(const Config& config, const TuneOptions& options) {
   TuningProblem problem(config, batch, threads, options.journal);
   problem.set_stop_token(options.stop);
   problem.on_evaluation = options.on_evaluation;
+  if (options.on_start) options.on_start(problem, batch.size());
   TuneOutcome outcome = RunTune(&problem);
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -47,6 +47,7 @@ class AtomicFile {
 
  private:
   void Flush();
+  void WriteAll(const char* data, size_t size);
   [[noreturn]] void Fail(const std::string& why);
 
   std::string path_, tmp_;

@@ -24,6 +24,9 @@ struct TuneOptions {
   int threads = 0;             ///< OpenMP threads for the batch; 0: DefaultThreads()
   StopToken stop;              ///< a set token ends the search with a partial summary
   Journal* journal = nullptr;  ///< journal every evaluation (and replay it on resume)
+  /// Called once the batch and the problem are built (the baseline evaluated), before the
+  /// search: the batch size and the problem, e.g. for a start line.
+  std::function<void(const TuningProblem&, size_t scenarios)> on_start;
   /// Called after every evaluation (e.g. a progress line).
   std::function<void(const TuningProblem&, const Evaluation&)> on_evaluation;
 };
