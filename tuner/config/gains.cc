@@ -64,7 +64,14 @@ nlohmann::json GainsJson(const Gains& gains) {
   return j;
 }
 
-const char* DriverName(DriverKind d) { return d == DriverKind::kCeres ? "ceres" : "nlopt"; }
+const char* DriverName(DriverKind d) {
+  switch (d) {
+    case DriverKind::kCeres: return "ceres";
+    case DriverKind::kDesign: return "design";
+    case DriverKind::kNlopt: break;
+  }
+  return "nlopt";
+}
 
 bool ParseDriverKind(const std::string& name, DriverKind* kind) {
   if (name == "nlopt") *kind = DriverKind::kNlopt;

@@ -346,6 +346,7 @@ void VisitTuner(A* a, TunerSpec* t) {
     c->Number("weight_f2", &s.weight_f2, Rule::NonNegative());
     c->Number("relative_step", &s.relative_step, Rule::OpenClosed(0.0, 0.5));
   });
+  a->Number("initial_design", &t->initial_design, Rule::Closed(0.0, 0.9));
   a->Integer("budget", &t->budget, Rule::Count(1, 1e9));
   a->Integer("seed", &t->seed, Rule::Count(0, 9007199254740992.0));
   a->Number("progress_every", &t->progress_every, Rule::Positive());

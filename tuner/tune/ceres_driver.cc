@@ -57,6 +57,7 @@ class BatchResiduals {
       return false;
     }
     Evaluation r;
+    const long before = ctx_->problem->evaluations();
     try {
       r = ctx_->problem->Evaluate(ctx_->problem->space().Decode(parameters[0]), true);
     } catch (const StopRequest& s) {
@@ -68,7 +69,7 @@ class BatchResiduals {
       ctx_->stop = StopReason::kError;
       return false;
     }
-    ++ctx_->summary->evaluations;
+    ctx_->summary->evaluations += ctx_->problem->evaluations() - before;  // 0 when cached
     double cost = 0.0;
     for (size_t i = 0; i < r.residuals.size(); ++i) {
       residuals[i] = r.residuals[i];

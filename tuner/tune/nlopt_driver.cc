@@ -34,12 +34,19 @@ struct RunContext {
   StopReason stop = StopReason::kNone;  // set once a StopRequest (or an error) was seen
   std::exception_ptr error;    // any other exception out of Evaluate (I/O, journal mismatch)
   RunSummary* summary;
+  long share = 0;              // new evaluations this run may make
+  bool share_spent = false;    // the run ended because its share was spent (not the search)
 
   const Evaluation& At(const std::vector<double>& y) {
     if (have_last && y.size() == last_y.size() &&
         std::memcmp(y.data(), last_y.data(), y.size() * sizeof(double)) == 0) {
       return last;
     }
+    if (summary->evaluations >= share) {
+      share_spent = true;
+      throw nlopt::forced_stop();
+    }
+    const long before = problem->evaluations();
     try {
       last = problem->Evaluate(problem->space().Decode(y.data()));
     } catch (const StopRequest& s) {
@@ -53,7 +60,7 @@ struct RunContext {
     }
     last_y = y;
     have_last = true;
-    ++summary->evaluations;
+    summary->evaluations += problem->evaluations() - before;  // 0 for a cached point
     const double g = problem->Scalarize(last, weights, rho, penalize);
     if (summary->best_id < 0 || g < summary->best_value) {
       summary->best_value = g;
@@ -82,6 +89,22 @@ double Constraint(const std::vector<double>& y, std::vector<double>& /*grad*/, v
   return (r.constraints[cd->index] - max) / std::max(max, 1e-9);
 }
 
+/// The evaluated gains with the lowest scalarised value for weights w (ties: the lowest id),
+/// or `fallback` before any evaluation.
+Gains BestFor(const TuningProblem& p, const std::vector<double>& w, double rho, bool penalize,
+              const Gains& fallback) {
+  const Evaluation* best = nullptr;
+  double best_value = 0.0;
+  for (const Evaluation& e : p.history()) {
+    const double g = p.Scalarize(e, w, rho, penalize);
+    if (best == nullptr || g < best_value) {
+      best = &e;
+      best_value = g;
+    }
+  }
+  return best != nullptr ? best->gains : fallback;
+}
+
 std::string ResultName(nlopt::result r) {
   switch (r) {
     case nlopt::SUCCESS: return "success";
@@ -105,8 +128,7 @@ DriverResult RunNlopt(TuningProblem* problem, long budget) {
       m == 1 ? std::vector<std::vector<double>>{{1.0}}
              : SimplexLatticeWeights(m, static_cast<int>(t.scalarization.divisions));
   const long runs = static_cast<long>(lattice.size()) * t.nlopt.starts;
-  long share = std::max(1L, budget / runs);
-  if (t.nlopt.maxeval > 0) share = std::min(share, t.nlopt.maxeval);
+  long spent = 0;  // new evaluations of this call so far
   const bool native = NloptHasNativeConstraints(t.nlopt.algorithm);
   const bool penalize = !t.constraints.empty() && !native;
 
@@ -119,11 +141,18 @@ DriverResult RunNlopt(TuningProblem* problem, long budget) {
       summary.algorithm = t.nlopt.algorithm;
       summary.weights = w;
       summary.start = s;
+      // The budget left is shared by the runs left, so that what a run does not spend (its
+      // optimiser converged, or asked for cached points) goes to the next ones.
+      long share = std::max(1L, (budget - spent) / (runs - run_index));
+      if (t.nlopt.maxeval > 0) share = std::min(share, t.nlopt.maxeval);
       RunContext ctx{problem, w, t.scalarization.rho, penalize, {}, {}, false,
-                     StopReason::kNone, nullptr, &summary};
+                     StopReason::kNone, nullptr, &summary, share, false};
 
-      // Start: the baseline for start 0, else a seeded uniform point in the bounds.
-      std::vector<double> y = space.Encode(t.baseline);
+      // Start 0: the evaluated point best for this weight vector (the baseline if there is
+      // none yet), so that the run learns from what the search has seen. Start s > 0: a seeded
+      // uniform point in the bounds.
+      std::vector<double> y = space.Encode(BestFor(*problem, w, t.scalarization.rho, penalize,
+                                                   t.baseline));
       if (s > 0) {
         for (int j = 0; j < n; ++j) {
           const double u = UniformDraw(static_cast<std::uint64_t>(t.seed) ^ 0x6e6c6f7074ULL,
@@ -138,7 +167,8 @@ DriverResult RunNlopt(TuningProblem* problem, long budget) {
         opt.set_lower_bounds(space.lower());
         opt.set_upper_bounds(space.upper());
         opt.set_min_objective(Objective, &ctx);
-        opt.set_maxeval(static_cast<int>(share));
+        // Calls, cached ones included; the share of new evaluations is enforced in At().
+        opt.set_maxeval(static_cast<int>(std::min<long>(2 * share + 2 * n + 2, 1L << 30)));
         if (t.nlopt.maxtime > 0) opt.set_maxtime(t.nlopt.maxtime);
         if (t.nlopt.ftol_rel > 0) opt.set_ftol_rel(t.nlopt.ftol_rel);
         if (t.nlopt.xtol_rel > 0) opt.set_xtol_rel(t.nlopt.xtol_rel);
@@ -162,7 +192,9 @@ DriverResult RunNlopt(TuningProblem* problem, long budget) {
         const nlopt::result r = opt.optimize(y, f);
         summary.termination = ResultName(r);
       } catch (const nlopt::forced_stop&) {
-        summary.termination = ctx.stop == StopReason::kNone ? "forced_stop" : StopReasonName(ctx.stop);
+        summary.termination = ctx.stop == StopReason::kNone
+                                  ? (ctx.share_spent ? "maxeval_reached" : "forced_stop")
+                                  : StopReasonName(ctx.stop);
       } catch (const nlopt::roundoff_limited&) {
         summary.termination = "roundoff_limited";
       } catch (const std::invalid_argument& e) {
@@ -173,6 +205,7 @@ DriverResult RunNlopt(TuningProblem* problem, long budget) {
       }
       if (ctx.error) std::rethrow_exception(ctx.error);
       summary.stop = ctx.stop;
+      spent += summary.evaluations;
       out.runs.push_back(summary);
       if (ctx.stop != StopReason::kNone) {
         out.stop = ctx.stop;

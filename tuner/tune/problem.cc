@@ -118,6 +118,23 @@ TuningProblem::TuningProblem(const Config& config, Evaluator evaluator, long res
 Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
   if (stop_.requested()) throw StopRequest{StopReason::kInterrupted};
   if (next_id_ >= budget()) throw StopRequest{StopReason::kBudget};
+
+  // The exact cache: the same bits give the same evaluation.
+  GainsKey key;
+  for (int i = 0; i < kNumGains; ++i) {
+    const double x = GainAt(gains, i);
+    std::memcpy(&key[i], &x, sizeof x);
+  }
+  const auto hit = index_.find(key);
+  if (hit != index_.end()) {
+    const auto res = residuals_.find(hit->second);
+    if (!want_residuals || res != residuals_.end()) {
+      ++cache_hits_;
+      Evaluation cached = history_[hit->second];
+      if (want_residuals) cached.residuals = res->second;
+      return cached;
+    }
+  }
   const long id = next_id_;
 
   Evaluation r;
@@ -146,6 +163,14 @@ Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
   if (!want_residuals) r.residuals.clear();
   if (journal_ != nullptr && !replayed) journal_->Append(RecordJson(r));
   ++next_id_;
+  {
+    Evaluation compact = r;
+    compact.per_scenario.clear();
+    compact.residuals.clear();
+    history_.push_back(std::move(compact));
+    index_[key] = id;  // a re-evaluation with residuals supersedes the first entry
+    if (want_residuals) residuals_[id] = r.residuals;
+  }
 
   ArchiveEntry entry;
   entry.x = DecisionVector(gains);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 
 #include "ringtune/config/version.h"
 
@@ -11,6 +13,26 @@ TuneOutcome RunTune(TuningProblem* problem) {
   const TunerSpec& t = problem->config().tuner;
   TuneOutcome out;
   const int n = problem->space().dim();
+  // Appends a driver's runs; false once the search must end (interrupted, or the budget spent).
+  auto take = [&out](const DriverResult& r) {
+    out.runs.insert(out.runs.end(), r.runs.begin(), r.runs.end());
+    if (r.stop == StopReason::kInterrupted) {
+      out.partial = true;
+      out.stop = r.stop;
+      return false;
+    }
+    if (r.stop == StopReason::kBudget) out.stop = r.stop;
+    return r.stop == StopReason::kNone;
+  };
+
+  // 1. The seeded Latin-hypercube design.
+  const long design = std::min(problem->remaining(),
+                               static_cast<long>(std::llround(t.initial_design *
+                                                              static_cast<double>(t.budget))));
+  if (design > 0 && !take(RunDesign(problem, design))) return out;
+
+  // 2. The configured drivers. NLopt gets the budget less Ceres' share; Ceres starts from the
+  //    knee of the archive so far.
   const bool ceres_on = t.ceres.enabled && std::find(t.drivers.begin(), t.drivers.end(),
                                                      DriverKind::kCeres) != t.drivers.end();
   const long ceres_share =
@@ -28,14 +50,21 @@ TuneOutcome RunTune(TuningProblem* problem) {
       share = std::min(ceres_share, problem->remaining());
       if (share < 2L * n + 2) continue;
     }
-    const DriverResult r = MakeDriver(kind)->Run(problem, start, share);
-    out.runs.insert(out.runs.end(), r.runs.begin(), r.runs.end());
-    if (r.stop == StopReason::kInterrupted) {
-      out.partial = true;
-      out.stop = r.stop;
-      break;
-    }
-    if (r.stop == StopReason::kBudget) out.stop = r.stop;
+    if (!take(MakeDriver(kind)->Run(problem, start, share))) return out;
+  }
+
+  // 3. Top-up, so that the budget is spent exactly: more NLopt passes from the best points
+  //    found for each weight vector while they still find new points, then fresh design
+  //    points.
+  const bool nlopt_on =
+      std::find(t.drivers.begin(), t.drivers.end(), DriverKind::kNlopt) != t.drivers.end();
+  for (int pass = 0; nlopt_on && pass < 4 && problem->remaining() > 0; ++pass) {
+    const long before = problem->evaluations();
+    if (!take(RunNlopt(problem, problem->remaining()))) return out;
+    if (problem->evaluations() == before) break;
+  }
+  for (std::uint64_t stream = 1; stream <= 8 && problem->remaining() > 0; ++stream) {
+    if (!take(RunDesign(problem, problem->remaining(), stream))) return out;
   }
   return out;
 }

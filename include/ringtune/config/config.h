@@ -113,9 +113,10 @@ struct GainBounds {
   bool log = false;  ///< search in log(gain) (requires min > 0)
 };
 
-/// The optimiser drivers a tuning run can use (tuner.drivers), run in the order listed.
-enum class DriverKind { kNlopt, kCeres };
-/// "nlopt" or "ceres".
+/// The optimiser drivers a tuning run can use (tuner.drivers), run in the order listed, and
+/// the seeded Latin-hypercube design that starts every run (kDesign, not listed).
+enum class DriverKind { kNlopt, kCeres, kDesign };
+/// "nlopt", "ceres" or "design".
 const char* DriverName(DriverKind d);
 /// False if `name` is not a driver's name.
 bool ParseDriverKind(const std::string& name, DriverKind* kind);
@@ -173,7 +174,9 @@ struct TunerSpec {
   NloptSpec nlopt;
   ScalarizationSpec scalarization;
   CeresSpec ceres;
-  long budget = 600;   ///< total evaluations over all runs
+  /// Share of the budget spent first on a seeded Latin-hypercube design (0 = none).
+  double initial_design = 0.2;
+  long budget = 600;   ///< total evaluations over all runs (exactly this many, distinct)
   long seed = 1;
   double progress_every = 5.0;  ///< s between progress lines when stderr is not a TTY
 };

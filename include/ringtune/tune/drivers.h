@@ -2,6 +2,7 @@
 // every evaluation) within a share of its budget, and returns one summary per optimiser run.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,6 +51,11 @@ bool NloptHasNativeConstraints(const std::string& algorithm);
 /// One NLopt run per (weight vector, start), sharing `budget` evaluations equally. Stops early
 /// (returning the runs so far) when the problem's budget is spent or a stop was requested.
 DriverResult RunNlopt(TuningProblem* problem, long budget);
+
+/// A seeded Latin-hypercube design of `count` points over the search space (in the search
+/// coordinates: log for a log-scale gain). Stream `stream` selects an independent design of the
+/// same seed (0: the initial design; the top-up uses others).
+DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream = 0);
 
 /// One Ceres Levenberg-Marquardt run from `start`, at most `budget` evaluations.
 DriverResult RunCeres(TuningProblem* problem, const Gains& start, long budget);

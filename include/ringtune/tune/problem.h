@@ -12,6 +12,8 @@
 // every coordinate (10 % worse than the baseline).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -82,10 +84,18 @@ class TuningProblem {
   /// Asks for a stop before the next evaluation once the token is set.
   void set_stop_token(StopToken token) { stop_ = token; }
 
-  /// Scores gains over the batch. Every call is one evaluation: counted, archived, journaled.
-  /// Throws StopRequest when the budget is spent or a stop was requested; ResumeError when a
-  /// replayed journal does not match this run.
+  /// Scores gains over the batch. Each new gains vector is one evaluation: counted, archived,
+  /// journaled. Gains evaluated before (the same bits) are answered from the exact cache and
+  /// cost nothing, except that a request for residuals re-evaluates gains that were first
+  /// evaluated without them. So `budget` evaluations are `budget` distinct simulations of the
+  /// batch. Throws StopRequest when the budget is spent or a stop was requested; ResumeError
+  /// when a replayed journal does not match this run.
   Evaluation Evaluate(const Gains& gains, bool want_residuals = false);
+
+  /// Calls of Evaluate() answered from the cache.
+  long cache_hits() const { return cache_hits_; }
+  /// Every evaluation so far, by id (without per-scenario metrics and residuals).
+  const std::vector<Evaluation>& history() const { return history_; }
 
   /// Objectives divided by the scales (see the header comment).
   std::vector<double> Normalized(const std::vector<double>& objectives) const {
@@ -114,6 +124,11 @@ class TuningProblem {
   Evaluation baseline_;
   ParetoArchive archive_;
   std::map<long, Evaluation> front_;  ///< the evaluations in the archive, by id
+  using GainsKey = std::array<std::uint64_t, 6>;
+  std::map<GainsKey, long> index_;             ///< gains bits -> id, for the cache
+  std::map<long, std::vector<double>> residuals_;  ///< the residuals of evaluations that have them
+  std::vector<Evaluation> history_;
+  long cache_hits_ = 0;
   ResidualSettings residual_settings_;
 };
 
