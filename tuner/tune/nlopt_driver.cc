@@ -93,13 +93,19 @@ double Constraint(const std::vector<double>& y, std::vector<double>& /*grad*/, v
 /// or `fallback` before any evaluation.
 Gains BestFor(const TuningProblem& p, const std::vector<double>& w, double rho, bool penalize,
               const Gains& fallback) {
+  // Points inside the hypervolume's reference box first: a start outside it grows nothing.
   const Evaluation* best = nullptr;
   double best_value = 0.0;
+  bool best_inside = false;
   for (const Evaluation& e : p.history()) {
     const double g = p.Scalarize(e, w, rho, penalize);
-    if (best == nullptr || g < best_value) {
+    bool inside = true;
+    for (double f : p.Normalized(e.objectives)) inside = inside && f < kHypervolumeReference;
+    if (best == nullptr || (inside && !best_inside) ||
+        (inside == best_inside && g < best_value)) {
       best = &e;
       best_value = g;
+      best_inside = inside;
     }
   }
   return best != nullptr ? best->gains : fallback;
