@@ -3,6 +3,11 @@
 Optuna's NSGA-II (and, optionally, Optuna's TPE and uniform random search), all in one
 normalisation.
 
+A peer is run once per seed at the largest budget, and its figure at budget N is the
+hypervolume of its first N evaluations: neither Optuna's samplers nor the random stream know
+the total, so that prefix is exactly what a run of budget N evaluates. ringtune is run at each
+budget, since it plans its search by the budget.
+
 Every method evaluates gains with the same ringtune binary over the same batch: ringtune
 through `tune`, the peers through one long-lived `ringtune evaluate CONFIG --stdin` (one JSON
 line of gains in, one result line out). The search space is the config's: tuner.bounds (log
@@ -137,9 +142,18 @@ def run_ringtune(args, budget, seed, names, scales):
     return {"hv": hv, "evaluations": report["evaluations"], "wall_s": wall}
 
 
-def run_optuna(args, sampler, budget, names, scales, space, fixed):
+def prefix_results(points, stamps, budgets, scales):
+    """A peer's figures at every budget from one run of the largest: its first N points are
+    exactly what a run of budget N would have evaluated (neither the samplers nor the random
+    stream know the total)."""
+    return {b: {"hv": normalised_hv(points[:b], scales), "evaluations": min(b, len(points)),
+                "wall_s": stamps[min(b, len(stamps)) - 1] if stamps else 0.0} for b in budgets}
+
+
+def run_optuna(args, sampler, budgets, names, scales, space, fixed):
     evaluate = Evaluator(args.ringtune, args.config, args.set, args.threads)
-    points = []
+    points, stamps = [], []
+    t0 = time.time()
 
     def objective(trial):
         gains = dict(fixed)
@@ -147,31 +161,30 @@ def run_optuna(args, sampler, budget, names, scales, space, fixed):
             gains[g] = trial.suggest_float(g, lo, hi, log=log)
         f = objectives_of(evaluate(gains), names)
         points.append(f)
+        stamps.append(time.time() - t0)  # wall time to this evaluation, sampler included
         return f
 
     study = optuna.create_study(directions=["minimize"] * len(names), sampler=sampler)
-    t0 = time.time()
-    study.optimize(objective, n_trials=budget)
-    wall = time.time() - t0
+    study.optimize(objective, n_trials=max(budgets))
     evaluate.close()
-    return {"hv": normalised_hv(points, scales), "evaluations": len(points), "wall_s": wall}
+    return prefix_results(points, stamps, budgets, scales)
 
 
-def run_random(args, budget, seed, names, scales, space, fixed):
+def run_random(args, budgets, seed, names, scales, space, fixed):
     evaluate = Evaluator(args.ringtune, args.config, args.set, args.threads)
     rng = np.random.default_rng(seed)
-    points = []
+    points, stamps = [], []
     t0 = time.time()
-    for _ in range(budget):
+    for _ in range(max(budgets)):
         gains = dict(fixed)
         for g, lo, hi, log in space:
             u = rng.random()
             gains[g] = math.exp(math.log(lo) + u * (math.log(hi) - math.log(lo))) if log \
                 else lo + u * (hi - lo)
         points.append(objectives_of(evaluate(gains), names))
-    wall = time.time() - t0
+        stamps.append(time.time() - t0)
     evaluate.close()
-    return {"hv": normalised_hv(points, scales), "evaluations": len(points), "wall_s": wall}
+    return prefix_results(points, stamps, budgets, scales)
 
 
 def main(argv):
@@ -199,24 +212,26 @@ def main(argv):
     scales = np.array([b if b > 0 else 1.0 for b in base])
 
     results = {}
+    budgets = sorted(set(args.budgets))
     for method in args.methods:
-        for budget in args.budgets:
-            for seed in args.seeds:
-                if method == "ringtune":
-                    r = run_ringtune(args, budget, seed, names, scales)
-                elif method == "nsga2":
-                    r = run_optuna(args, optuna.samplers.NSGAIISampler(population_size=40,
-                                                                       seed=seed),
-                                   budget, names, scales, space, fixed)
-                elif method == "tpe":
-                    r = run_optuna(args, optuna.samplers.TPESampler(seed=seed, multivariate=True),
-                                   budget, names, scales, space, fixed)
-                else:
-                    r = run_random(args, budget, seed, names, scales, space, fixed)
+        for seed in args.seeds:
+            if method == "ringtune":
+                by_budget = {b: run_ringtune(args, b, seed, names, scales) for b in budgets}
+            elif method == "nsga2":
+                by_budget = run_optuna(args, optuna.samplers.NSGAIISampler(population_size=40,
+                                                                           seed=seed),
+                                       budgets, names, scales, space, fixed)
+            elif method == "tpe":
+                by_budget = run_optuna(args, optuna.samplers.TPESampler(seed=seed,
+                                                                        multivariate=True),
+                                       budgets, names, scales, space, fixed)
+            else:
+                by_budget = run_random(args, budgets, seed, names, scales, space, fixed)
+            for budget, r in by_budget.items():
                 results.setdefault(method, {}).setdefault(str(budget), {})[str(seed)] = r
                 print("%-8s budget %4d seed %d: HV %.4f (%d evaluations, %.1f s)"
                       % (method, budget, seed, r["hv"], r["evaluations"], r["wall_s"]),
-                      file=sys.stderr)
+                      file=sys.stderr, flush=True)
 
     print("hypervolume (normalised by the baseline's objectives, reference %.1f, exact); "
           "config %s" % (REFERENCE, args.config))

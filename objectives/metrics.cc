@@ -211,6 +211,11 @@ int MetricIndex(std::string_view name) {
   return -1;
 }
 
+int TunerMetricIndex(std::string_view name) {
+  if (name == kSettledFractionName) return kSettledFraction;
+  return MetricIndex(name);
+}
+
 double MetricAt(const Metrics& m, int index) {
   switch (index) {
     case 0:

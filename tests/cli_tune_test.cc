@@ -78,7 +78,8 @@ TEST(CliTune, ReportHasTheSchemaAndANonDominatedFront) {
   std::string extras;
   for (const std::string& k : extra) extras += k + " ";
   std::printf("[measured] extra report keys: %s\n", extras.c_str());
-  EXPECT_EQ(extra, (std::set<std::string>{"constraints", "partial", "stop"}));
+  EXPECT_EQ(extra, (std::set<std::string>{"constraints", "partial", "scenarios", "stop",
+                                          "warnings"}));
   EXPECT_GT(r.at("evaluations").get<long>(), 0);
   EXPECT_LE(r.at("evaluations").get<long>(), 60);
   EXPECT_FALSE(r.at("partial").get<bool>());

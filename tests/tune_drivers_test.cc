@@ -317,10 +317,14 @@ TEST(TunerDriversBudget, MultiRunSharesStayWithinTheBudget) {
   const std::vector<RunSummary> runs = RunNlopt(&problem, 80).runs;
   EXPECT_EQ(runs.size(), 8u);  // 4 weight vectors x 2 starts
   long total = 0;
-  for (const RunSummary& r : runs) {
-    EXPECT_LE(r.evaluations, 10);  // 80 / 8
-    total += r.evaluations;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    // Run i's share is what the earlier runs left, split over the runs left: 80 / 8 = 10 for
+    // the first, more for a later one when earlier runs spent less.
+    const long share = (80 - total) / static_cast<long>(runs.size() - i);
+    EXPECT_LE(runs[i].evaluations, share) << i;
+    total += runs[i].evaluations;
   }
+  EXPECT_LE(runs[0].evaluations, 10);
   EXPECT_EQ(total, problem.evaluations());
   EXPECT_LE(problem.evaluations(), 80);
 }

@@ -34,6 +34,9 @@ int Run(const SanityOptions& o) {
   const SanitySummary summary = Sanity(config, options);
   if (!o.out.empty()) WriteFileAtomic(o.out, TuneReportJson(summary.tune).dump(2) + "\n");
   std::fputs(FrontTable(summary.tune).c_str(), stdout);
+  for (const std::string& w : summary.tune.warnings) {
+    std::fprintf(stderr, "sanity: warning: %s\n", w.c_str());
+  }
   if (summary.passed()) {
     std::printf("sanity: PASS (%ld evaluations, %.1f s, %zu front points, hypervolume %.6g)\n",
                 summary.tune.evaluations, summary.tune.wall_time_s, summary.tune.front.size(),

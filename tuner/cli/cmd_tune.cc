@@ -193,6 +193,7 @@ int Run(const TuneCommandOptions& o) {
                  .c_str(),
              stdout);
   std::fflush(stdout);
+  for (const std::string& w : summary.warnings) std::fprintf(stderr, "tune: warning: %s\n", w.c_str());
   return summary.partial ? StopSignals::ExitStatus() : kExitOk;
 }
 

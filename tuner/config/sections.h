@@ -261,6 +261,16 @@ void VisitDrivers(A* a, std::vector<DriverKind>* drivers) {
 }
 
 /// Rejects a metric name that is not in the registry, with a suggestion.
+/// A tuner objective or constraint: a registry metric or settled_fraction.
+inline void CheckTunerMetricName(const std::string& path, const std::string& name) {
+  if (TunerMetricIndex(name) >= 0) return;
+  std::vector<std::string> names = MetricNames();
+  names.push_back(kSettledFractionName);
+  const std::string hint = DidYouMean(name, names);
+  throw ConfigError(path + ": \"" + name + "\" is not a metric" +
+                    (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+}
+
 inline void CheckMetricName(const std::string& path, const std::string& name) {
   if (MetricIndex(name) >= 0) return;
   const std::string hint = DidYouMean(name, MetricNames());
@@ -277,6 +287,21 @@ void VisitBound(A* c, ConstraintSpec* cs) {
   }
   c->String("metric", &cs->metric);
   c->Number("max", &cs->max, Rule::NonNegative());
+}
+
+/// A tuner constraint: {"metric": NAME, "max": X} and/or {"min": Y}, on any tuner metric
+/// (the registry's, or settled_fraction).
+template <class A>
+void VisitConstraint(A* c, ConstraintSpec* cs) {
+  if constexpr (A::kReading) {
+    if (!c->Has("metric")) c->Fail("metric", "missing required field");
+    cs->has_max = c->Has("max");
+    cs->has_min = c->Has("min");
+    if (!cs->has_max && !cs->has_min) c->Fail("max", "missing required field");
+  }
+  c->String("metric", &cs->metric);
+  if (cs->has_min) c->Number("min", &cs->min, Rule::NonNegative());
+  if (cs->has_max) c->Number("max", &cs->max, Rule::NonNegative());
 }
 
 template <class A>
@@ -318,7 +343,7 @@ void VisitTuner(A* a, TunerSpec* t) {
   a->Object("baseline", [&](auto* b) { VisitGains(b, &t->baseline); });
   VisitStringList(a, "objectives", &t->objectives);
   a->ObjectArray("constraints", &t->constraints, ConstraintSpec{},
-                 [](auto* c, ConstraintSpec* cs) { VisitBound(c, cs); });
+                 [](auto* c, ConstraintSpec* cs) { VisitConstraint(c, cs); });
   VisitDrivers(a, &t->drivers);
   a->Object("nlopt", [&](auto* n) {
     NloptSpec& s = t->nlopt;

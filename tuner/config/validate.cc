@@ -79,7 +79,7 @@ void CheckTuner(const TunerSpec& t) {
   if (t.seed < 0) throw ConfigError("tuner.seed: " + std::to_string(t.seed) + " must be >= 0");
   for (size_t i = 0; i < t.objectives.size(); ++i) {
     const std::string path = "tuner.objectives[" + std::to_string(i) + "]";
-    CheckMetricName(path, t.objectives[i]);
+    CheckTunerMetricName(path, t.objectives[i]);
     for (size_t j = 0; j < i; ++j) {
       if (t.objectives[j] == t.objectives[i]) {
         throw ConfigError(path + ": \"" + t.objectives[i] + "\" is already tuner.objectives[" +
@@ -93,12 +93,24 @@ void CheckTuner(const TunerSpec& t) {
   }
   for (size_t i = 0; i < t.constraints.size(); ++i) {
     const std::string path = "tuner.constraints[" + std::to_string(i) + "]";
-    CheckMetricName(path + ".metric", t.constraints[i].metric);
+    const ConstraintSpec& c = t.constraints[i];
+    CheckTunerMetricName(path + ".metric", c.metric);
+    if (c.has_min && c.has_max && c.min > c.max) {
+      throw ConfigError(path + ": min " + ShowNumber(c.min) + " > max " + ShowNumber(c.max));
+    }
+    if (c.metric == kSettledFractionName && ((c.has_min && c.min > 1) || (c.has_max && c.max > 1))) {
+      throw ConfigError(path + ": settled_fraction is a share in [0, 1]; " +
+                        (c.has_min && c.min > 1 ? "min " + ShowNumber(c.min)
+                                                : "max " + ShowNumber(c.max)) +
+                        " > 1");
+    }
     for (size_t j = 0; j < i; ++j) {
       if (t.constraints[j].metric == t.constraints[i].metric) {
         throw ConfigError(path + ".metric: \"" + t.constraints[i].metric +
                           "\" is already bounded by tuner.constraints[" + std::to_string(j) +
-                          "] (max " + ShowNumber(t.constraints[j].max) +
+                          "] (" + (t.constraints[j].has_max
+                                       ? "max " + ShowNumber(t.constraints[j].max)
+                                       : "min " + ShowNumber(t.constraints[j].min)) +
                           "); give one bound per metric");
       }
     }

@@ -48,6 +48,14 @@ void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scena
   }
 }
 
+double TunerMetricValue(const Evaluation& e, int index) {
+  if (index == kSettledFraction) {
+    return e.scenarios > 0 ? static_cast<double>(e.settled) / static_cast<double>(e.scenarios)
+                           : 0.0;
+  }
+  return e.aggregate.at(static_cast<size_t>(index));
+}
+
 std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
                                      const AggregationSpec& aggregation) {
   std::vector<double> agg(kNumMetrics);
@@ -69,6 +77,7 @@ Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, cons
   }
   batch.Run(gains, threads, &e.per_scenario, residual_settings, &e.residuals);
   e.aggregate = AggregateMetrics(e.per_scenario, aggregation);
+  e.scenarios = static_cast<long>(batch.size());
   for (const Metrics& m : e.per_scenario) {
     e.settled += m.settled ? 1 : 0;
     e.diverged += m.diverged ? 1 : 0;

@@ -39,6 +39,13 @@ nlohmann::json ObjectivesJson(const std::vector<std::string>& names, const std::
   return j;
 }
 
+/// The objective values a report shows: a maximised objective's value itself, not 1 - value.
+nlohmann::json ReportedJson(const std::vector<std::string>& names, const std::vector<double>& f) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t i = 0; i < names.size(); ++i) j[names[i]] = ReportedObjective(names[i], f[i]);
+  return j;
+}
+
 nlohmann::json RunJson(const RunSummary& r) {
   return {{"driver", DriverName(r.driver)}, {"algorithm", r.algorithm},
           {"weights", r.weights},           {"start", r.start},
@@ -50,7 +57,8 @@ nlohmann::json RunJson(const RunSummary& r) {
 nlohmann::json BaselineJson(const TuneSummary& s) {
   const Evaluation& b = s.baseline;
   return {{"gains", GainsJson(b.gains)},
-          {"objectives", ObjectivesJson(s.config.tuner.objectives, b.objectives)},
+          {"objectives", ReportedJson(s.config.tuner.objectives, b.objectives)},
+          {"settled", b.settled},
           {"feasible", b.feasible},
           {"aggregate", AggregateJson(b.aggregate)}};
 }
@@ -61,8 +69,9 @@ nlohmann::json FrontJson(const TuneSummary& s) {
   for (const FrontPoint& p : s.front) {
     front.push_back({{"id", p.record.id},
                      {"gains", GainsJson(p.record.gains)},
-                     {"objectives", ObjectivesJson(names, p.record.objectives)},
+                     {"objectives", ReportedJson(names, p.record.objectives)},
                      {"normalized", ObjectivesJson(names, p.normalized)},
+                     {"settled", p.record.settled},
                      {"feasible", p.record.feasible},
                      {"violation", p.record.violation},
                      {"dominates_baseline", p.dominates_baseline},
@@ -77,9 +86,13 @@ nlohmann::json KneeJson(const TuneSummary& s) {
   return {{"index", s.knee},
           {"id", k.record.id},
           {"gains", GainsJson(k.record.gains)},
-          {"objectives", ObjectivesJson(s.config.tuner.objectives, k.record.objectives)},
-          {"rule", "the feasible front point nearest (Euclidean) to the ideal point 0 in "
-                   "the normalised objective space"}};
+          {"objectives", ReportedJson(s.config.tuner.objectives, k.record.objectives)},
+          {"settled", k.record.settled},
+          {"rule", "among the feasible front points with the most settled scenarios (here " +
+                       std::to_string(k.record.settled) + " of " +
+                       std::to_string(s.baseline.scenarios) +
+                       "), the one nearest (Euclidean) to the ideal point 0 in the normalised "
+                       "objective space"}};
 }
 
 nlohmann::json HypervolumeJson(const TuneSummary& s) {
@@ -121,8 +134,15 @@ nlohmann::json TuneReportJson(const TuneSummary& s) {
   }
   r["aggregation"] = agg;
   nlohmann::json cons = nlohmann::json::array();
-  for (const ConstraintSpec& cs : t.constraints) cons.push_back({{"metric", cs.metric}, {"max", cs.max}});
+  for (const ConstraintSpec& cs : t.constraints) {
+    nlohmann::json one = {{"metric", cs.metric}};
+    if (cs.has_min) one["min"] = cs.min;
+    if (cs.has_max) one["max"] = cs.max;
+    cons.push_back(one);
+  }
   r["constraints"] = cons;
+  r["scenarios"] = s.baseline.scenarios;
+  r["warnings"] = s.warnings;
   r["partial"] = s.partial;
   r["stop"] = StopReasonName(s.stop);
   r["baseline"] = BaselineJson(s);
@@ -137,7 +157,7 @@ namespace {
 
 nlohmann::json ConfiguredJson(const std::vector<std::string>& names, const ConfiguredPoint& p) {
   return {{"gains", GainsJson(p.gains)},
-          {"objectives", ObjectivesJson(names, p.objectives)},
+          {"objectives", ReportedJson(names, p.objectives)},
           {"settled", p.settled},
           {"diverged", p.diverged}};
 }
@@ -146,7 +166,8 @@ nlohmann::json BestJson(const std::vector<std::string>& names, const FamilySumma
   nlohmann::json best = nlohmann::json::object();
   for (size_t i = 0; i < names.size(); ++i) {
     const double b = i < f.best.size() ? f.best[i] : std::nan("");
-    best[names[i]] = std::isnan(b) ? nlohmann::json(nullptr) : nlohmann::json(b);
+    best[names[i]] =
+        std::isnan(b) ? nlohmann::json(nullptr) : nlohmann::json(ReportedObjective(names[i], b));
   }
   return best;
 }
@@ -255,7 +276,7 @@ std::string FrontTable(const TuneSummary& s) {
   std::string t = fmt::format("{:>5} {:>6}  {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}", "", "id", "mu1",
                               "mu2", "k", "k2", "k3", "vref_max");
   for (const std::string& n : names) t += fmt::format(" {:>14}", n.substr(0, 14));
-  t += "  flags\n";
+  t += fmt::format(" {:>7}  flags\n", "settled");
   auto row = [&](const std::string& label, const Evaluation& e, bool counted,
                  const std::string& flags) {
     const Gains& g = e.gains;
@@ -263,7 +284,10 @@ std::string FrontTable(const TuneSummary& s) {
     std::string line = fmt::format("{:>5} {:>6}  {:>9.4g} {:>9.4g} {:>9.4g} {:>9.4g} {:>9.4g} {:>8}",
                                    label, counted ? std::to_string(e.id) : "-", g.mu1, g.mu2,
                                    g.k, g.k2, g.k3, vm);
-    for (double f : e.objectives) line += fmt::format(" {:>14.5g}", f);
+    for (size_t i = 0; i < e.objectives.size(); ++i) {
+      line += fmt::format(" {:>14.5g}", ReportedObjective(names[i], e.objectives[i]));
+    }
+    line += fmt::format(" {:>7}", std::to_string(e.settled) + "/" + std::to_string(e.scenarios));
     return line + "  " + flags + "\n";
   };
   t += row("base", s.baseline, false, "baseline gains");
@@ -295,13 +319,14 @@ std::string CompareTable(const CompareSummary& s) {
   t += fmt::format("  {:<22} {:>37}   {:>37}\n", "", "-- configured gains --",
                    "-- best on tuned front --");
   auto num = [](double v) { return std::isnan(v) ? std::string("-") : fmt::format("{:.5g}", v); };
-  auto best = [](const FamilySummary& f, size_t i) {
-    return i < f.best.size() ? f.best[i] : std::nan("");
+  auto best = [&names](const FamilySummary& f, size_t i) {
+    return i < f.best.size() ? ReportedObjective(names[i], f.best[i]) : std::nan("");
   };
   for (size_t i = 0; i < names.size(); ++i) {
     t += fmt::format("  {:<22} {:>13} {:>13} {:>9}   {:>13} {:>13} {:>9}\n", names[i],
-                     num(s.gradient.configured.objectives[i]),
-                     num(s.damped.configured.objectives[i]), VerdictName(s.configured_verdict[i]),
+                     num(ReportedObjective(names[i], s.gradient.configured.objectives[i])),
+                     num(ReportedObjective(names[i], s.damped.configured.objectives[i])),
+                     VerdictName(s.configured_verdict[i]),
                      num(best(s.gradient, i)), num(best(s.damped, i)),
                      VerdictName(s.tuned_verdict[i]));
   }

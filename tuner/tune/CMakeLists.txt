@@ -2,4 +2,5 @@
 # Ceres drivers, and tune / compare / sanity, each returning a typed summary.
 ringtune_add_library(tune ceres_driver.cc compare.cc design_driver.cc journal.cc nlopt_driver.cc pareto.cc
   problem.cc sanity.cc space.cc tune.cc)
-target_link_libraries(ringtune_tune PUBLIC ringtune_eval PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt)
+target_link_libraries(ringtune_tune PUBLIC ringtune_eval PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt
+  OpenMP::OpenMP_CXX)

@@ -163,7 +163,9 @@ DriverResult RunCeres(TuningProblem* problem, const Gains& start, long budget) {
   summary.stop = ctx.stop;
   DriverResult out;
   out.runs.push_back(summary);
-  out.stop = ctx.stop;
+  // A spent share ends this run, not the search: only the problem's own budget does.
+  out.stop = ctx.stop == StopReason::kBudget && problem->remaining() > 0 ? StopReason::kNone
+                                                                        : ctx.stop;
   return out;
 }
 

@@ -54,9 +54,9 @@ ConfiguredPoint Configured(const Config& config, const Batch& batch, const Gains
   const Evaluation e = Evaluate(batch, config.aggregation, g, threads);
   ConfiguredPoint p;
   p.gains = g;
-  for (const std::string& name : config.tuner.objectives) {
-    p.objectives.push_back(e.aggregate[MetricIndex(name)]);
-  }
+  Evaluation scored = e;
+  Scoring(config.tuner).Score(&scored);
+  p.objectives = scored.objectives;
   p.settled = e.settled;
   p.diverged = e.diverged;
   return p;

@@ -40,6 +40,7 @@ DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream)
     }
   }
   std::vector<double> y(d);
+  std::vector<Gains> points;
   for (long i = 0; i < count; ++i) {
     for (int j = 0; j < d; ++j) {
       const double u = UniformDraw(seed ^ 0x5a5a5a5aULL, static_cast<std::uint64_t>(i),
@@ -47,10 +48,19 @@ DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream)
       const double frac = (static_cast<double>(perm[j][i]) + u) / static_cast<double>(count);
       y[j] = space.lower()[j] + (space.upper()[j] - space.lower()[j]) * frac;
     }
+    points.push_back(space.Decode(y.data()));
+  }
+  // The points are independent: evaluated as batches of candidates in parallel, in chunks so
+  // that progress and a stop request are seen between them.
+  const size_t chunk = static_cast<size_t>(std::max(1, problem->threads())) * 8;
+  for (size_t first = 0; first < points.size(); first += chunk) {
+    const std::vector<Gains> part(points.begin() + first,
+                                  points.begin() + std::min(points.size(), first + chunk));
     const long before = problem->evaluations();
     try {
-      problem->Evaluate(space.Decode(y.data()));
+      problem->EvaluateMany(part);
     } catch (const StopRequest& s) {
+      summary.evaluations += problem->evaluations() - before;
       summary.stop = s.reason;
       summary.termination = StopReasonName(s.reason);
       out.stop = s.reason;

@@ -85,8 +85,7 @@ struct ConstraintData {
 double Constraint(const std::vector<double>& y, std::vector<double>& /*grad*/, void* data) {
   auto* cd = static_cast<ConstraintData*>(data);
   const Evaluation& r = cd->ctx->At(y);
-  const double max = cd->ctx->problem->config().tuner.constraints[cd->index].max;
-  return (r.constraints[cd->index] - max) / std::max(max, 1e-9);
+  return cd->ctx->problem->ConstraintExcess(cd->index, r.constraints[cd->index]);
 }
 
 /// The evaluated gains with the lowest scalarised value for weights w (ties: the lowest id),

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <set>
 #include <utility>
 
 #include "ringtune/config/errors.h"
@@ -13,25 +15,43 @@ namespace ringtune {
 // ---------------------------------------------------------------------------------------------
 // Scoring
 
-Scoring::Scoring(const TunerSpec& tuner) {
-  for (const std::string& name : tuner.objectives) objective_index_.push_back(MetricIndex(name));
+bool IsMaximized(const std::string& objective) { return objective == kSettledFractionName; }
+
+double ReportedObjective(const std::string& name, double f) {
+  return IsMaximized(name) ? 1.0 - f : f;
+}
+
+Scoring::Scoring(const TunerSpec& tuner) : constraints_(tuner.constraints) {
+  for (const std::string& name : tuner.objectives) {
+    objective_index_.push_back(TunerMetricIndex(name));
+  }
   for (const ConstraintSpec& c : tuner.constraints) {
-    constraint_index_.push_back(MetricIndex(c.metric));
-    constraint_max_.push_back(c.max);
+    constraint_index_.push_back(TunerMetricIndex(c.metric));
   }
   scales_.assign(objective_index_.size(), 1.0);
+}
+
+double Scoring::Excess(size_t j, double v) const {
+  const ConstraintSpec& c = constraints_[j];
+  double excess = -std::numeric_limits<double>::infinity();
+  if (c.has_max) excess = std::max(excess, (v - c.max) / std::max(c.max, 1e-9));
+  if (c.has_min) excess = std::max(excess, (c.min - v) / std::max(c.min, 1e-9));
+  return excess;
 }
 
 void Scoring::Score(Evaluation* e) const {
   e->objectives.clear();
   e->constraints.clear();
   e->violation = 0.0;
-  for (int m : objective_index_) e->objectives.push_back(e->aggregate[m]);
+  for (int m : objective_index_) {
+    const double v = TunerMetricValue(*e, m);
+    e->objectives.push_back(m == kSettledFraction ? 1.0 - v : v);
+  }
   for (size_t j = 0; j < constraint_index_.size(); ++j) {
-    const double v = e->aggregate[constraint_index_[j]];
-    const double max = constraint_max_[j];
+    const double v = TunerMetricValue(*e, constraint_index_[j]);
     e->constraints.push_back(v);
-    if (v > max) e->violation += (v - max) / std::max(max, 1e-9);
+    const double excess = Excess(j, v);
+    if (excess > 0.0) e->violation += excess;
   }
   e->feasible = e->violation == 0.0;
 }
@@ -96,7 +116,9 @@ TuningProblem::TuningProblem(const Config& config, const Batch& batch, int threa
           },
           static_cast<long>(batch.size()) *
               batch.ResidualsPerScenario(ResidualSettingsOf(config.tuner.ceres)),
-          threads, journal) {}
+          threads, journal) {
+  batch_ = &batch;
+}
 
 TuningProblem::TuningProblem(const Config& config, Evaluator evaluator, long residual_count,
                              int threads, Journal* journal)
@@ -115,16 +137,66 @@ TuningProblem::TuningProblem(const Config& config, Evaluator evaluator, long res
   scoring_.SetScales(baseline_);
 }
 
-Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
-  if (stop_.requested()) throw StopRequest{StopReason::kInterrupted};
-  if (next_id_ >= budget()) throw StopRequest{StopReason::kBudget};
-
-  // The exact cache: the same bits give the same evaluation.
+TuningProblem::GainsKey TuningProblem::KeyOf(const Gains& gains) {
   GainsKey key;
   for (int i = 0; i < kNumGains; ++i) {
     const double x = GainAt(gains, i);
     std::memcpy(&key[i], &x, sizeof x);
   }
+  return key;
+}
+
+Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
+  return EvaluateWith(gains, want_residuals, nullptr);
+}
+
+std::vector<Evaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& list) {
+  // The candidates that need a simulation: new bits, within the budget, not in the journal.
+  std::vector<size_t> todo;
+  std::set<GainsKey> seen;
+  long id = next_id_;
+  const size_t journaled = journal_ != nullptr ? journal_->replay().size() : 0;
+  for (size_t i = 0; i < list.size() && id < budget(); ++i) {
+    const GainsKey key = KeyOf(list[i]);
+    if (index_.count(key) != 0 || !seen.insert(key).second) continue;
+    if (static_cast<size_t>(id) >= journaled) todo.push_back(i);
+    ++id;
+  }
+  std::vector<Evaluation> computed(todo.size());
+  const long n = static_cast<long>(todo.size());
+  if (batch_ != nullptr && n > 1 && threads_ > 1 && !stop_.requested()) {
+    std::vector<std::exception_ptr> errors(todo.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast<int>(std::min<long>(threads_, n)))
+    for (long t = 0; t < n; ++t) {
+      try {
+        computed[t] = ringtune::Evaluate(*batch_, config_.aggregation, list[todo[t]], 1, nullptr);
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    }
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  } else {
+    todo.clear();  // one at a time, through Evaluate()
+  }
+  std::vector<Evaluation> out;
+  out.reserve(list.size());
+  size_t next = 0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    Evaluation* pre = next < todo.size() && todo[next] == i ? &computed[next++] : nullptr;
+    out.push_back(EvaluateWith(list[i], false, pre));
+  }
+  return out;
+}
+
+Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
+                                       Evaluation* computed) {
+  if (stop_.requested()) throw StopRequest{StopReason::kInterrupted};
+  if (next_id_ >= budget()) throw StopRequest{StopReason::kBudget};
+
+  // The exact cache: the same bits give the same evaluation.
+  const GainsKey key = KeyOf(gains);
   const auto hit = index_.find(key);
   if (hit != index_.end()) {
     const auto res = residuals_.find(hit->second);
@@ -149,11 +221,14 @@ Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
                         "; rerun without --resume");
     }
     r.aggregate = rec.aggregate;
+    r.scenarios = baseline_.scenarios;
     r.settled = rec.settled;
     r.diverged = rec.diverged;
     r.residuals = rec.residuals;
     replayed = true;
     ++replayed_;
+  } else if (computed != nullptr) {
+    r = std::move(*computed);
   } else {
     r = evaluator_(gains, want_residuals);
   }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include <fmt/format.h>
+
 #include "ringtune/config/version.h"
 
 namespace ringtune {
@@ -70,16 +72,75 @@ TuneOutcome RunTune(TuningProblem* problem) {
 }
 
 int KneeOf(const TuningProblem& problem) {
+  const auto& entries = problem.archive().entries();
+  long most_settled = -1;
+  for (const ArchiveEntry& e : entries) {
+    if (e.feasible) most_settled = std::max(most_settled, problem.front_record(e.id).settled);
+  }
   std::vector<std::vector<double>> pts;
   std::vector<int> index;
-  const auto& entries = problem.archive().entries();
   for (size_t i = 0; i < entries.size(); ++i) {
-    if (!entries[i].feasible) continue;
+    if (!entries[i].feasible || problem.front_record(entries[i].id).settled != most_settled) {
+      continue;
+    }
     pts.push_back(problem.Normalized(entries[i].f));
     index.push_back(static_cast<int>(i));
   }
   const int k = KneeIndex(pts);
   return k < 0 ? -1 : index[k];
+}
+
+std::vector<std::string> BoundWarnings(const SearchSpace& space, const TuneSummary& s) {
+  std::vector<std::string> out;
+  const int d = space.dim();
+  // side(p, j): -1 at the lower bound of coordinate j, +1 at the upper, 0 inside.
+  auto side = [&](const Gains& g, int j) {
+    const std::vector<double> y = space.Encode(g);
+    const double span = space.upper()[j] - space.lower()[j];
+    if (!(span > 0.0)) return 0;
+    if (y[j] - space.lower()[j] <= kOnBoundTolerance * span) return -1;
+    if (space.upper()[j] - y[j] <= kOnBoundTolerance * span) return 1;
+    return 0;
+  };
+  auto bound_text = [&](int j, int at) {
+    const int gain = space.free_gains()[j];
+    const TunerSpec& t = s.config.tuner;
+    const double value = at < 0 ? t.bounds[gain].min : t.bounds[gain].max;
+    return fmt::format("tuner.bounds.{}.{} ({})", GainName(gain), at < 0 ? "min" : "max",
+                       value);
+  };
+  if (s.has_knee()) {
+    const Gains& g = s.front[s.knee].record.gains;
+    for (int j = 0; j < d; ++j) {
+      const int at = side(g, j);
+      if (at == 0) continue;
+      const int gain = space.free_gains()[j];
+      out.push_back(fmt::format("the knee has {} = {} at its {}: widen {}", GainName(gain),
+                                GainAt(g, gain), at < 0 ? "minimum" : "maximum",
+                                bound_text(j, at)));
+    }
+  }
+  long feasible = 0;
+  std::vector<long> low(d, 0), high(d, 0);
+  for (const FrontPoint& p : s.front) {
+    if (!p.record.feasible) continue;
+    ++feasible;
+    for (int j = 0; j < d; ++j) {
+      const int at = side(p.record.gains, j);
+      if (at < 0) ++low[j];
+      if (at > 0) ++high[j];
+    }
+  }
+  for (int j = 0; j < d; ++j) {
+    for (int at : {-1, 1}) {
+      const long n = at < 0 ? low[j] : high[j];
+      if (4 * n <= feasible) continue;
+      out.push_back(fmt::format("{} of {} feasible front points have {} at its {}: widen {}", n,
+                                feasible, GainName(space.free_gains()[j]),
+                                at < 0 ? "minimum" : "maximum", bound_text(j, at)));
+    }
+  }
+  return out;
 }
 
 TuneSummary Summarize(const TuningProblem& p, const TuneOutcome& outcome, int threads) {
@@ -104,6 +165,7 @@ TuneSummary Summarize(const TuningProblem& p, const TuneOutcome& outcome, int th
   s.knee = KneeOf(p);
   s.hypervolume = p.Hypervolume();
   s.runs = outcome.runs;
+  s.warnings = BoundWarnings(p.space(), s);
   return s;
 }
 

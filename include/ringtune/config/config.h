@@ -121,10 +121,14 @@ const char* DriverName(DriverKind d);
 /// False if `name` is not a driver's name.
 bool ParseDriverKind(const std::string& name, DriverKind* kind);
 
-/// An upper bound on an aggregated metric: metric <= max.
+/// Bounds on an aggregated metric: min <= metric <= max, either side optional (a tuner
+/// constraint has at least one; a sanity threshold is an upper bound only).
 struct ConstraintSpec {
   std::string metric;
   double max = 0.0;
+  bool has_max = true;
+  double min = 0.0;
+  bool has_min = false;
 };
 
 /// tuner.nlopt: one NLopt algorithm, run once per weight vector and start.

@@ -53,6 +53,7 @@ struct Evaluation {
   Gains gains;                        ///< the gains evaluated
   std::vector<Metrics> per_scenario;  ///< in scenario order (empty when replayed from a journal)
   std::vector<double> aggregate;      ///< kNumMetrics values, registry order
+  long scenarios = 0;                 ///< scenarios in the batch
   long settled = 0;                   ///< scenarios that settled
   long diverged = 0;                  ///< scenarios that diverged (penalised)
   std::vector<double> residuals;      ///< least-squares residuals, if requested
@@ -63,6 +64,10 @@ struct Evaluation {
   double violation = 0.0;             ///< sum of relative constraint excesses
   bool feasible = true;
 };
+
+/// The value of tuner metric `index` (TunerMetricIndex) for e: aggregate[index], or
+/// settled / scenarios for kSettledFraction (0 for an empty batch).
+double TunerMetricValue(const Evaluation& e, int index);
 
 /// Reduces per-scenario metrics with each metric's aggregation, in scenario order.
 std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,

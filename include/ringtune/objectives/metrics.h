@@ -192,6 +192,15 @@ const std::vector<std::string>& MetricNames();
 /// Index of a metric name in MetricNames(), or -1 if unknown.
 int MetricIndex(std::string_view name);
 
+/// The batch-level metric beside the per-scenario registry: the share of a batch's scenarios
+/// that settled, in [0, 1], a plain mean over the batch. It can be a tuner objective (where it
+/// is maximised) or constraint, and has the index kSettledFraction.
+constexpr int kSettledFraction = kNumMetrics;
+inline constexpr const char* kSettledFractionName = "settled_fraction";
+
+/// MetricIndex(name), or kSettledFraction for "settled_fraction"; -1 if neither.
+int TunerMetricIndex(std::string_view name);
+
 /// The metric with registry index i. @pre 0 <= i < kNumMetrics (asserted; 0 otherwise).
 double MetricAt(const Metrics& m, int index);
 

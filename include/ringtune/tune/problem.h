@@ -8,6 +8,9 @@
 //   g(x) = max_i w_i f_i(x)/s_i + rho * sum_i w_i f_i(x)/s_i,
 // plus, for an algorithm without native constraints, the penalty
 //   100 * sum_j max(0, (c_j(x) - max_j) / max(max_j, 1e-9)).
+// A maximised objective (settled_fraction, the only one) is minimised as 1 - value: its
+// objective value, normalisation and hypervolume are those of the unsettled share, and the
+// reports show the value itself (ReportedObjective).
 // The hypervolume is computed in the same normalised space with the reference point 1.1 in
 // every coordinate (10 % worse than the baseline).
 #pragma once
@@ -43,8 +46,12 @@ class Scoring {
  public:
   explicit Scoring(const TunerSpec& tuner);
 
-  /// Fills e->objectives, constraints, violation and feasible from e->aggregate.
+  /// Fills e->objectives, constraints, violation and feasible from e->aggregate (and the
+  /// settled count, for settled_fraction).
   void Score(Evaluation* e) const;
+  /// Constraint j's relative excess at value v: > 0 outside its bounds (by the largest of
+  /// (v - max)/max(max, 1e-9) and (min - v)/max(min, 1e-9)), <= 0 inside.
+  double Excess(size_t j, double v) const;
   /// Sets the scales from the baseline's (scored) objectives.
   void SetScales(const Evaluation& baseline);
   const std::vector<double>& scales() const { return scales_; }
@@ -53,7 +60,7 @@ class Scoring {
 
  private:
   std::vector<int> objective_index_, constraint_index_;
-  std::vector<double> constraint_max_;
+  std::vector<ConstraintSpec> constraints_;
   std::vector<double> scales_;
 };
 
@@ -92,6 +99,13 @@ class TuningProblem {
   /// when a replayed journal does not match this run.
   Evaluation Evaluate(const Gains& gains, bool want_residuals = false);
 
+  /// Evaluate() of each gains vector in order, with the same results, counts and journal, but
+  /// the new ones simulated in parallel (one candidate per thread, each on one thread; the
+  /// batch's own loop is used instead when there is one candidate). So a driver that proposes
+  /// several candidates at once keeps every core busy whatever the batch size. Throws
+  /// StopRequest, as Evaluate() does, at the first candidate past the budget or a stop.
+  std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains);
+
   /// Calls of Evaluate() answered from the cache.
   long cache_hits() const { return cache_hits_; }
   /// Every evaluation so far, by id (without per-scenario metrics and residuals).
@@ -104,6 +118,8 @@ class TuningProblem {
   /// g(x) for weights w; with `penalize`, plus the constraint penalty.
   double Scalarize(const Evaluation& r, const std::vector<double>& w, double rho,
                    bool penalize) const;
+  /// Constraint j's relative excess (Scoring::Excess).
+  double ConstraintExcess(size_t j, double v) const { return scoring_.Excess(j, v); }
   /// Hypervolume of the archive's feasible front in the normalised space.
   double Hypervolume() const;
 
@@ -111,8 +127,14 @@ class TuningProblem {
   std::function<void(const TuningProblem&, const Evaluation&)> on_evaluation;
 
  private:
+  using GainsKey = std::array<std::uint64_t, 6>;
+  static GainsKey KeyOf(const Gains& gains);
+  /// Evaluate(), with the simulation already done when `computed` is not null.
+  Evaluation EvaluateWith(const Gains& gains, bool want_residuals, Evaluation* computed);
+
   const Config& config_;
   Evaluator evaluator_;
+  const Batch* batch_ = nullptr;  ///< the batch, for EvaluateMany's parallel candidates
   long residual_count_;
   int threads_;
   Journal* journal_;
@@ -124,13 +146,17 @@ class TuningProblem {
   Evaluation baseline_;
   ParetoArchive archive_;
   std::map<long, Evaluation> front_;  ///< the evaluations in the archive, by id
-  using GainsKey = std::array<std::uint64_t, 6>;
   std::map<GainsKey, long> index_;             ///< gains bits -> id, for the cache
   std::map<long, std::vector<double>> residuals_;  ///< the residuals of evaluations that have them
   std::vector<Evaluation> history_;
   long cache_hits_ = 0;
   ResidualSettings residual_settings_;
 };
+
+/// True for an objective that is maximised (settled_fraction), minimised as 1 - value.
+bool IsMaximized(const std::string& objective);
+/// The value a report shows for objective `name` whose minimised form is `f`.
+double ReportedObjective(const std::string& name, double f);
 
 /// Hypervolume reference point in the normalised space.
 constexpr double kHypervolumeReference = 1.1;

@@ -62,6 +62,9 @@ struct TuneSummary {
   int knee = -1;                   ///< index into front, or -1 if no point is feasible
   double hypervolume = 0.0;        ///< of the feasible front, normalised, reference 1.1
   std::vector<RunSummary> runs;
+  /// Bound warnings: the knee, or more than a quarter of the feasible front, on a bound of a
+  /// searched gain (BoundWarnings).
+  std::vector<std::string> warnings;
 
   bool has_knee() const { return knee >= 0; }
 };
@@ -71,9 +74,19 @@ struct TuneSummary {
 /// starting from the knee of the archive so far (or the baseline if it runs first).
 TuneOutcome RunTune(TuningProblem* problem);
 
-/// The knee rule: the feasible front point nearest (Euclidean) to the ideal point 0 in the
-/// normalised objective space; -1 if the front is empty. Index into the archive's entries.
+/// The knee rule: among the feasible front points with the most settled scenarios, the one
+/// nearest (Euclidean) to the ideal point 0 in the normalised objective space (ties: the
+/// lower index); -1 if no point is feasible. Index into the archive's entries.
 int KneeOf(const TuningProblem& problem);
+
+/// A searched coordinate within this share of its range (in the search coordinates) of a bound
+/// is "on" that bound.
+constexpr double kOnBoundTolerance = 1e-3;
+
+/// Warnings for a summarised front: the knee on a bound of a searched gain, or more than a
+/// quarter of the feasible front on the same bound, each naming the gain and the bound to
+/// widen, e.g. "the knee has k2 = 50 at its maximum: widen tuner.bounds.k2.max (50)".
+std::vector<std::string> BoundWarnings(const SearchSpace& space, const TuneSummary& summary);
 
 /// The summary of a problem after RunTune().
 TuneSummary Summarize(const TuningProblem& problem, const TuneOutcome& outcome, int threads);
