@@ -114,7 +114,11 @@ def normalised_hv(points, scales):
     used = [p for p in used if np.all(p < ref)]
     if not used:
         return 0.0
-    return float(WFG().compute(np.vstack(used), ref))
+    pts = np.unique(np.vstack(used), axis=0)
+    # Only the non-dominated points add volume; dropping the rest first keeps WFG fast.
+    keep = [i for i in range(len(pts))
+            if not np.any(np.all(pts <= pts[i], axis=1) & np.any(pts < pts[i], axis=1))]
+    return float(WFG().compute(pts[keep], ref))
 
 
 def objectives_of(aggregate, names):

@@ -235,7 +235,9 @@ TEST_P(TunerDriversFront, WeightVectorsSpreadOverTheFront) {
                 R"({"mu1": 0.5, "mu2": 2, "k": 0.5, "k2": 2, "k3": 1})"),
       "test",
       {"tuner.objectives=[\"settling_time\", \"overshoot\"]",
-       "tuner.scalarization.divisions=" + std::to_string(h)});
+       "tuner.scalarization.divisions=" + std::to_string(h),
+       // The lattice itself, not pulled to the centroid: its end weights reach the front's ends.
+       "tuner.scalarization.centroid_pull=0"});
   TuningProblem problem(config, Front, 2, 1, nullptr);
   const std::vector<RunSummary> runs = RunNlopt(&problem, budget).runs;
   ASSERT_EQ(runs.size(), static_cast<size_t>(h + 1));
@@ -252,7 +254,8 @@ TEST_P(TunerDriversFront, WeightVectorsSpreadOverTheFront) {
     ASSERT_EQ(r.weights.size(), 2u);
     if (r.weights[0] == 0.0 || r.weights[1] == 0.0) continue;
     const double gap = std::pow(r.best_gains.k2 - 3.0, 2);
-    EXPECT_LT(gap, 1e-3) << "weights " << r.weights[0] << "," << r.weights[1];
+    EXPECT_LT(gap, 1e-3) << "weights " << r.weights[0] << "," << r.weights[1] << " "
+                         << r.termination << " " << r.evaluations;
     f1s.push_back(r.best_gains.mu1);
   }
   // Distinct weights give distinct, ordered front points: more weight on f1 -> smaller f1.

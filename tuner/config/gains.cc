@@ -68,6 +68,7 @@ const char* DriverName(DriverKind d) {
   switch (d) {
     case DriverKind::kCeres: return "ceres";
     case DriverKind::kDesign: return "design";
+    case DriverKind::kRefine: return "refine";
     case DriverKind::kNlopt: break;
   }
   return "nlopt";

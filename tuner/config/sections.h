@@ -359,6 +359,7 @@ void VisitTuner(A* a, TunerSpec* t) {
   a->Object("scalarization", [&](auto* s) {
     s->Integer("divisions", &t->scalarization.divisions, Rule::Count(1, 50));
     s->Number("rho", &t->scalarization.rho, Rule::Closed(0.0, 1.0));
+    s->Number("centroid_pull", &t->scalarization.centroid_pull, Rule::Closed(0.0, 1.0));
   });
   a->Object("ceres", [&](auto* c) {
     CeresSpec& s = t->ceres;
@@ -372,6 +373,7 @@ void VisitTuner(A* a, TunerSpec* t) {
     c->Number("relative_step", &s.relative_step, Rule::OpenClosed(0.0, 0.5));
   });
   a->Number("initial_design", &t->initial_design, Rule::Closed(0.0, 0.9));
+  a->Number("refine", &t->refine, Rule::Closed(0.0, 0.9));
   a->Integer("budget", &t->budget, Rule::Count(1, 1e9));
   a->Integer("seed", &t->seed, Rule::Count(0, 9007199254740992.0));
   a->Number("progress_every", &t->progress_every, Rule::Positive());

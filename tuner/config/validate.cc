@@ -119,6 +119,10 @@ void CheckTuner(const TunerSpec& t) {
     // is rejected by the rule above. A component bounded above overshoot's bound is
     // contradictory only in the sense of being ineffective, so it is allowed.
   }
+  if (t.initial_design + t.refine > 0.9) {
+    throw ConfigError("tuner.refine: " + ShowNumber(t.refine) + " + tuner.initial_design " +
+                      ShowNumber(t.initial_design) + " > 0.9 (leave the optimisers a tenth)");
+  }
   if (t.drivers.empty()) throw ConfigError("tuner.drivers: [] must be a non-empty array of names");
   int free = 0;
   for (int i = 0; i < kNumGains; ++i) {

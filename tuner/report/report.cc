@@ -91,8 +91,9 @@ nlohmann::json KneeJson(const TuneSummary& s) {
           {"rule", "among the feasible front points with the most settled scenarios (here " +
                        std::to_string(k.record.settled) + " of " +
                        std::to_string(s.baseline.scenarios) +
-                       "), the one nearest (Euclidean) to the ideal point 0 in the normalised "
-                       "objective space"}};
+                       ") and, of those, the ones that dominate the baseline if any do, the one "
+                       "nearest (Euclidean) to the ideal point 0 in the normalised objective "
+                       "space"}};
 }
 
 nlohmann::json HypervolumeJson(const TuneSummary& s) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -11,58 +12,159 @@
 
 namespace ringtune {
 
+namespace {
+
+/// Orders weight vectors so that every prefix is spread out: the one nearest the centroid
+/// first, then each next the one farthest (Euclidean) from those already taken (ties: the
+/// lower lattice index).
+std::vector<size_t> SpreadOrder(const std::vector<std::vector<double>>& w) {
+  std::vector<size_t> order;
+  if (w.empty()) return order;
+  const size_t m = w.front().size();
+  auto d2 = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0.0;
+    for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+    return s;
+  };
+  const std::vector<double> centroid(m, 1.0 / static_cast<double>(m));
+  size_t first = 0;
+  for (size_t k = 1; k < w.size(); ++k) {
+    if (d2(w[k], centroid) < d2(w[first], centroid)) first = k;
+  }
+  std::vector<bool> taken(w.size(), false);
+  std::vector<double> nearest(w.size(), std::numeric_limits<double>::infinity());
+  for (size_t next = first; order.size() < w.size();) {
+    order.push_back(next);
+    taken[next] = true;
+    size_t far = w.size();
+    for (size_t k = 0; k < w.size(); ++k) {
+      if (taken[k]) continue;
+      nearest[k] = std::min(nearest[k], d2(w[k], w[next]));
+      if (far == w.size() || nearest[k] > nearest[far]) far = k;
+    }
+    if (far == w.size()) break;
+    next = far;
+  }
+  return order;
+}
+
+}  // namespace
+
 TuneOutcome RunTune(TuningProblem* problem) {
   const TunerSpec& t = problem->config().tuner;
   TuneOutcome out;
   const int n = problem->space().dim();
-  // Appends a driver's runs; false once the search must end (interrupted, or the budget spent).
-  auto take = [&out](const DriverResult& r) {
-    out.runs.insert(out.runs.end(), r.runs.begin(), r.runs.end());
-    if (r.stop == StopReason::kInterrupted) {
+  // Appends a run; false once the search must end (interrupted, or the budget spent).
+  auto take_stop = [&out](StopReason stop) {
+    if (stop == StopReason::kInterrupted) {
       out.partial = true;
-      out.stop = r.stop;
+      out.stop = stop;
       return false;
     }
-    if (r.stop == StopReason::kBudget) out.stop = r.stop;
-    return r.stop == StopReason::kNone;
+    if (stop == StopReason::kBudget) out.stop = stop;
+    return stop == StopReason::kNone;
+  };
+  auto take = [&](const DriverResult& r) {
+    out.runs.insert(out.runs.end(), r.runs.begin(), r.runs.end());
+    return take_stop(r.stop);
+  };
+  auto has = [&t](DriverKind kind) {
+    return std::find(t.drivers.begin(), t.drivers.end(), kind) != t.drivers.end();
   };
 
-  // 1. The seeded Latin-hypercube design.
+  // 1. The seeded Latin-hypercube design, evaluated as parallel candidates.
   const long design = std::min(problem->remaining(),
                                static_cast<long>(std::llround(t.initial_design *
                                                               static_cast<double>(t.budget))));
   if (design > 0 && !take(RunDesign(problem, design))) return out;
 
-  // 2. The configured drivers. NLopt gets the budget less Ceres' share; Ceres starts from the
-  //    knee of the archive so far.
-  const bool ceres_on = t.ceres.enabled && std::find(t.drivers.begin(), t.drivers.end(),
-                                                     DriverKind::kCeres) != t.drivers.end();
+  const long refine_share = std::min(
+      problem->remaining(),
+      static_cast<long>(std::llround(t.refine * static_cast<double>(t.budget))));
+  const bool ceres_on = t.ceres.enabled && has(DriverKind::kCeres);
   const long ceres_share =
       ceres_on ? std::min(problem->budget() / 4, (2L * n + 2) * (t.ceres.max_iterations + 1)) : 0;
-  for (const DriverKind kind : t.drivers) {
-    long share = 0;
+  auto run_ceres = [&]() {
+    if (!ceres_on) return true;
+    const long share = std::min(ceres_share, problem->remaining());
+    if (share < 2L * n + 2) return true;
     Gains start = t.baseline;
-    if (kind == DriverKind::kNlopt) {
-      share = problem->remaining() - (ceres_on ? ceres_share : 0);
-      if (share <= 0) continue;
-    } else {
-      if (!ceres_on) continue;
-      const int knee = KneeOf(*problem);
-      if (knee >= 0) start = problem->front_record(problem->archive().entries()[knee].id).gains;
-      share = std::min(ceres_share, problem->remaining());
-      if (share < 2L * n + 2) continue;
+    const int knee = KneeOf(*problem);
+    if (knee >= 0) start = problem->front_record(problem->archive().entries()[knee].id).gains;
+    return take(RunCeres(problem, start, share));
+  };
+
+  if (has(DriverKind::kNlopt)) {
+    // 2. The first pass: one run per (weight, start), starting from the evaluated point best
+    //    for its weight. Half the NLopt budget, but at least kMinRun evaluations a run, so
+    //    that BOBYQA's model (2n + 1 points) pays: with a small budget, fewer weights, taken
+    //    in an order whose every prefix is spread over the simplex.
+    const std::vector<std::vector<double>> weights = SearchWeights(t);
+    const long min_run = 3L * n + 3;
+    const long nlopt_budget = problem->remaining() - ceres_share - refine_share;
+    struct Slot {
+      size_t weight;
+      long start;
+      long run_index;
+      double gain = 0.0;  // hypervolume its last run added
+    };
+    std::vector<Slot> slots;
+    const std::vector<size_t> order = SpreadOrder(weights);
+    long run_index = 0;
+    for (size_t k = 0; k < weights.size(); ++k) {
+      for (long s = 0; s < t.nlopt.starts; ++s) slots.push_back({order[k], s, run_index++});
     }
-    if (!take(MakeDriver(kind)->Run(problem, start, share))) return out;
+    const long first_budget = std::max(0L, nlopt_budget / 2);
+    const size_t used = std::min(
+        slots.size(), static_cast<size_t>(std::max(1L, first_budget / min_run)));
+    slots.resize(used);
+    long spent = 0;
+    for (size_t i = 0; i < slots.size(); ++i) {
+      const long share = std::max(min_run, (first_budget - spent) /
+                                               static_cast<long>(slots.size() - i));
+      const double before = problem->Hypervolume();
+      const NloptRun r = RunNloptOnce(problem, weights[slots[i].weight], slots[i].start,
+                                      slots[i].run_index, std::min(share, problem->remaining()));
+      slots[i].gain = problem->Hypervolume() - before;
+      spent += r.summary.evaluations;
+      out.runs.push_back(r.summary);
+      if (!take_stop(r.stop)) return out;
+    }
+
+    // 3. Ceres, from the knee so far.
+    if (!run_ceres()) return out;
+
+    // 4. Adaptive passes: the budget left goes to the runs that grew the hypervolume, in
+    //    proportion to what they added, each continuing from its weight's best point. A run
+    //    that added nothing gets nothing more.
+    auto passes_left = [&] { return problem->remaining() - refine_share; };
+    for (int pass = 0; pass < 8 && passes_left() > 0; ++pass) {
+      std::vector<double> gains;
+      for (const Slot& s : slots) gains.push_back(s.gain);
+      const std::vector<long> shares = AdaptiveShares(gains, passes_left(), min_run);
+      const long before_pass = problem->evaluations();
+      for (size_t i = 0; i < slots.size(); ++i) {
+        Slot& s = slots[i];
+        if (shares[i] == 0) continue;
+        const double before = problem->Hypervolume();
+        const NloptRun r = RunNloptOnce(problem, weights[s.weight], s.start, s.run_index,
+                                        std::min(shares[i], passes_left()));
+        s.gain = problem->Hypervolume() - before;
+        out.runs.push_back(r.summary);
+        if (!take_stop(r.stop)) return out;
+        if (passes_left() <= 0) break;
+      }
+      if (problem->evaluations() == before_pass) break;
+    }
+  } else if (!run_ceres()) {
+    return out;
   }
 
-  // 3. Top-up, so that the budget is spent exactly: more NLopt passes from the best points
-  //    found for each weight vector while they still find new points, then fresh design
-  //    points.
-  const bool nlopt_on =
-      std::find(t.drivers.begin(), t.drivers.end(), DriverKind::kNlopt) != t.drivers.end();
-  for (int pass = 0; nlopt_on && pass < 4 && problem->remaining() > 0; ++pass) {
+  // 5. The front refinement, then a top-up so that the budget is spent exactly: more
+  //    refinement while it finds new points, then fresh design points.
+  for (std::uint64_t stream = 0; stream < 4 && problem->remaining() > 0; ++stream) {
     const long before = problem->evaluations();
-    if (!take(RunNlopt(problem, problem->remaining()))) return out;
+    if (!take(RunRefine(problem, problem->remaining(), stream))) return out;
     if (problem->evaluations() == before) break;
   }
   for (std::uint64_t stream = 1; stream <= 8 && problem->remaining() > 0; ++stream) {
@@ -71,18 +173,37 @@ TuneOutcome RunTune(TuningProblem* problem) {
   return out;
 }
 
+std::vector<long> AdaptiveShares(const std::vector<double>& gains, long left, long min_run) {
+  double total = 0.0;
+  for (double g : gains) total += g > 0.0 ? g : 0.0;
+  std::vector<long> shares(gains.size(), 0);
+  if (!(total > 0.0) || left <= 0) return shares;
+  for (size_t i = 0; i < gains.size(); ++i) {
+    if (!(gains[i] > 0.0)) continue;
+    shares[i] = std::max(min_run, std::lround(static_cast<double>(left) * (gains[i] / total)));
+  }
+  return shares;
+}
+
 int KneeOf(const TuningProblem& problem) {
   const auto& entries = problem.archive().entries();
   long most_settled = -1;
   for (const ArchiveEntry& e : entries) {
     if (e.feasible) most_settled = std::max(most_settled, problem.front_record(e.id).settled);
   }
+  // Of those, the ones that dominate the baseline, if any do.
+  auto candidate = [&](const ArchiveEntry& e) {
+    return e.feasible && problem.front_record(e.id).settled == most_settled;
+  };
+  bool any_dominates = false;
+  for (const ArchiveEntry& e : entries) {
+    any_dominates = any_dominates || (candidate(e) && Dominates(e.f, problem.baseline().objectives));
+  }
   std::vector<std::vector<double>> pts;
   std::vector<int> index;
   for (size_t i = 0; i < entries.size(); ++i) {
-    if (!entries[i].feasible || problem.front_record(entries[i].id).settled != most_settled) {
-      continue;
-    }
+    if (!candidate(entries[i])) continue;
+    if (any_dominates && !Dominates(entries[i].f, problem.baseline().objectives)) continue;
     pts.push_back(problem.Normalized(entries[i].f));
     index.push_back(static_cast<int>(i));
   }

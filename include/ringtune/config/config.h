@@ -114,9 +114,10 @@ struct GainBounds {
 };
 
 /// The optimiser drivers a tuning run can use (tuner.drivers), run in the order listed, and
-/// the seeded Latin-hypercube design that starts every run (kDesign, not listed).
-enum class DriverKind { kNlopt, kCeres, kDesign };
-/// "nlopt", "ceres" or "design".
+/// the two stages of every run that are not listed: the seeded Latin-hypercube design that
+/// starts it (kDesign) and the front refinement before its end (kRefine).
+enum class DriverKind { kNlopt, kCeres, kDesign, kRefine };
+/// "nlopt", "ceres", "design" or "refine".
 const char* DriverName(DriverKind d);
 /// False if `name` is not a driver's name.
 bool ParseDriverKind(const std::string& name, DriverKind* kind);
@@ -147,6 +148,10 @@ struct NloptSpec {
 struct ScalarizationSpec {
   long divisions = 2;   ///< h: weights are multiples of 1/h
   double rho = 1e-3;    ///< augmentation weight
+  /// Each lattice weight w is pulled this far towards the centroid (1/m, ..., 1/m):
+  /// w' = (1 - c) w + c / m. With c > 0 no weight leaves an objective out, so no run optimises
+  /// a subset of the objectives into a point outside the hypervolume's reference box.
+  double centroid_pull = 0.5;
 };
 
 /// tuner.ceres: nonlinear least squares on the simulated series.
@@ -180,6 +185,8 @@ struct TunerSpec {
   CeresSpec ceres;
   /// Share of the budget spent first on a seeded Latin-hypercube design (0 = none).
   double initial_design = 0.2;
+  /// Share of the budget for the front refinement (bred from the front, parallel batches).
+  double refine = 0.3;
   long budget = 600;   ///< total evaluations over all runs (exactly this many, distinct)
   long seed = 1;
   double progress_every = 5.0;  ///< s between progress lines when stderr is not a TTY

@@ -48,6 +48,22 @@ std::unique_ptr<Driver> MakeDriver(DriverKind kind);
 /// True if the NLopt algorithm takes inequality constraints natively.
 bool NloptHasNativeConstraints(const std::string& algorithm);
 
+/// The Chebyshev weight vectors of the search: the simplex lattice of tuner.scalarization
+/// .divisions, each pulled tuner.scalarization.centroid_pull of the way to the centroid.
+std::vector<std::vector<double>> SearchWeights(const TunerSpec& tuner);
+
+/// One NLopt run and why it ended.
+struct NloptRun {
+  RunSummary summary;
+  StopReason stop = StopReason::kNone;  ///< kBudget or kInterrupted: the search must stop
+};
+
+/// One NLopt run for weights `w` and multi-start index `start`, spending at most `share` new
+/// evaluations. Start 0 begins at the evaluated point best for `w`; start s > 0 at a seeded
+/// uniform point (stream `run_index`).
+NloptRun RunNloptOnce(TuningProblem* problem, const std::vector<double>& w, long start,
+                      long run_index, long share);
+
 /// One NLopt run per (weight vector, start), sharing `budget` evaluations equally. Stops early
 /// (returning the runs so far) when the problem's budget is spent or a stop was requested.
 DriverResult RunNlopt(TuningProblem* problem, long budget);
@@ -56,6 +72,11 @@ DriverResult RunNlopt(TuningProblem* problem, long budget);
 /// coordinates: log for a log-scale gain). Stream `stream` selects an independent design of the
 /// same seed (0: the initial design; the top-up uses others).
 DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream = 0);
+
+/// Front refinement: `count` new evaluations bred from the front points inside the
+/// hypervolume's reference box, in parallel batches (see refine_driver.cc). Stream `stream`
+/// selects an independent sequence of draws of the same seed.
+DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream = 0);
 
 /// One Ceres Levenberg-Marquardt run from `start`, at most `budget` evaluations.
 DriverResult RunCeres(TuningProblem* problem, const Gains& start, long budget);

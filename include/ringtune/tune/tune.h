@@ -74,9 +74,15 @@ struct TuneSummary {
 /// starting from the knee of the archive so far (or the baseline if it runs first).
 TuneOutcome RunTune(TuningProblem* problem);
 
-/// The knee rule: among the feasible front points with the most settled scenarios, the one
-/// nearest (Euclidean) to the ideal point 0 in the normalised objective space (ties: the
-/// lower index); -1 if no point is feasible. Index into the archive's entries.
+/// The adaptive allocation: of `left` evaluations, run i gets left * gain_i / sum of the
+/// positive gains (at least min_run); a run whose gain is 0 (or negative, or NaN) gets 0.
+/// The shares may add up to more than `left`: the runs are taken in order until it is spent.
+std::vector<long> AdaptiveShares(const std::vector<double>& gains, long left, long min_run);
+
+/// The knee rule: among the feasible front points with the most settled scenarios (and of
+/// those, the ones that dominate the baseline, if any do), the one nearest (Euclidean) to the
+/// ideal point 0 in the normalised objective space (ties: the lower index); -1 if no point is
+/// feasible. Index into the archive's entries.
 int KneeOf(const TuningProblem& problem);
 
 /// A searched coordinate within this share of its range (in the search coordinates) of a bound
