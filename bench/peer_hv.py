@@ -137,6 +137,9 @@ def run_ringtune(args, budget, seed, names, scales):
         wall = time.time() - t0
         with open(out) as f:
             report = json.load(f)
+    if args.report_hv:  # quick comparisons of ringtune settings: skip the cross-check
+        return {"hv": report["hypervolume"]["value"], "evaluations": report["evaluations"],
+                "wall_s": wall}
     points = [objectives_of(p["objectives"], names) for p in report["pareto"] if p["feasible"]]
     hv = normalised_hv(points, scales)
     # The report's own figure, in the same normalisation: a check of this script.
@@ -202,6 +205,9 @@ def main(argv):
                    choices=["ringtune", "nsga2", "random", "tpe"])
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--json", help="write every figure here")
+    p.add_argument("--report-hv", action="store_true",
+                   help="take ringtune's hypervolume from its report instead of recomputing it "
+                        "(faster; skips the cross-check of the two normalisations)")
     args = p.parse_args(argv)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
 

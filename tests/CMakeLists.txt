@@ -49,9 +49,12 @@ set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES 
 # and random search through the real binary, and fails if its hypervolume of ringtune's front
 # differs from the report's (one normalisation for all). Debian's python3, which has optuna.
 add_test(NAME Bench.PeerHypervolumeSmoke
-  COMMAND /bin/sh -c "set -e; out=$(/usr/bin/python3 '${PROJECT_SOURCE_DIR}/bench/peer_hv.py' \
-    --ringtune '$<TARGET_FILE:ringtune>' --budgets 12 --seeds 1 --threads 1 \
-    --methods ringtune nsga2 random --set sim.T=20 --set scenarios.generators.0.count=3); \
+  COMMAND /bin/sh -c "set -e; j=$(mktemp); out=$(/usr/bin/python3 '${PROJECT_SOURCE_DIR}/bench/peer_hv.py' \
+    --ringtune '$<TARGET_FILE:ringtune>' --budgets 6 12 --seeds 1 --threads 1 \
+    --methods ringtune nsga2 random --set sim.T=20 --set scenarios.generators.0.count=3 --json $j); \
     echo \"$out\"; for m in ringtune nsga2 random; do \
-    echo \"$out\" | grep -Eq \"^$m +[0-9.]+; [0-9.]+, [0-9.]+\"; done")
+    echo \"$out\" | grep -Eq \"^$m +[0-9.]+; [0-9.]+, [0-9.]+\"; done; \
+    /usr/bin/python3 -c \"import json,sys; r=json.load(open(sys.argv[1]))['results']; \
+[sys.exit('%s: %s' % (m, r[m])) for m in r if r[m]['6']['1']['evaluations'] != 6 or \
+r[m]['12']['1']['evaluations'] != 12 or (m != 'ringtune' and r[m]['6']['1']['hv'] > r[m]['12']['1']['hv'])]\" $j; rm -f $j")
 set_tests_properties(Bench.PeerHypervolumeSmoke PROPERTIES TIMEOUT 300)

@@ -186,7 +186,7 @@ struct TunerSpec {
   /// Share of the budget spent first on a seeded Latin-hypercube design (0 = none).
   double initial_design = 0.2;
   /// Share of the budget for the front refinement (bred from the front, parallel batches).
-  double refine = 0.3;
+  double refine = 0.6;
   long budget = 600;   ///< total evaluations over all runs (exactly this many, distinct)
   long seed = 1;
   double progress_every = 5.0;  ///< s between progress lines when stderr is not a TTY
