@@ -15,6 +15,22 @@
 
 namespace ringtune {
 
+bool EvaluateCandidates(TuningProblem* problem, const std::vector<Gains>& candidates,
+                        RunSummary* summary, DriverResult* out) {
+  const long before = problem->evaluations();
+  try {
+    problem->EvaluateMany(candidates);
+  } catch (const StopRequest& s) {
+    summary->evaluations += problem->evaluations() - before;
+    summary->stop = s.reason;
+    summary->termination = StopReasonName(s.reason);
+    out->stop = s.reason;
+    return false;
+  }
+  summary->evaluations += problem->evaluations() - before;
+  return true;
+}
+
 DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream) {
   const TunerSpec& t = problem->config().tuner;
   const SearchSpace& space = problem->space();
@@ -56,17 +72,7 @@ DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream)
   for (size_t first = 0; first < points.size(); first += chunk) {
     const std::vector<Gains> part(points.begin() + first,
                                   points.begin() + std::min(points.size(), first + chunk));
-    const long before = problem->evaluations();
-    try {
-      problem->EvaluateMany(part);
-    } catch (const StopRequest& s) {
-      summary.evaluations += problem->evaluations() - before;
-      summary.stop = s.reason;
-      summary.termination = StopReasonName(s.reason);
-      out.stop = s.reason;
-      break;
-    }
-    summary.evaluations += problem->evaluations() - before;
+    if (!EvaluateCandidates(problem, part, &summary, &out)) break;
   }
   if (summary.termination.empty()) summary.termination = "complete";
   out.runs.push_back(summary);

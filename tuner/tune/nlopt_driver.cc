@@ -98,8 +98,7 @@ Gains BestFor(const TuningProblem& p, const std::vector<double>& w, double rho, 
   bool best_inside = false;
   for (const Evaluation& e : p.history()) {
     const double g = p.Scalarize(e, w, rho, penalize);
-    bool inside = true;
-    for (double f : p.Normalized(e.objectives)) inside = inside && f < kHypervolumeReference;
+    const bool inside = InReferenceBox(p.Normalized(e.objectives));
     if (best == nullptr || (inside && !best_inside) ||
         (inside == best_inside && g < best_value)) {
       best = &e;

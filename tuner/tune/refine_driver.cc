@@ -39,9 +39,7 @@ std::vector<size_t> RankedParents(const TuningProblem& p) {
   for (size_t i = 0; i < entries.size(); ++i) {
     if (!entries[i].feasible) continue;
     std::vector<double> f = p.Normalized(entries[i].f);
-    bool in = true;
-    for (double v : f) in = in && v < kHypervolumeReference;
-    if (!in) continue;
+    if (!InReferenceBox(f)) continue;
     inside.push_back(i);
     pts.push_back(std::move(f));
   }
@@ -104,15 +102,14 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream)
     if (ranked.empty()) break;  // nothing to breed from
     const bool differential = ranked.size() >= 3;
     const auto& entries = problem->archive().entries();
-    auto y_of = [&](size_t rank) {
-      return space.Encode(problem->front_record(entries[ranked[rank]].id).gains);
-    };
+    std::vector<std::vector<double>> ys;  // the ranked parents, in the search coordinates
+    for (size_t r : ranked) ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
     const long size = std::min(batch, count - made);
     const size_t k_parents = std::min<size_t>(ranked.size(), static_cast<size_t>(size));
     std::vector<Gains> candidates;
     for (long i = 0; i < size; ++i, ++draw) {
       const size_t parent = static_cast<size_t>(i) % k_parents;
-      const std::vector<double> yp = y_of(parent);
+      const std::vector<double>& yp = ys[parent];
       std::vector<double> step(d, 0.0);
       if (differential) {
         // a, b: two distinct ranked points other than the parent.
@@ -121,8 +118,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream)
         while (a == parent) a = (a + 1) % n;
         size_t b = std::min(n - 1, static_cast<size_t>(uniform(1) * static_cast<double>(n)));
         while (b == parent || b == a) b = (b + 1) % n;
-        const std::vector<double> ya = y_of(a), yb = y_of(b);
-        for (int j = 0; j < d; ++j) step[j] = 0.5 * (ya[j] - yb[j]);
+        for (int j = 0; j < d; ++j) step[j] = 0.5 * (ys[a][j] - ys[b][j]);
       }
       const double sigma = differential ? 0.02 : 0.05;
       std::vector<double> y(d);
@@ -138,17 +134,8 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream)
       candidates.push_back(space.Decode(y.data()));
     }
     const long before = problem->evaluations();
-    try {
-      problem->EvaluateMany(candidates);
-    } catch (const StopRequest& s) {
-      summary.evaluations += problem->evaluations() - before;
-      summary.stop = s.reason;
-      summary.termination = StopReasonName(s.reason);
-      out.stop = s.reason;
-      break;
-    }
+    if (!EvaluateCandidates(problem, candidates, &summary, &out)) break;
     const long added = problem->evaluations() - before;
-    summary.evaluations += added;
     made += added;
     idle = added == 0 ? idle + 1 : 0;
     if (idle > 3) break;  // the front breeds only points already evaluated

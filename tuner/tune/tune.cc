@@ -119,20 +119,27 @@ TuneOutcome RunTune(TuningProblem* problem) {
         slots.size(), static_cast<size_t>(std::max(1L, first_budget / min_run)));
     slots.resize(used);
     long spent = 0;
+    double hv = problem->Hypervolume();  // of the archive so far, updated after each run
+    // Runs the NLopt run of `s` on `share` evaluations and sets s->gain to what it added.
+    auto run_slot = [&](Slot* s, long share) {
+      const NloptRun r = RunNloptOnce(problem, weights[s->weight], s->start, s->run_index, share);
+      const double after = problem->Hypervolume();
+      s->gain = after - hv;
+      hv = after;
+      out.runs.push_back(r.summary);
+      return r;
+    };
     for (size_t i = 0; i < slots.size(); ++i) {
       const long share = std::max(min_run, (first_budget - spent) /
                                                static_cast<long>(slots.size() - i));
-      const double before = problem->Hypervolume();
-      const NloptRun r = RunNloptOnce(problem, weights[slots[i].weight], slots[i].start,
-                                      slots[i].run_index, std::min(share, problem->remaining()));
-      slots[i].gain = problem->Hypervolume() - before;
+      const NloptRun r = run_slot(&slots[i], std::min(share, problem->remaining()));
       spent += r.summary.evaluations;
-      out.runs.push_back(r.summary);
       if (!take_stop(r.stop)) return out;
     }
 
     // 3. Ceres, from the knee so far.
     if (!run_ceres()) return out;
+    hv = problem->Hypervolume();
 
     // 4. Adaptive passes: the budget left goes to the runs that grew the hypervolume, in
     //    proportion to what they added, each continuing from its weight's best point. A run
@@ -146,11 +153,7 @@ TuneOutcome RunTune(TuningProblem* problem) {
       for (size_t i = 0; i < slots.size(); ++i) {
         Slot& s = slots[i];
         if (shares[i] == 0) continue;
-        const double before = problem->Hypervolume();
-        const NloptRun r = RunNloptOnce(problem, weights[s.weight], s.start, s.run_index,
-                                        std::min(shares[i], passes_left()));
-        s.gain = problem->Hypervolume() - before;
-        out.runs.push_back(r.summary);
+        const NloptRun r = run_slot(&s, std::min(shares[i], passes_left()));
         if (!take_stop(r.stop)) return out;
         if (passes_left() <= 0) break;
       }

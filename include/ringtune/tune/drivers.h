@@ -68,6 +68,12 @@ NloptRun RunNloptOnce(TuningProblem* problem, const std::vector<double>& w, long
 /// (returning the runs so far) when the problem's budget is spent or a stop was requested.
 DriverResult RunNlopt(TuningProblem* problem, long budget);
 
+/// Evaluates `candidates` (TuningProblem::EvaluateMany), adding the new evaluations to
+/// summary->evaluations. On a StopRequest, records its reason in *summary and *out and returns
+/// false. The batch step of the design and the refinement.
+bool EvaluateCandidates(TuningProblem* problem, const std::vector<Gains>& candidates,
+                        RunSummary* summary, DriverResult* out);
+
 /// A seeded Latin-hypercube design of `count` points over the search space (in the search
 /// coordinates: log for a log-scale gain). Stream `stream` selects an independent design of the
 /// same seed (0: the initial design; the top-up uses others).

@@ -161,4 +161,13 @@ double ReportedObjective(const std::string& name, double f);
 /// Hypervolume reference point in the normalised space.
 constexpr double kHypervolumeReference = 1.1;
 
+/// True if a normalised objective vector lies strictly inside the hypervolume's reference
+/// box (so it can add volume).
+inline bool InReferenceBox(const std::vector<double>& normalized) {
+  for (double v : normalized) {
+    if (!(v < kHypervolumeReference)) return false;
+  }
+  return true;
+}
+
 }  // namespace ringtune
