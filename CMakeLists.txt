@@ -16,6 +16,26 @@ option(RINGTUNE_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(RINGTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RINGTUNE_FUZZ "Build the libFuzzer config target (clang only, see tests/fuzz/)" OFF)
 
+# The Python package (python/): on by default when pybind11 and NumPy are found for Debian's
+# python3 (/usr/bin/python3 is preferred to any other python3 on PATH; -DPython_EXECUTABLE=...
+# chooses another). Off by default in a sanitizer build: an ASan-instrumented extension cannot
+# be loaded into an uninstrumented interpreter.
+set(RINGTUNE_PYTHON_DEFAULT OFF)
+if(NOT RINGTUNE_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter")
+  endif()
+  find_package(Python 3.7 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  if(Python_FOUND AND Python_NumPy_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(RINGTUNE_PYTHON_DEFAULT ON)
+    endif()
+  endif()
+endif()
+option(RINGTUNE_PYTHON "Build the Python package (pybind11, NumPy), see python/" ${RINGTUNE_PYTHON_DEFAULT})
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
@@ -85,10 +105,34 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ringtuneConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ringtuneConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ringtune)
 
+if(RINGTUNE_PYTHON)
+  find_package(Python 3.7 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  # Where `cmake --install` puts the package, relative to the prefix: on Debian (whose python3
+  # uses the posix_local scheme) lib/python3.X/dist-packages, which its python3 searches under
+  # both /usr and /usr/local; elsewhere the interpreter's own platlib.
+  if(NOT DEFINED RINGTUNE_PYTHON_INSTALL_DIR)
+    execute_process(COMMAND ${Python_EXECUTABLE} -c
+      "import sysconfig as s; d = getattr(s, 'get_default_scheme', lambda: '')() == 'posix_local'; v = s.get_python_version(); print('lib/python%s/dist-packages' % v if d else s.get_path('platlib', 'posix_prefix', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+      OUTPUT_VARIABLE python_dir OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE python_rc)
+    if(NOT python_rc EQUAL 0 OR NOT python_dir)
+      message(FATAL_ERROR "cannot ask ${Python_EXECUTABLE} for its package directory")
+    endif()
+    set(RINGTUNE_PYTHON_INSTALL_DIR ${python_dir} CACHE STRING
+      "Install directory of the Python package, relative to the prefix")
+  endif()
+  message(STATUS "Python package: ${Python_EXECUTABLE}, installs to <prefix>/${RINGTUNE_PYTHON_INSTALL_DIR}")
+endif()
+
 if(RINGTUNE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RINGTUNE_PYTHON)
+  add_subdirectory(python)  # after tests: its pytest files are ctest tests
 endif()
 
 if(RINGTUNE_BUILD_BENCH)

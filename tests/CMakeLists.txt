@@ -42,6 +42,8 @@ add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
           -DCXX=${CMAKE_CXX_COMPILER} -DCONFIG=$<CONFIG>
+          "-DPYTHON=$<$<BOOL:${RINGTUNE_PYTHON}>:${Python_EXECUTABLE}>"
+          -DPYTHON_DIR=${RINGTUNE_PYTHON_INSTALL_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
 

@@ -85,6 +85,32 @@ TEST(Batch, BitIdenticalAtOneTwoAndThreeThreads) {
                        Evaluate(other, c.aggregation, c.gains, 1));
 }
 
+TEST(Batch, EvaluateEachEqualsEvaluateAtEveryThreadCount) {
+  const Config c = LoadConfig(kBatchConfig);
+  const Batch batch(c);
+  const std::vector<Gains> list = {c.gains, Gains{}, Gains{4.0, 0.5, 1.2, 1.0, 2.0, 15.0},
+                                   Gains{0.7, 7.5, 0.09, 0.3, 2.5, kInf},
+                                   Gains{1e-9, 1e-9, 1.0, 1e4, 0.0, kInf}};  // diverges
+  std::vector<Evaluation> one_by_one;
+  for (const Gains& g : list) one_by_one.push_back(Evaluate(batch, c.aggregation, g, 1));
+  EXPECT_GT(one_by_one.back().diverged, 0);
+  for (int threads : {1, 2, 3, 8}) {
+    const std::vector<Evaluation> each = EvaluateEach(batch, c.aggregation, list, threads);
+    ASSERT_EQ(each.size(), list.size());
+    for (size_t i = 0; i < list.size(); ++i) {
+      SCOPED_TRACE("threads " + std::to_string(threads) + ", gains " + std::to_string(i));
+      ExpectSameEvaluation(each[i], one_by_one[i]);
+      EXPECT_EQ(std::memcmp(&each[i].gains, &list[i], sizeof(Gains)), 0);
+      EXPECT_EQ(each[i].scenarios, static_cast<long>(batch.size()));
+    }
+  }
+  // One vector runs its scenarios on the threads, with the same bits.
+  const std::vector<Evaluation> single = EvaluateEach(batch, c.aggregation, {list[2]}, 3);
+  ASSERT_EQ(single.size(), 1u);
+  ExpectSameEvaluation(single[0], one_by_one[2]);
+  EXPECT_TRUE(EvaluateEach(batch, c.aggregation, {}, 2).empty());
+}
+
 // The documented reductions, written out: index-order mean, max, and the mean of the worst
 // ceil(alpha*n) values summed in descending order.
 double HandMean(const std::vector<double>& v) {

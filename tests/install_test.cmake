@@ -1,6 +1,8 @@
 # Installs the build tree to a fresh prefix, builds examples/cpp against the installed package
 # out of tree, runs it and checks its output. Run by ctest (Install.*):
 #   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCXX=... -DCONFIG=... -P install_test.cmake
+# With -DPYTHON=... -DPYTHON_DIR=... (the Python package's install directory under the prefix),
+# it also imports the installed package with that interpreter, from the prefix only.
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 
@@ -42,3 +44,20 @@ if(NOT run_output MATCHES "simulate: 6000 steps, completed"
 endif()
 # The installed CLI runs too, and finds its plot script under share/ringtune.
 run(${prefix}/bin/ringtune --version)
+
+# The Python package: installed under the prefix, importable from there (not the build tree),
+# and working.
+if(PYTHON)
+  foreach(f ringtune/__init__.py)
+    if(NOT EXISTS ${prefix}/${PYTHON_DIR}/${f})
+      message(FATAL_ERROR "not installed: ${PYTHON_DIR}/${f}")
+    endif()
+  endforeach()
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON} -c
+      "import ringtune, sys; assert ringtune.__file__.startswith(sys.argv[1]), ringtune.__file__; c = ringtune.load_config('builtin:paper_case2_damped'); print('python:', ringtune.__file__, c.simulate()['metrics']['overshoot'])"
+      ${prefix}/${PYTHON_DIR})
+  message(STATUS "python output:\n${run_output}")
+  if(NOT run_output MATCHES "python: .* 0")
+    message(FATAL_ERROR "unexpected python output:\n${run_output}")
+  endif()
+endif()

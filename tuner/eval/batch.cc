@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <exception>
 
 #include "ringtune/eval/scenarios.h"
 
@@ -83,6 +84,32 @@ Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, cons
     e.diverged += m.diverged ? 1 : 0;
   }
   return e;
+}
+
+std::vector<Evaluation> EvaluateEach(const Batch& batch, const AggregationSpec& aggregation,
+                                     const std::vector<Gains>& list, int threads) {
+  assert(threads >= 1);
+  std::vector<Evaluation> out(list.size());
+  const long n = static_cast<long>(list.size());
+  if (n == 1) {
+    out[0] = Evaluate(batch, aggregation, list[0], threads);
+    return out;
+  }
+  std::vector<std::exception_ptr> errors(list.size());
+  const int team = static_cast<int>(std::min<long>({static_cast<long>(threads), n, kMaxThreads}));
+  // Each iteration writes only out[i] (or errors[i]); nothing is reduced across iterations.
+#pragma omp parallel for num_threads(std::max(1, team)) schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    try {
+      out[i] = Evaluate(batch, aggregation, list[i], 1);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  return out;
 }
 
 int DefaultThreads() {

@@ -162,21 +162,13 @@ std::vector<Evaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& li
     if (static_cast<size_t>(id) >= journaled) todo.push_back(i);
     ++id;
   }
-  std::vector<Evaluation> computed(todo.size());
+  std::vector<Evaluation> computed;
   const long n = static_cast<long>(todo.size());
   if (batch_ != nullptr && n > 1 && threads_ > 1 && !stop_.requested()) {
-    std::vector<std::exception_ptr> errors(todo.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast<int>(std::min<long>(threads_, n)))
-    for (long t = 0; t < n; ++t) {
-      try {
-        computed[t] = ringtune::Evaluate(*batch_, config_.aggregation, list[todo[t]], 1, nullptr);
-      } catch (...) {
-        errors[t] = std::current_exception();
-      }
-    }
-    for (const std::exception_ptr& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
+    std::vector<Gains> fresh;
+    fresh.reserve(todo.size());
+    for (size_t i : todo) fresh.push_back(list[i]);
+    computed = EvaluateEach(*batch_, config_.aggregation, fresh, threads_);
   } else {
     todo.clear();  // one at a time, through Evaluate()
   }

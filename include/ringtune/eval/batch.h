@@ -1,9 +1,10 @@
-// ringtune::eval: scenario batches evaluated in parallel, the only OpenMP loop in ringtune.
+// ringtune::eval: scenario batches evaluated in parallel, the only OpenMP loops in ringtune.
 //
 // A Batch resolves a config's scenarios into Plants once. Run() simulates every scenario for
 // one Gains, each thread streaming its scenarios into stack-allocated metric accumulators,
 // and writes each scenario's Metrics at its index. Aggregation then reduces the metrics in
 // scenario order, on one thread. So the result is bit-identical at every thread count.
+// EvaluateEach() runs many gains vectors the same way, in parallel over the vectors.
 #pragma once
 
 #include <string>
@@ -76,6 +77,14 @@ std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
 /// Run() then AggregateMetrics().
 Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
                     int threads, const ResidualSettings* residual_settings = nullptr);
+
+/// Evaluate() for every gains vector of `list`, out[i] for list[i]. With more than one vector
+/// the vectors run in parallel on min(threads, list.size()) OpenMP threads, each on one thread
+/// and written at its index; a single vector runs its scenarios on `threads` threads. Either
+/// way out[i] is bit-identical to Evaluate(batch, aggregation, list[i], t) for every t. An
+/// exception from an evaluation is rethrown (the first in list order) once all have run.
+std::vector<Evaluation> EvaluateEach(const Batch& batch, const AggregationSpec& aggregation,
+                                     const std::vector<Gains>& list, int threads);
 
 /// The most threads a batch uses (--threads accepts 1 to this).
 constexpr int kMaxThreads = 4096;
