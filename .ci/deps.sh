@@ -15,6 +15,7 @@ PACKAGES=(
   libbenchmark-dev       # bench
   python3 python3-matplotlib  # ringtune plot (tuner/cli/plot/ringtune_plot.py)
   python3-optuna python3-numpy  # bench/peer_hv.py: search quality against Optuna's NSGA-II
+  python3-dev pybind11-dev python3-pytest  # python/: the ringtune Python package and its tests
   clang libclang-rt-14-dev libomp-dev  # fuzz: clang, libFuzzer, LLVM OpenMP (tests/fuzz)
 )
 

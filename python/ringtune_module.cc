@@ -556,7 +556,7 @@ PyConfig LoadConfigArgument(py::handle source, py::handle overrides_arg) {
   if (py::isinstance<py::dict>(source)) {
     nlohmann::json doc = FromPython(source, "source");
     for (const std::string& o : overrides) ApplyOverride(o, &doc);
-    return PyConfig(ConfigFromJson(doc, "dict"));
+    return PyConfig(ConfigFromJson(doc, "<dict>"));
   }
   if (py::isinstance<py::str>(source) || py::isinstance(source, os.attr("PathLike"))) {
     const bool is_str = py::isinstance<py::str>(source);
@@ -649,7 +649,8 @@ the content of the JSON file. `progress(info)` is called after every evaluation 
 ("partial": True); any other exception from `progress` stops it and is re-raised.)doc")
       .def("__repr__", [](const PyConfig& c) {
         return "<ringtune.Config '" + c.config().name + "': " +
-               std::to_string(c.batch().size()) + " scenarios>";
+               std::to_string(c.batch().size()) +
+               (c.batch().size() == 1 ? " scenario>" : " scenarios>");
       });
 
   m.def("load_config", &ringtune::python::LoadConfigArgument, py::arg("source"),

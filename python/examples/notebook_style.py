@@ -6,9 +6,8 @@ damped reference, mu1 = 10, mu2 = 2) on the same scenario, from cfg.simulate()'s
 
     PYTHONPATH=build/python /usr/bin/python3 python/examples/notebook_style.py --out /tmp/nb
 
-Writes OUT/paths.png (the followers' paths, leader frame not needed: the ring follows the
-leader) and OUT/residuals.png (sqrt|f1| and sqrt|f2| against time), and prints each run's
-metrics.
+Writes OUT/paths.png (both followers' paths and the leader's) and OUT/residuals.png
+(sqrt|f1| and sqrt|f2| against time), and prints each run's metrics.
 """
 import argparse
 import os

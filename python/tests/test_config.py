@@ -58,7 +58,9 @@ def test_a_dict_source_takes_overrides_and_keeps_its_name():
     cfg = ringtune.load_config({"name": "mine", "sim": {"T": 20}}, {"gains.k": 2})
     assert cfg.name == "mine"
     assert cfg.gains["k"] == 2
-    assert ringtune.load_config({}).name == "dict"
+    assert ringtune.load_config({}).name == "<dict>"
+    assert repr(ringtune.load_config({})) == "<ringtune.Config '<dict>': 1 scenario>"
+    assert ringtune.load_config('{"sim": {"T": 10}}').name == "<json text>"
 
 
 def bad_cases():
@@ -151,3 +153,14 @@ def test_module_constants():
     assert ringtune.default_threads() >= 1
     version = run_cli("--version").stdout
     assert ringtune.__version__ in version and ringtune.git_hash in version
+
+
+def test_config_properties():
+    cfg = ringtune.load_config("builtin:paper_tune", {"tuner.objectives": '["overshoot", "settled_fraction"]'})
+    assert cfg.objectives == ["overshoot", "settled_fraction"]
+    assert cfg.objectives == cfg.resolved["tuner"]["objectives"]
+    assert cfg.gains == {"mu1": 10, "mu2": 2, "k": 0.5, "k2": 2, "k3": 1, "vref_max": None}
+    assert repr(cfg) == "<ringtune.Config 'paper_tune': 16 scenarios>"
+    assert cfg.scenarios[:2] == ["base", "paper-sturn"]
+    with pytest.raises(AttributeError):
+        cfg.name = "other"  # immutable

@@ -100,8 +100,8 @@ class TuningProblem {
   Evaluation Evaluate(const Gains& gains, bool want_residuals = false);
 
   /// Evaluate() of each gains vector in order, with the same results, counts and journal, but
-  /// the new ones simulated in parallel (one candidate per thread, each on one thread; the
-  /// batch's own loop is used instead when there is one candidate). So a driver that proposes
+  /// the new ones simulated in parallel by EvaluateEach (one candidate per thread, each on one
+  /// thread; the batch's own loop is used instead when there is one candidate). So a driver that proposes
   /// several candidates at once keeps every core busy whatever the batch size. Throws
   /// StopRequest, as Evaluate() does, at the first candidate past the budget or a stop.
   std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains);
