@@ -8,13 +8,16 @@ scored four ways over the config's batch, each with --threads threads:
   stdin      one `ringtune evaluate CONFIG --stdin` process, one line written and its result
              read per vector (the README's subprocess snippet);
   stdin-all  the same process fed every line before reading (its best throughput).
-Every route must give bit-identical aggregates, or the script fails.
+Every route must give bit-identical aggregates, or the script fails. Each route's CPU time
+(this process's threads, plus the ringtune process's for the stdin routes) is printed beside
+its wall time: on a loaded machine it is the steadier measure of the work a route costs.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_evaluate.py \
         --ringtune build/bin/ringtune --config builtin:paper_tune --n 800 --threads 2
 """
 import argparse
 import json
+import os
 import subprocess
 import sys
 import threading
@@ -55,31 +58,40 @@ def stdin_process(args):
                             bufsize=1)
 
 
+def child_cpu(p):
+    """Waits for the ringtune process; its user + system CPU time, s."""
+    _, _, usage = os.wait4(p.pid, 0)
+    p.returncode = 0
+    return usage.ru_utime + usage.ru_stime
+
+
 def run_stdin(args, rows):
     p = stdin_process(args)
     out = []
+    c0 = time.process_time()
     t0 = time.perf_counter()
     for row in rows:
         p.stdin.write(json.dumps(as_dict(row)) + "\n")
         p.stdin.flush()
         out.append(json.loads(p.stdout.readline()))
     wall = time.perf_counter() - t0
+    own = time.process_time() - c0
     p.stdin.close()
-    p.wait()
-    return wall, out
+    return wall, own + child_cpu(p), out
 
 
 def run_stdin_all(args, rows):
     p = stdin_process(args)
     text = "".join(json.dumps(as_dict(row)) + "\n" for row in rows)
+    c0 = time.process_time()
     t0 = time.perf_counter()
     writer = threading.Thread(target=lambda: (p.stdin.write(text), p.stdin.close()))
     writer.start()
     out = [json.loads(line) for line in p.stdout]
     wall = time.perf_counter() - t0
+    own = time.process_time() - c0
     writer.join()
-    p.wait()
-    return wall, out
+    return wall, own + child_cpu(p), out
 
 
 def main():
@@ -100,43 +112,49 @@ def main():
     results = {}
     for route in args.routes:
         if route == "batch":
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             r = cfg.evaluate(rows, threads=args.threads)
-            wall = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             agg = np.column_stack([r["aggregate"][m] for m in names])
         elif route == "per-call":
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             rs = [cfg.evaluate(as_dict(row), threads=args.threads) for row in rows]
-            wall = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             agg = np.array([[x["aggregate"][m] for m in names] for x in rs])
         elif route in ("stdin", "stdin-all"):
-            wall, lines = (run_stdin if route == "stdin" else run_stdin_all)(args, rows)
+            wall, cpu, lines = (run_stdin if route == "stdin" else run_stdin_all)(args, rows)
             bad = [l for l in lines if "error" in l]
             if bad:
                 sys.exit("python_evaluate.py: %s: %s" % (route, bad[0]["error"]))
             agg = np.array([[l["aggregate"][m] for m in names] for l in lines])
         else:
             sys.exit("python_evaluate.py: unknown route %r" % route)
-        results[route] = {"wall_s": wall, "evals_per_s": args.n / wall, "aggregate": agg}
+        results[route] = {"wall_s": wall, "evals_per_s": args.n / wall, "cpu_s": cpu,
+                          "aggregate": agg}
 
     first = args.routes[0]
     for route in args.routes[1:]:
         if not np.array_equal(results[route]["aggregate"], results[first]["aggregate"]):
             sys.exit("python_evaluate.py: %s and %s disagree" % (route, first))
     ref = results.get("stdin", results[first])["wall_s"]
-    print("%s, %d gain vectors, %d threads (%s)" % (cfg.name, args.n, args.threads,
-                                                     " ".join(args.set) or "no --set"))
-    print("%-10s %9s %9s %9s" % ("route", "wall (s)", "evals/s", "vs stdin"))
+    ref_cpu = results.get("stdin", results[first])["cpu_s"]
+    load = os.getloadavg()[0]
+    print("%s, %d gain vectors, %d threads (%s); 1-minute load at the end %.2f"
+          % (cfg.name, args.n, args.threads, " ".join(args.set) or "no --set", load))
+    print("%-10s %9s %9s %9s %9s %9s" % ("route", "wall (s)", "evals/s", "vs stdin", "cpu (s)",
+                                         "vs stdin"))
     for route in args.routes:
         r = results[route]
-        print("%-10s %9.2f %9.1f %8.2fx" % (route, r["wall_s"], r["evals_per_s"],
-                                            ref / r["wall_s"]))
+        print("%-10s %9.2f %9.1f %8.2fx %9.2f %8.2fx" % (
+            route, r["wall_s"], r["evals_per_s"], ref / r["wall_s"], r["cpu_s"],
+            ref_cpu / r["cpu_s"] if r["cpu_s"] > 0 else float("inf")))
     print("aggregates: bit-identical across routes")
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"config": cfg.name, "set": args.set, "n": args.n,
-                       "threads": args.threads, "seed": args.seed,
-                       "routes": {k: {"wall_s": v["wall_s"], "evals_per_s": v["evals_per_s"]}
+                       "threads": args.threads, "seed": args.seed, "load": load,
+                       "routes": {k: {"wall_s": v["wall_s"], "evals_per_s": v["evals_per_s"],
+                                      "cpu_s": v["cpu_s"]}
                                   for k, v in results.items()}}, f, indent=2)
 
 
