@@ -53,9 +53,16 @@ if(PYTHON)
       message(FATAL_ERROR "not installed: ${PYTHON_DIR}/${f}")
     endif()
   endforeach()
-  run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON} -c
-      "import ringtune, sys; assert ringtune.__file__.startswith(sys.argv[1]), ringtune.__file__; c = ringtune.load_config('builtin:paper_case2_damped'); print('python:', ringtune.__file__, c.simulate()['metrics']['overshoot'])"
-      ${prefix}/${PYTHON_DIR})
+  # The check is a file: a list-valued argument would split the code at its semicolons.
+  file(WRITE ${WORK_DIR}/import_check.py [=[
+import sys
+import ringtune
+assert ringtune.__file__.startswith(sys.argv[1]), ringtune.__file__
+cfg = ringtune.load_config("builtin:paper_case2_damped")
+print("python:", ringtune.__file__, cfg.simulate()["metrics"]["overshoot"])
+]=])
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON}
+      ${WORK_DIR}/import_check.py ${prefix}/${PYTHON_DIR})
   message(STATUS "python output:\n${run_output}")
   if(NOT run_output MATCHES "python: .* 0")
     message(FATAL_ERROR "unexpected python output:\n${run_output}")
