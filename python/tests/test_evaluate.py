@@ -1,6 +1,7 @@
 """Config.evaluate: one gains dict or many gains vectors, bit-identical to the CLI's evaluate."""
 import json
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -89,23 +90,30 @@ def test_every_thread_count_and_every_input_form_agree():
 
 
 def test_evaluate_releases_the_gil():
+    """The main thread keeps running Python while another thread is inside evaluate(). Its
+    time stamps are counted only well inside the call (10 ms, twice Python's switch interval,
+    from either end): with the GIL held through the call there would be none."""
     cfg = ringtune.load_config("builtin:paper_tune", {"sim.T": 60})
     many = np.tile(GAINS, (4, 1))
     done = threading.Event()
-    result = {}
+    span = {}
 
     def work():
-        result["r"] = cfg.evaluate(many, threads=2)
+        span["in"] = time.perf_counter()
+        span["r"] = cfg.evaluate(many, threads=2)
+        span["out"] = time.perf_counter()
         done.set()
 
+    stamps = []
     t = threading.Thread(target=work)
     t.start()
-    spins = 0
     while not done.is_set():
-        spins += 1  # runs only while the evaluation does not hold the GIL
+        stamps.append(time.perf_counter())
     t.join()
-    assert spins > 1000
-    assert result["r"]["aggregate"]["settling_time"].shape == (len(many),)
+    assert span["out"] - span["in"] > 0.1
+    inside = [x for x in stamps if span["in"] + 0.01 < x < span["out"] - 0.01]
+    assert len(inside) > 1000
+    assert span["r"]["aggregate"]["settling_time"].shape == (len(many),)
 
 
 def test_bad_arguments():
