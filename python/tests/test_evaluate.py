@@ -1,5 +1,6 @@
 """Config.evaluate: one gains dict or many gains vectors, bit-identical to the CLI's evaluate."""
 import json
+import textwrap
 import threading
 import time
 
@@ -7,7 +8,7 @@ import numpy as np
 import pytest
 
 import ringtune
-from conftest import PAPER_CONFIGS, run_cli
+from conftest import PAPER_CONFIGS, run_cli, run_python
 
 GAINS = np.array([
     [10.0, 2.0, 0.5, 2.0, 1.0],
@@ -143,3 +144,42 @@ def test_bad_arguments():
         cfg.evaluate(GAINS, threads="2")
     with pytest.raises(ValueError, match=r"^threads: 0 must be in \[1, 4096\]"):
         cfg.evaluate(GAINS, threads=0)
+
+
+def test_many_gains_run_on_a_team_of_threads():
+    """Many vectors run in parallel: evaluate(array, threads=3) on a one-scenario config starts
+    an OpenMP team (2 threads besides the caller's); one vector of that config does not (a
+    batch never runs more threads than it has scenarios)."""
+    code = textwrap.dedent("""
+        import threading
+        import numpy as np
+        import ringtune
+        def count():
+            with open("/proc/self/status") as f:
+                return int([l for l in f if l.startswith("Threads:")][0].split()[1])
+        cfg = ringtune.load_config("builtin:paper_case2_damped", {"sim.T": 20})
+        def peak(gains):
+            # libgomp keeps a team's threads after the parallel loop: counted once the call
+            # has returned, while its Python thread still lives.
+            done, release = threading.Event(), threading.Event()
+            def work():
+                cfg.evaluate(gains, threads=3)
+                done.set()
+                release.wait()
+            t = threading.Thread(target=work)
+            t.start()
+            done.wait()
+            n = count()
+            release.set()
+            t.join()
+            return n
+        before = count()
+        single = peak({"k": 1.0})  # one scenario: no team
+        many = peak(np.tile([10, 2, 0.5, 2, 1], (300, 1)))
+        print(before, single, many)
+    """)
+    r = run_python(code)
+    assert r.returncode == 0, r.stderr
+    before, single, many = map(int, r.stdout.split())
+    assert single == before + 1           # the Python worker thread only
+    assert many == before + 1 + 2         # and the team's two OpenMP threads
