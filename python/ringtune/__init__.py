@@ -106,9 +106,13 @@ def _front(section, names, where):
         except KeyError as e:
             raise ValueError("%s: missing %s" % (w, e.args[0])) from None
     knee = section.get("knee")
+    if knee is not None and not (isinstance(knee, dict) and isinstance(knee.get("index"), int)
+                                 and 0 <= knee["index"] < n):
+        raise ValueError("%s.knee: must be null or an object whose index is a row of pareto"
+                         % where)
     baseline = section.get("baseline")
-    if not isinstance(baseline, dict):
-        raise ValueError("%s.baseline: must be an object" % where)
+    if not isinstance(baseline, dict) or "gains" not in baseline or "objectives" not in baseline:
+        raise ValueError("%s.baseline: must be an object with gains and objectives" % where)
     hv = section.get("hypervolume")
     return {
         "objective_names": list(names),

@@ -82,5 +82,13 @@ def test_bad_reports(tmp_path):
                  '"pareto": [{"gains": {}}], "baseline": {}}')
     with pytest.raises(ValueError, match=r"pareto\[0\]\.gains: missing mu1"):
         ringtune.read_report(p)
+    p.write_text('{"schema": "ringtune.pareto/1", "objectives": ["overshoot"], '
+                 '"pareto": [], "knee": {"index": 3}, "baseline": {}}')
+    with pytest.raises(ValueError, match=r"knee: must be null or an object whose index is a row"):
+        ringtune.read_report(p)
+    p.write_text('{"schema": "ringtune.pareto/1", "objectives": ["overshoot"], '
+                 '"pareto": [], "knee": null, "baseline": {}}')
+    with pytest.raises(ValueError, match=r"baseline: must be an object with gains and objectives"):
+        ringtune.read_report(p)
     with pytest.raises(FileNotFoundError):
         ringtune.read_report(tmp_path / "absent.json")
