@@ -49,6 +49,18 @@ LeaderModel::LeaderModel(const LeaderParams& params) : params_(params) {
   }
 }
 
+bool LeaderModel::Rotates() const {
+  switch (params_.kind) {
+    case LeaderKind::kStraight:
+      return false;
+    case LeaderKind::kTurn:
+      return params_.turn_rate != 0.0;
+    case LeaderKind::kSturn:
+      return params_.amplitude != 0.0;
+  }
+  return true;
+}
+
 LeaderState LeaderModel::Eval(double t) const {
   const LeaderParams& lp = params_;
   LeaderState s;
@@ -82,6 +94,7 @@ LeaderState LeaderModel::Eval(double t) const {
                                  s.v.z() * t);
       }
       s.a = Vec3(-vh * w * sc, vh * w * cc, 0.0);
+      s.omega = Vec3(0.0, 0.0, w);
       break;
     }
     case LeaderKind::kSturn: {
@@ -94,6 +107,7 @@ LeaderState LeaderModel::Eval(double t) const {
       s.R = RotationFrom(1.0, 0.0, cc, sc);  // LeaderRotation(0, chi)
       s.v = Vec3(lp.speed * cc, lp.speed * sc, 0.0);
       s.a = Vec3(-lp.speed * sc * chidot, lp.speed * cc * chidot, 0.0);
+      s.omega = Vec3(0.0, 0.0, chidot);
       // C(t) = int_0^t cos(A sin w tau) dtau, S(t) = int_0^t sin(A sin w tau) dtau.
       double c_int = bessel_[0] * t;
       double s_int = 0.0;

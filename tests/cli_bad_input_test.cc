@@ -128,6 +128,20 @@ const BadInput kCorpus[] = {
     // Unreadable: as root (the tests run as root in CI) chmod 000 does not stop reading, so a
     // directory stands in for an unreadable file; see also MissingAndUnreadableFiles below.
     {"56_directory.json", "cannot read config '{FILE}': Is a directory"},
+    // compare.families and the reference section.
+    {"57_compare_family_unknown.json",
+     R"(compare.families[1]: "damped_fff" must be one of gradient, damped, damped_ff, gradient_ff (did you mean "damped_ff"?))"},
+    {"58_compare_family_twice.json",
+     R"(compare.families[2]: "damped" is listed twice (also at [0]); each family may appear once)"},
+    {"59_compare_one_family.json",
+     R"(compare.families: ["damped"] must name 2 to 4 families (1 given))"},
+    {"60_compare_five_families.json",
+     R"(compare.families: ["gradient", "damped", "damped_ff", "gradient_ff", "damped"] must name 2 to 4 families (5 given))"},
+    {"61_compare_families_not_array.json",
+     R"(compare.families: "damped" must be a non-empty array of names)"},
+    {"62_feedforward_not_bool.json", R"(reference.feedforward: "yes" must be true or false)"},
+    {"63_reference_unknown_key.json",
+     R"(reference.feed_forward: unknown key (did you mean "feedforward"?))"},
 };
 
 std::string BadDir() { return std::string(RINGTUNE_TEST_DATA) + "/bad"; }

@@ -1,6 +1,11 @@
 // `ringtune compare` and `ringtune sanity`, run as a user runs them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
@@ -46,6 +51,88 @@ TEST(CliCompare, ConfiguredVerdictOnThePapersExampleIsDamped) {
   EXPECT_EQ(j.at("families")[0].at("hypervolume").at("normalization"),
             j.at("families")[1].at("hypervolume").at("normalization"));
   EXPECT_NE(r.out.find("configured gains"), std::string::npos) << r.out;
+}
+
+// compare.families with three families, end to end on the S-turn (where the feed-forward
+// matters), at a small budget: the report, the verdicts and the table hold every family, one
+// normalisation for all, and the damped_ff family really flies with the feed-forward.
+TEST(CliCompare, ThreeFamiliesFromTheConfig) {
+  const std::string dir = ScratchDir("cmp3");
+  const auto r = RunRingtune(
+      "compare builtin:paper_sturn --budget 8 --threads 2 --set sim.T=24 "
+      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 "
+      "--set 'compare.families=[\"gradient\",\"damped\",\"damped_ff\"]' --out " +
+      dir + "/c.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/c.json"));
+  const std::vector<std::string> names = {"gradient", "damped", "damped_ff"};
+  ASSERT_EQ(j.at("families").size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(j.at("families")[k].at("name"), names[k]);
+    EXPECT_TRUE(j.at("configured").contains(names[k]));
+    EXPECT_TRUE(j.at("hypervolume_verdict").contains(names[k]));
+    EXPECT_EQ(j.at("families")[k].at("evaluations").get<long>(), 8);
+    EXPECT_EQ(j.at("families")[k].at("hypervolume").at("normalization"), j.at("normalization"));
+  }
+  EXPECT_EQ(j.at("config").at("compare").at("families"), names);
+  // The damped_ff family's configured point is the damped gains with the feed-forward: the
+  // same gains, other objectives.
+  const auto& d = j.at("configured").at("damped");
+  const auto& ff = j.at("configured").at("damped_ff");
+  EXPECT_EQ(d.at("gains"), ff.at("gains"));
+  EXPECT_NE(d.at("objectives"), ff.at("objectives"));
+  for (const auto& p : j.at("families")[2].at("pareto")) EXPECT_TRUE(p.at("gains").at("vref_max").is_null());
+  // Every verdict names a family of the three, a tie or none.
+  auto valid = [&](const nlohmann::json& v) {
+    const std::string s = v.get<std::string>();
+    return s == "tie" || s == "none feasible" || std::find(names.begin(), names.end(), s) != names.end();
+  };
+  for (const char* block : {"tuned_verdict"}) {
+    for (const auto& [k, v] : j.at(block).items()) EXPECT_TRUE(valid(v)) << k << " " << v;
+  }
+  for (const auto& [k, v] : j.at("configured").at("verdict").items()) EXPECT_TRUE(valid(v)) << k;
+  EXPECT_TRUE(valid(j.at("hypervolume_verdict").at("winner")));
+  // The table: one column per family, the front point of every best value, one overall line.
+  for (const std::string& n : names) EXPECT_NE(r.out.find(" " + n), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(id "), std::string::npos) << r.out;
+  size_t overall = 0;
+  for (size_t at = r.out.find("\noverall: "); at != std::string::npos;
+       at = r.out.find("\noverall: ", at + 1))
+    ++overall;
+  EXPECT_EQ(overall, 1u) << r.out;
+}
+
+// The default families keep the resolved config (and so the report) as it was before
+// compare.families and reference.feedforward existed: neither key is written.
+TEST(CliCompare, DefaultFamiliesWriteNoNewConfigKeys) {
+  const std::string dir = ScratchDir("cmp2");
+  const auto r = RunRingtune(
+      "compare builtin:paper_case2_damped --budget 4 --threads 2 --set sim.T=10 "
+      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 --out " +
+      dir + "/c.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/c.json"));
+  EXPECT_FALSE(j.at("config").at("compare").contains("families"));
+  EXPECT_FALSE(j.at("config").contains("reference"));
+  ASSERT_EQ(j.at("families").size(), 2u);
+  // The best tuned values are labelled with the evaluation id of a point of their family's
+  // front: in each row, the k-th label is a point of the k-th family.
+  std::vector<std::vector<long>> ids(2);
+  for (size_t k = 0; k < 2; ++k)
+    for (const auto& p : j.at("families")[k].at("pareto")) ids[k].push_back(p.at("id").get<long>());
+  long rows = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    size_t k = 0;
+    for (size_t at = line.find("(id "); at != std::string::npos; at = line.find("(id ", at + 1), ++k) {
+      ASSERT_LT(k, 2u) << line;
+      const long id = std::stol(line.substr(at + 4));
+      EXPECT_NE(std::find(ids[k].begin(), ids[k].end(), id), ids[k].end()) << line;
+    }
+    rows += k == 2 ? 1 : 0;
+  }
+  EXPECT_EQ(rows, static_cast<long>(j.at("objectives").size())) << r.out;
+  EXPECT_NE(r.out.find("\noverall: "), std::string::npos) << r.out;
 }
 
 TEST(CliSanity, PassesOnTheShippedConfig) {

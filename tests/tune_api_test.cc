@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ringtune/tune/compare.h"
 #include "ringtune/tune/sanity.h"
@@ -91,6 +94,42 @@ TEST(TuneApi, VerdictsPickTheLowerValue) {
   EXPECT_EQ(Winner(1.0, 2.0), Verdict::kGradient);
   EXPECT_EQ(Winner(1.0, 1.0 + 1e-12), Verdict::kTie);
   EXPECT_STREQ(VerdictName(Verdict::kNoneFeasible), "none feasible");
+}
+
+TEST(TuneApi, WinnerOfAnyNumberOfFamilies) {
+  const double nan = std::nan("");
+  // Two values: exactly Winner()'s verdicts, as indexes (0 = gradient, 1 = damped).
+  for (const auto& [g, d] : std::vector<std::pair<double, double>>{
+           {2.0, 1.0}, {1.0, 2.0}, {1.0, 1.0 + 1e-12}, {0.0, 0.0}, {3.0, 3.5}}) {
+    const Verdict two = Winner(g, d);
+    const int n = WinnerOf({g, d});
+    EXPECT_EQ(n, two == Verdict::kGradient ? 0 : (two == Verdict::kDamped ? 1 : kVerdictTie))
+        << g << " " << d;
+  }
+  EXPECT_EQ(WinnerOf({3.0, 2.0, 1.0}), 2);
+  EXPECT_EQ(WinnerOf({3.0, 0.5, 1.0, 2.0}), 1);
+  EXPECT_EQ(WinnerOf({1.0, 2.0, 1.0 + 1e-12}), kVerdictTie);  // the two lowest tie
+  EXPECT_EQ(WinnerOf({1.0, 1.0 + 1e-6, 5.0}), 0);             // not within 1e-9
+  EXPECT_EQ(WinnerOf({nan, 2.0, 3.0}), 1);                    // no value never wins
+  EXPECT_EQ(WinnerOf({nan, 3.0}), 1);
+  EXPECT_EQ(WinnerOf({nan, nan, nan}), kVerdictNoneFeasible);
+}
+
+TEST(TuneApi, FeedForwardFamiliesAddTheTermToTheirFamilysSearchSpace) {
+  Config base = LoadConfig("builtin:paper_tune");
+  base.reference.feedforward = true;  // the families set it, whatever the base says
+  for (CompareFamily f : {CompareFamily::kGradient, CompareFamily::kDamped,
+                          CompareFamily::kDampedFf, CompareFamily::kGradientFf}) {
+    SCOPED_TRACE(CompareFamilyName(f));
+    const Config c = FamilyConfig(base, f);
+    const Config plain = FamilyConfig(base, IsGradientFamily(f));
+    EXPECT_EQ(c.reference.feedforward, IsFeedForwardFamily(f));
+    EXPECT_EQ(c.resolved["tuner"], plain.resolved["tuner"]);
+    EXPECT_EQ(c.resolved.contains("reference"), IsFeedForwardFamily(f));
+    EXPECT_EQ(ConfigFromJson(c.resolved, c.name).resolved, c.resolved);
+  }
+  EXPECT_STREQ(CompareFamilyName(CompareFamily::kDampedFf), "damped_ff");
+  EXPECT_STREQ(CompareFamilyName(CompareFamily::kGradientFf), "gradient_ff");
 }
 
 }  // namespace

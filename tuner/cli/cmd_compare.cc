@@ -1,10 +1,11 @@
 // ringtune compare CONFIG [--budget N] [--out FILE] [--threads N] [--seed S] [--set k=v ...]
 //
-// The gradient family (mu2 = 0, with its v_ref cap) against the damped family (mu2 searched,
-// no cap), on the same batch: first at their configured gains (compare.gradient and
-// compare.damped), then each tuned with the same budget and seed. Both fronts are normalised
-// by the same scales (tuner.baseline's objectives on the batch), so their hypervolumes are
-// comparable. Report schema "ringtune.compare/1".
+// The families of compare.families (default: the gradient family, mu2 = 0 with its v_ref cap,
+// against the damped family, mu2 searched, no cap; damped_ff and gradient_ff add the
+// feed-forward of the ring's motion), on the same batch: first at their configured gains
+// (compare.gradient and compare.damped), then each tuned with the same budget and seed. All
+// fronts are normalised by the same scales (tuner.baseline's objectives on the batch, with the
+// paper's reference), so their hypervolumes are comparable. Report schema "ringtune.compare/1".
 #include <fmt/format.h>
 
 #include <memory>
@@ -30,10 +31,10 @@ int Run(const SearchRunOptions& o) {
         std::fprintf(stderr, "compare: tuning the %s family (budget %ld, seed %ld)...\n", family,
                      fc.tuner.budget, fc.tuner.seed);
       });
-  for (const FamilySummary* f : {&summary.gradient, &summary.damped}) {
+  for (const FamilySummary& f : summary.families) {
     std::fprintf(stderr, "compare: %s: %ld evaluations, %zu front points, HV %.6g\n",
-                 f->name.c_str(), f->tuned.evaluations, f->tuned.front.size(),
-                 f->tuned.hypervolume);
+                 f.name.c_str(), f.tuned.evaluations, f.tuned.front.size(),
+                 f.tuned.hypervolume);
   }
   WriteFileAtomic(out, CompareReportJson(summary).dump(2) + "\n");
   std::fputs((CompareTable(summary) + fmt::format("report {}\n", out)).c_str(), stdout);
@@ -46,7 +47,9 @@ int Run(const SearchRunOptions& o) {
 void AddCompareCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<SearchRunOptions>();
   CLI::App* cmd = app->add_subcommand(
-      "compare", "Gradient (mu2 = 0) vs damped reference: configured, then both tuned");
+      "compare",
+      "Reference families (compare.families; default gradient, mu2 = 0, vs damped): "
+      "configured, then each tuned");
   AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-compare.json)",
                       "Evaluations per family (overrides tuner.budget)");
   cmd->callback([o, status]() { *status = Run(*o); });

@@ -74,6 +74,21 @@ const char* DriverName(DriverKind d) {
   return "nlopt";
 }
 
+const char* CompareFamilyName(CompareFamily f) {
+  for (const auto& n : kCompareFamilies) {
+    if (n.second == f) return n.first;
+  }
+  return "?";
+}
+
+bool IsGradientFamily(CompareFamily f) {
+  return f == CompareFamily::kGradient || f == CompareFamily::kGradientFf;
+}
+
+bool IsFeedForwardFamily(CompareFamily f) {
+  return f == CompareFamily::kDampedFf || f == CompareFamily::kGradientFf;
+}
+
 bool ParseDriverKind(const std::string& name, DriverKind* kind) {
   if (name == "nlopt") *kind = DriverKind::kNlopt;
   else if (name == "ceres") *kind = DriverKind::kCeres;

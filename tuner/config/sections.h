@@ -82,6 +82,11 @@ void VisitRing(A* a, RingParams* r) {
 }
 
 template <class A>
+void VisitReference(A* a, ReferenceParams* r) {
+  a->Bool("feedforward", &r->feedforward);
+}
+
+template <class A>
 void VisitController(A* a, ControllerParams* c) {
   a->Vector3("ubar", &c->ubar, Rule::Positive());
   a->Enum("switching", &c->switching, {{"tanh", Switching::kTanh}, {"sign", Switching::kSign}});
@@ -379,8 +384,21 @@ void VisitTuner(A* a, TunerSpec* t) {
   a->Number("progress_every", &t->progress_every, Rule::Positive());
 }
 
+inline const std::vector<std::pair<const char*, CompareFamily>> kCompareFamilies = {
+    {"gradient", CompareFamily::kGradient},
+    {"damped", CompareFamily::kDamped},
+    {"damped_ff", CompareFamily::kDampedFf},
+    {"gradient_ff", CompareFamily::kGradientFf}};
+
 template <class A>
 void VisitCompare(A* a, CompareSpec* c) {
+  // The resolved config writes the families only when they are not the default, so that a
+  // default comparison's report is the same as before the key existed.
+  if constexpr (A::kReading) {
+    a->EnumList("families", &c->families, kCompareFamilies);
+  } else {
+    if (c->families != CompareSpec{}.families) a->EnumList("families", &c->families, kCompareFamilies);
+  }
   a->Object("gradient", [&](auto* g) { VisitGains(g, &c->gradient); });
   a->Object("damped", [&](auto* g) { VisitGains(g, &c->damped); });
   a->Object("gradient_vref_max", [&](auto* b) {
@@ -410,6 +428,15 @@ void VisitConfig(A* a, Config* c) {
   a->Object("leader", [&](auto* s) { VisitLeader(s, &c->leader); });
   a->Object("follower", [&](auto* s) { VisitFollower(s, &c->follower); });
   a->Object("ring", [&](auto* s) { VisitRing(s, &c->ring); });
+  // Written to the resolved config only when on: with it off (the paper) the resolved config,
+  // and so every report, is what it was before the section existed.
+  if constexpr (A::kReading) {
+    a->Object("reference", [&](auto* s) { VisitReference(s, &c->reference); });
+  } else {
+    if (c->reference.feedforward) {
+      a->Object("reference", [&](auto* s) { VisitReference(s, &c->reference); });
+    }
+  }
   a->Object("controller", [&](auto* s) { VisitController(s, &c->controller); });
   a->Object("filter", [&](auto* s) { VisitFilter(s, &c->filter); });
   a->Object("disturbance", [&](auto* s) { VisitDisturbance(s, &c->disturbance); });

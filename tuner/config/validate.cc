@@ -175,6 +175,27 @@ void CheckTuner(const TunerSpec& t) {
 
 
 void CheckCompare(const CompareSpec& c) {
+  auto list = [&c]() {
+    std::string t = "[";
+    for (size_t i = 0; i < c.families.size(); ++i)
+      t += std::string(i ? ", " : "") + "\"" + CompareFamilyName(c.families[i]) + "\"";
+    return t + "]";
+  };
+  if (c.families.size() < kMinCompareFamilies || c.families.size() > kMaxCompareFamilies) {
+    throw ConfigError("compare.families: " + list() + " must name " +
+                      std::to_string(kMinCompareFamilies) + " to " +
+                      std::to_string(kMaxCompareFamilies) + " families (" +
+                      std::to_string(c.families.size()) + " given)");
+  }
+  for (size_t i = 0; i < c.families.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (c.families[j] == c.families[i]) {
+        throw ConfigError("compare.families[" + std::to_string(i) + "]: \"" +
+                          CompareFamilyName(c.families[i]) + "\" is listed twice (also at [" +
+                          std::to_string(j) + "]); each family may appear once");
+      }
+    }
+  }
   if (c.gradient_vref_max.min > c.gradient_vref_max.max) {
     throw ConfigError("compare.gradient_vref_max: min " + ShowNumber(c.gradient_vref_max.min) +
                       " > max " + ShowNumber(c.gradient_vref_max.max));

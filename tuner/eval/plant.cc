@@ -29,6 +29,7 @@ Plant MakePlant(const Config& config, const ScenarioSpec& scenario) {
   p.leader = LeaderModel(scenario.leader);
   p.ring = config.ring;
   p.ring.radius = scenario.ring_radius;
+  p.reference = config.reference;
   p.controller = config.controller;
   p.controller.ubar = scenario.ubar;
   p.filter = config.filter;

@@ -173,9 +173,10 @@ nlohmann::json BestJson(const std::vector<std::string>& names, const FamilySumma
   return best;
 }
 
-nlohmann::json VerdictsJson(const std::vector<std::string>& names, const std::vector<Verdict>& v) {
+nlohmann::json VerdictsJson(const CompareSummary& s, const std::vector<std::string>& names,
+                            const std::vector<int>& v) {
   nlohmann::json j = nlohmann::json::object();
-  for (size_t i = 0; i < names.size(); ++i) j[names[i]] = VerdictName(v[i]);
+  for (size_t i = 0; i < names.size(); ++i) j[names[i]] = s.VerdictText(v[i]);
   return j;
 }
 
@@ -184,15 +185,15 @@ nlohmann::json VerdictsJson(const std::vector<std::string>& names, const std::ve
 nlohmann::json CompareReportJson(const CompareSummary& s) {
   const std::vector<std::string>& names = s.config.tuner.objectives;
   nlohmann::json families = nlohmann::json::array();
-  for (const FamilySummary* f : {&s.gradient, &s.damped}) {
-    const TuneSummary& t = f->tuned;
-    families.push_back({{"name", f->name},
-                        {"configured", ConfiguredJson(names, f->configured)},
+  for (const FamilySummary& f : s.families) {
+    const TuneSummary& t = f.tuned;
+    families.push_back({{"name", f.name},
+                        {"configured", ConfiguredJson(names, f.configured)},
                         {"baseline", BaselineJson(t)},
                         {"pareto", FrontJson(t)},
                         {"knee", KneeJson(t)},
                         {"hypervolume", HypervolumeJson(t)},
-                        {"best", BestJson(names, *f)},
+                        {"best", BestJson(names, f)},
                         {"evaluations", t.evaluations},
                         {"runs", RunsJson(t)},
                         {"search_space", t.config.resolved["tuner"]}});
@@ -205,15 +206,20 @@ nlohmann::json CompareReportJson(const CompareSummary& s) {
   report["budget"] = s.config.tuner.budget;
   report["threads"] = s.threads;
   report["objectives"] = names;
+  // Every family has the same normalisation (compare.h).
   report["normalization"] = families[1]["hypervolume"]["normalization"];
-  report["configured"] = {{"gradient", ConfiguredJson(names, s.gradient.configured)},
-                          {"damped", ConfiguredJson(names, s.damped.configured)},
-                          {"verdict", VerdictsJson(names, s.configured_verdict)}};
+  nlohmann::json configured = nlohmann::json::object();
+  nlohmann::json hypervolume = nlohmann::json::object();
+  for (const FamilySummary& f : s.families) {
+    configured[f.name] = ConfiguredJson(names, f.configured);
+    hypervolume[f.name] = f.tuned.hypervolume;
+  }
+  configured["verdict"] = VerdictsJson(s, names, s.configured_verdict);
+  hypervolume["winner"] = s.VerdictText(s.hypervolume_verdict);
+  report["configured"] = configured;
   report["families"] = families;
-  report["tuned_verdict"] = VerdictsJson(names, s.tuned_verdict);
-  report["hypervolume_verdict"] = {{"gradient", s.gradient.tuned.hypervolume},
-                                   {"damped", s.damped.tuned.hypervolume},
-                                   {"winner", VerdictName(s.hypervolume_verdict)}};
+  report["tuned_verdict"] = VerdictsJson(s, names, s.tuned_verdict);
+  report["hypervolume_verdict"] = hypervolume;
   return report;
 }
 
@@ -311,29 +317,81 @@ std::string FrontTable(const TuneSummary& s) {
   return t;
 }
 
+namespace {
+
+/// "gradient (mu2 = 0, capped)", "damped_ff (damped + feed-forward)", ...
+std::string FamilyLabel(const FamilySummary& f) {
+  switch (f.family) {
+    case CompareFamily::kGradient: return f.name + " (mu2 = 0, capped)";
+    case CompareFamily::kGradientFf: return f.name + " (mu2 = 0, capped, feed-forward)";
+    case CompareFamily::kDampedFf: return f.name + " (feed-forward)";
+    case CompareFamily::kDamped: break;
+  }
+  return f.name;
+}
+
+}  // namespace
+
 std::string CompareTable(const CompareSummary& s) {
   const std::vector<std::string>& names = s.config.tuner.objectives;
-  std::string t = fmt::format("{} ({} scenarios): gradient (mu2 = 0, capped) vs damped\n",
-                              s.config.name, s.scenarios);
-  t += fmt::format("  {:<22} {:>13} {:>13} {:>9}   {:>13} {:>13} {:>9}\n", "objective",
-                   "gradient", "damped", "verdict", "gradient", "damped", "verdict");
-  t += fmt::format("  {:<22} {:>37}   {:>37}\n", "", "-- configured gains --",
-                   "-- best on tuned front --");
+  const size_t n = s.families.size();
+  std::string t = fmt::format("{} ({} scenarios):", s.config.name, s.scenarios);
+  for (size_t k = 0; k < n; ++k) t += (k ? " vs " : " ") + FamilyLabel(s.families[k]);
+  t += "\n";
   auto num = [](double v) { return std::isnan(v) ? std::string("-") : fmt::format("{:.5g}", v); };
-  auto best = [&names](const FamilySummary& f, size_t i) {
-    return i < f.best.size() ? ReportedObjective(names[i], f.best[i]) : std::nan("");
+  auto header = [&](const std::string& title) {
+    std::string h = fmt::format("  -- {} --\n  {:<22}", title, "objective");
+    for (const FamilySummary& f : s.families) h += fmt::format(" {:>22}", f.name);
+    return h + fmt::format("   {}\n", "verdict");
   };
+  // 1. The configured gains: one gains vector per family, so each column is one design.
+  t += header("configured gains");
   for (size_t i = 0; i < names.size(); ++i) {
-    t += fmt::format("  {:<22} {:>13} {:>13} {:>9}   {:>13} {:>13} {:>9}\n", names[i],
-                     num(ReportedObjective(names[i], s.gradient.configured.objectives[i])),
-                     num(ReportedObjective(names[i], s.damped.configured.objectives[i])),
-                     VerdictName(s.configured_verdict[i]),
-                     num(best(s.gradient, i)), num(best(s.damped, i)),
-                     VerdictName(s.tuned_verdict[i]));
+    t += fmt::format("  {:<22}", names[i]);
+    for (const FamilySummary& f : s.families)
+      t += fmt::format(" {:>22}", num(ReportedObjective(names[i], f.configured.objectives[i])));
+    t += fmt::format("   {}\n", s.VerdictText(s.configured_verdict[i]));
   }
-  t += fmt::format("  {:<22} {:>13} {:>13} {:>9}   {:>13.5g} {:>13.5g} {:>9}\n", "hypervolume",
-                   "", "", "", s.gradient.tuned.hypervolume, s.damped.tuned.hypervolume,
-                   VerdictName(s.hypervolume_verdict));
+  // 2. The tuned fronts: per objective, the family's best front value and the evaluation id
+  // of the point it comes from. A column joins several points, not one design.
+  t += header("best on each tuned front, (id N) = the front point of that value");
+  for (size_t i = 0; i < names.size(); ++i) {
+    t += fmt::format("  {:<22}", names[i]);
+    for (const FamilySummary& f : s.families) {
+      const int k = i < f.best_index.size() ? f.best_index[i] : -1;
+      const double b = i < f.best.size() ? f.best[i] : std::nan("");
+      std::string cell = num(std::isnan(b) ? b : ReportedObjective(names[i], b));
+      if (k >= 0 && !std::isnan(b)) cell += fmt::format(" (id {})", f.tuned.front[k].record.id);
+      t += fmt::format(" {:>22}", cell);
+    }
+    t += fmt::format("   {}\n", s.VerdictText(s.tuned_verdict[i]));
+  }
+  t += fmt::format("  {:<22}", "hypervolume");
+  for (const FamilySummary& f : s.families) t += fmt::format(" {:>22.5g}", f.tuned.hypervolume);
+  t += fmt::format("   {}\n", s.VerdictText(s.hypervolume_verdict));
+  // 3. One line: the family whose front is best as a whole (the hypervolume, the only
+  // measure above that rates a front rather than joined points), and its objective wins.
+  auto wins = [&](const std::vector<int>& v, int family) {
+    long c = 0;
+    for (int w : v) c += w == family ? 1 : 0;
+    return c;
+  };
+  std::string others;
+  for (size_t k = 0; k < n; ++k) {
+    if (static_cast<int>(k) == s.hypervolume_verdict) continue;
+    others += fmt::format("{}{} {:.4g}", others.empty() ? "" : ", ", s.families[k].name,
+                          s.families[k].tuned.hypervolume);
+  }
+  if (s.hypervolume_verdict >= 0) {
+    const FamilySummary& w = s.families[s.hypervolume_verdict];
+    t += fmt::format(
+        "overall: {} (the largest hypervolume, {:.4g}, against {}; best value on {} of {} "
+        "objectives after tuning, {} of {} at the configured gains)\n",
+        w.name, w.tuned.hypervolume, others, wins(s.tuned_verdict, s.hypervolume_verdict),
+        names.size(), wins(s.configured_verdict, s.hypervolume_verdict), names.size());
+  } else {
+    t += fmt::format("overall: no single family: the largest hypervolumes tie ({})\n", others);
+  }
   return t;
 }
 

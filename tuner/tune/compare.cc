@@ -22,12 +22,35 @@ Verdict Winner(double gradient, double damped) {
   return damped < gradient ? Verdict::kDamped : Verdict::kGradient;
 }
 
-Config FamilyConfig(const Config& base, bool gradient) {
+int WinnerOf(const std::vector<double>& values) {
+  int best = kVerdictNoneFeasible;
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (std::isnan(values[i])) continue;
+    if (best < 0 || values[i] < values[best]) best = static_cast<int>(i);
+  }
+  if (best < 0) return kVerdictNoneFeasible;
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (static_cast<int>(i) == best || std::isnan(values[i])) continue;
+    const double a = values[best], b = values[i];
+    const double scale = std::max({std::fabs(a), std::fabs(b), 1e-300});
+    if (std::fabs(a - b) <= 1e-9 * scale) return kVerdictTie;
+  }
+  return best;
+}
+
+std::string CompareSummary::VerdictText(int verdict) const {
+  if (verdict == kVerdictNoneFeasible) return VerdictName(Verdict::kNoneFeasible);
+  if (verdict < 0 || verdict >= static_cast<int>(families.size()))
+    return VerdictName(Verdict::kTie);
+  return families[verdict].name;
+}
+
+Config FamilyConfig(const Config& base, CompareFamily family) {
   Config c = base;
   TunerSpec& t = c.tuner;
   const TunerSpec defaults;
   constexpr int kMu2 = 1, kVrefMax = 5;
-  if (gradient) {
+  if (IsGradientFamily(family)) {
     // mu2 fixed at 0 (its bounds back to the default), the cap searched.
     t.has_bounds[kMu2] = defaults.has_bounds[kMu2];
     t.bounds[kMu2] = defaults.bounds[kMu2];
@@ -44,8 +67,13 @@ Config FamilyConfig(const Config& base, bool gradient) {
     t.is_fixed[kVrefMax] = true;
     t.fixed[kVrefMax] = kInf;
   }
+  c.reference.feedforward = IsFeedForwardFamily(family);
   Resolve(&c);
   return c;
+}
+
+Config FamilyConfig(const Config& base, bool gradient) {
+  return FamilyConfig(base, gradient ? CompareFamily::kGradient : CompareFamily::kDamped);
 }
 
 namespace {
@@ -87,42 +115,67 @@ CompareSummary Compare(
   s.config = config;
   s.threads = options.threads > 0 ? options.threads : DefaultThreads();
   const size_t m = config.tuner.objectives.size();
+  const size_t n = config.compare.families.size();
 
-  // 1. At the configured gains.
-  const Batch batch(config);
-  s.scenarios = static_cast<long>(batch.size());
-  s.gradient.name = "gradient";
-  s.damped.name = "damped";
-  s.gradient.configured = Configured(config, batch, config.compare.gradient, s.threads);
-  s.damped.configured = Configured(config, batch, config.compare.damped, s.threads);
+  // 1. At the configured gains, each family on its own batch (the same scenarios; the
+  // feed-forward families' plants carry the feed-forward).
+  std::vector<Config> family_configs;
+  bool any_feedforward = false;
+  for (CompareFamily f : config.compare.families) {
+    FamilySummary fs;
+    fs.family = f;
+    fs.name = CompareFamilyName(f);
+    s.families.push_back(fs);
+    family_configs.push_back(FamilyConfig(config, f));
+    any_feedforward = any_feedforward || IsFeedForwardFamily(f);
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const Batch batch(family_configs[k]);
+    s.scenarios = static_cast<long>(batch.size());
+    const Gains& g = IsGradientFamily(s.families[k].family) ? config.compare.gradient
+                                                             : config.compare.damped;
+    s.families[k].configured = Configured(config, batch, g, s.threads);
+  }
   for (size_t i = 0; i < m; ++i) {
-    s.configured_verdict.push_back(
-        Winner(s.gradient.configured.objectives[i], s.damped.configured.objectives[i]));
+    std::vector<double> v;
+    for (const FamilySummary& f : s.families) v.push_back(f.configured.objectives[i]);
+    s.configured_verdict.push_back(WinnerOf(v));
   }
 
-  // 2. Each family tuned with the same budget and seed.
+  // 2. Each family tuned with the same budget and seed. The feed-forward families are
+  // normalised by the scales the others get (the baseline on the paper's reference), so that
+  // every hypervolume is measured in the same units.
   TuneOptions family_options = options;
   family_options.threads = s.threads;
   family_options.journal = nullptr;
-  for (FamilySummary* f : {&s.gradient, &s.damped}) {
-    const Config fc = FamilyConfig(config, f == &s.gradient);
+  std::vector<double> paper_scales;
+  if (any_feedforward) {
+    const Config paper = FamilyConfig(config, CompareFamily::kDamped);
+    const Batch batch(paper);
+    Evaluation b = Evaluate(batch, paper.aggregation, paper.tuner.baseline, s.threads);
+    Scoring scoring(paper.tuner);
+    scoring.Score(&b);
+    scoring.SetScales(b);
+    paper_scales = scoring.scales();
+  }
+  for (size_t k = 0; k < n; ++k) {
+    FamilySummary* f = &s.families[k];
+    const Config& fc = family_configs[k];
     if (on_family) on_family(fc, f->name.c_str());
-    f->tuned = Tune(fc, family_options);
+    TuneOptions o = family_options;
+    if (IsFeedForwardFamily(f->family)) o.scales = paper_scales;
+    f->tuned = Tune(fc, o);
     BestOfFront(f, m);
     if (f->tuned.partial) break;
   }
   for (size_t i = 0; i < m; ++i) {
-    const double g = s.gradient.best.empty() ? std::nan("") : s.gradient.best[i];
-    const double d = s.damped.best.empty() ? std::nan("") : s.damped.best[i];
-    if (std::isnan(g) || std::isnan(d)) {
-      s.tuned_verdict.push_back(std::isnan(g) && std::isnan(d)
-                                    ? Verdict::kNoneFeasible
-                                    : (std::isnan(g) ? Verdict::kDamped : Verdict::kGradient));
-    } else {
-      s.tuned_verdict.push_back(Winner(g, d));
-    }
+    std::vector<double> v;
+    for (const FamilySummary& f : s.families) v.push_back(f.best.empty() ? std::nan("") : f.best[i]);
+    s.tuned_verdict.push_back(WinnerOf(v));
   }
-  s.hypervolume_verdict = Winner(-s.gradient.tuned.hypervolume, -s.damped.tuned.hypervolume);
+  std::vector<double> hv;
+  for (const FamilySummary& f : s.families) hv.push_back(-f.tuned.hypervolume);
+  s.hypervolume_verdict = WinnerOf(hv);
   return s;
 }
 

@@ -298,6 +298,7 @@ TuneSummary Tune(const Config& config, const TuneOptions& options) {
   const Batch batch(config);
   const auto t0 = std::chrono::steady_clock::now();
   TuningProblem problem(config, batch, threads, options.journal);
+  if (!options.scales.empty()) problem.SetScales(options.scales);
   problem.set_stop_token(options.stop);
   problem.on_evaluation = options.on_evaluation;
   if (options.on_start) options.on_start(problem, batch.size());

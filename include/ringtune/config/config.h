@@ -192,8 +192,26 @@ struct TunerSpec {
   double progress_every = 5.0;  ///< s between progress lines when stderr is not a TTY
 };
 
-/// compare section: the two families `ringtune compare` puts side by side.
+/// The reference families `ringtune compare` can put side by side (compare.families).
+enum class CompareFamily {
+  kGradient,    ///< "gradient": mu2 = 0, the v_ref cap searched, the paper's reference (11)
+  kDamped,      ///< "damped": mu2 searched, no cap, the paper's reference (11)
+  kDampedFf,    ///< "damped_ff": as damped, with reference.feedforward = true
+  kGradientFf,  ///< "gradient_ff": as gradient, with reference.feedforward = true
+};
+/// "gradient", "damped", "damped_ff" or "gradient_ff".
+const char* CompareFamilyName(CompareFamily f);
+/// Whether the family searches with mu2 = 0 and the cap (gradient, gradient_ff).
+bool IsGradientFamily(CompareFamily f);
+/// Whether the family's reference has the feed-forward (damped_ff, gradient_ff).
+bool IsFeedForwardFamily(CompareFamily f);
+/// The fewest and the most families one comparison takes.
+constexpr size_t kMinCompareFamilies = 2, kMaxCompareFamilies = 4;
+
+/// compare section: the families `ringtune compare` puts side by side.
 struct CompareSpec {
+  /// The families, in the order of the tables and the report (2 to 4, no duplicates).
+  std::vector<CompareFamily> families{CompareFamily::kGradient, CompareFamily::kDamped};
   /// The gradient family's configured gains (the paper's case 1: mu2 = 0, |v_ref| <= 20).
   Gains gradient{10.0, 0.0, 0.5, 2.0, 1.0, 20.0};
   /// The damped family's configured gains (the paper's case 2).
@@ -219,6 +237,7 @@ struct Config {
   LeaderParams leader;
   FollowerSpec follower;
   RingParams ring;
+  ReferenceParams reference;  ///< the `reference` section (feed-forward on or off)
   ControllerParams controller;
   FilterParams filter;
   Disturbance disturbance;

@@ -14,6 +14,9 @@
 //             truncated where |J_n(A)| < 1e-18.
 //   turn:     constant course rate, chi(t) = chi0 + omega t, constant gamma0 (a level circle
 //             for gamma0 = 0, a helix otherwise).
+//
+// Every kind flies at a constant gamma, so the leader frame turns about the inertial z axis
+// only: dR/dt = [omega]_x R with omega = (0, 0, dchi/dt), also analytic (LeaderState::omega).
 #pragma once
 
 #include <array>
@@ -47,6 +50,9 @@ struct LeaderState {
   Mat3 R = Mat3::Identity();
   double gamma = 0.0;
   double chi = 0.0;
+  /// Angular velocity of the leader frame, inertial, rad/s: dR/dt = [omega]_x R. Every kind
+  /// holds gamma constant, so omega = (0, 0, dchi/dt).
+  Vec3 omega = Vec3::Zero();
 };
 
 /// A leader model ready to evaluate. Construction precomputes what the kind needs (the Bessel
@@ -60,6 +66,9 @@ class LeaderModel {
 
   const LeaderParams& params() const { return params_; }
   LeaderState Eval(double t) const;
+  /// False if R(t) is constant (omega = 0 at every t): a straight leader, a turn at rate 0 or
+  /// an S-turn of amplitude 0.
+  bool Rotates() const;
 
  private:
   LeaderParams params_;

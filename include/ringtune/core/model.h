@@ -85,6 +85,7 @@ struct SimSettings {
 struct Plant {
   LeaderModel leader;
   RingParams ring;
+  ReferenceParams reference;
   ControllerParams controller;
   FilterParams filter;
   Disturbance disturbance;
@@ -143,18 +144,32 @@ inline double Switch(const ControllerParams& c, double s) {
   return s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
 }
 
-/// Reference velocity at a state (no filter involved): used for x1(0) = v_ref(0).
+/// Whether the plant's reference carries the feed-forward term: asked for, and a leader whose
+/// frame turns. With R constant the term is exactly zero, so it is left out rather than added
+/// (adding +0.0 could still flip the sign of a zero), and the run is the paper's, bit for bit.
+inline bool UsesFeedForward(const Plant& plant) {
+  return plant.reference.feedforward && plant.leader.Rotates();
+}
+
+/// Reference velocity at a state (no filter involved): used for x1(0) = v_ref(0). With the
+/// feed-forward (UsesFeedForward), v_ref + RingFeedForward(); the cap applies to (11) alone.
 inline Vec3 ReferenceAt(const Plant& plant, const Gains& g, const LeaderState& l, const Vec3& p_f,
                         RingResidual* residual) {
   *residual = EvalRing(plant.ring, l.R, p_f - l.p);
   const Mat3& R = l.R;
-  return ReferenceVelocity(plant.ring, R, *residual, g.mu1, g.mu2, g.vref_max);
+  Vec3 v = ReferenceVelocity(plant.ring, R, *residual, g.mu1, g.mu2, g.vref_max);
+  if (UsesFeedForward(plant)) v += RingFeedForward(plant.ring, R, l.omega, p_f - l.p);
+  return v;
 }
 
-/// dx/dt of the closed loop at (t, x), with the outputs at that point.
+/// dx/dt of the closed loop at (t, x), with the outputs at that point. kFeedForward is
+/// UsesFeedForward(plant), decided once per run by Simulate(): with false this is the paper's
+/// loop with no test or term added; with true, v_ref gains RingFeedForward() after the cap,
+/// and everything downstream of v_ref (filter, s, saturation, xi) is unchanged.
 ///
 /// Everything is computed into locals first and stored once at the end: *dx and *out may alias
 /// nothing the function reads, so the compiler need not reload inputs after each store.
+template <bool kFeedForward = false>
 inline void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex, const State& x,
                         State* dx, Outputs* out) {
   const LeaderState& l = ex.leader;
@@ -163,7 +178,8 @@ inline void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex,
 
   // ReferenceAt(), written out so that it inlines here.
   const RingResidual ring = EvalRing(plant.ring, l.R, x.p - l.p);
-  const Vec3 vref = ReferenceVelocity(plant.ring, l.R, ring, g.mu1, g.mu2, g.vref_max);
+  Vec3 vref = ReferenceVelocity(plant.ring, l.R, ring, g.mu1, g.mu2, g.vref_max);
+  if constexpr (kFeedForward) vref += RingFeedForward(plant.ring, l.R, l.omega, x.p - l.p);
   const Vec3 s = (x.v - l.v) - vref + x.xi;
 
   // Command filter (Farrell et al.), per axis.

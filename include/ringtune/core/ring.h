@@ -1,4 +1,5 @@
-// Ring residuals (7)-(8), their Jacobian (10) and the reference velocity (11).
+// Ring residuals (7)-(8), their Jacobian (10), the reference velocity (11) and its optional
+// feed-forward of the ring's own motion (RingFeedForward).
 //
 // All functions are pure and inline: they sit in the innermost loop of the simulator.
 #pragma once
@@ -20,6 +21,12 @@ struct RingParams {
   Vec3 center{-10.0, 0.0, 0.0};  ///< c^L, m, in the leader frame
   double radius = 10.0;          ///< Rr, m
   RingFrame frame = RingFrame::kInertial;
+};
+
+/// How the reference velocity is formed (the config's `reference` section).
+struct ReferenceParams {
+  /// Add the ring's own motion to (11) (RingFeedForward). false is the paper's reference.
+  bool feedforward = false;
 };
 
 /// Residuals at one relative position.
@@ -81,6 +88,27 @@ inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingR
     if (n2 > vref_max * vref_max) v *= vref_max / std::sqrt(n2);
   }
   return v;
+}
+
+/// The feed-forward term of the reference: the velocity, relative to the leader, at which the
+/// ring carries the point p_d along, so that v_ref + this term makes q follow the flow of (11)
+/// exactly whatever the leader's rotation (dR/dt = [omega]_x R, omega from the leader model).
+///   inertial frame, q = p_d - R c^L:    dq/dt = (v_f - v_l) - dR/dt c^L, so the term is
+///                                       d(R c^L)/dt = omega x (R c^L);
+///   leader frame,   q = R^T p_d - c^L:  dq/dt = dR^T/dt p_d + R^T (v_f - v_l)
+///                                             = R^T ((v_f - v_l) - omega x p_d),
+///                                       so (v_ref = R v_q) the term is omega x p_d
+///                                       = dR/dt R^T p_d.
+/// With either term, v_f - v_l = v_ref + term gives dq/dt = v_q, the ring-frame flow of (11).
+inline Vec3 RingFeedForward(const RingParams& ring, const Mat3& R, const Vec3& omega,
+                            const Vec3& p_d) {
+  // a x b written out (core/ needs no Eigen/Geometry for one cross product).
+  auto cross = [](const Vec3& a, const Vec3& b) {
+    return Vec3(a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(),
+                a.x() * b.y() - a.y() * b.x());
+  };
+  if (ring.frame == RingFrame::kInertial) return cross(omega, R * ring.center);
+  return cross(omega, p_d);
 }
 
 }  // namespace ringtune

@@ -85,8 +85,12 @@ struct StateBoundsFastCheck {
   bool usable;
 };
 
-template <class Observer>
-SimStatus Simulate(const Plant& plant, const Gains& gains, Observer&& observer) {
+namespace internal {
+
+/// Simulate()'s loop, with the feed-forward decided by the caller (kFeedForward ==
+/// UsesFeedForward(plant)).
+template <bool kFeedForward, class Observer>
+SimStatus SimulateLoop(const Plant& plant, const Gains& gains, Observer& observer) {
   const double dt = plant.sim.dt;
   const double half = 0.5 * dt;
   const long n = plant.sim.Steps();
@@ -118,7 +122,7 @@ SimStatus Simulate(const Plant& plant, const Gains& gains, Observer&& observer) 
     const Exogenous& ex0 = ex[cur];
     Exogenous& ex1 = ex[1 - cur];
     const double t = static_cast<double>(k) * dt;
-    Derivatives(plant, gains, ex0, x, &k1, &out);
+    Derivatives<kFeedForward>(plant, gains, ex0, x, &k1, &out);
     observer(Sample{k, t, ex0.leader, x, out, RingError(plant.ring, out.ring.q)});
     status.steps = k;
     status.t_end = t;
@@ -126,9 +130,9 @@ SimStatus Simulate(const Plant& plant, const Gains& gains, Observer&& observer) 
 
     eval_exogenous(t + half, &exh);
     eval_exogenous(static_cast<double>(k + 1) * dt, &ex1);
-    Derivatives(plant, gains, exh, Axpy(x, half, k1), &k2, &scratch);
-    Derivatives(plant, gains, exh, Axpy(x, half, k2), &k3, &scratch);
-    Derivatives(plant, gains, ex1, Axpy(x, dt, k3), &k4, &scratch);
+    Derivatives<kFeedForward>(plant, gains, exh, Axpy(x, half, k1), &k2, &scratch);
+    Derivatives<kFeedForward>(plant, gains, exh, Axpy(x, half, k2), &k3, &scratch);
+    Derivatives<kFeedForward>(plant, gains, ex1, Axpy(x, dt, k3), &k4, &scratch);
     x.p += h6 * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
     x.v += h6 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
     x.xi += h6 * (k1.xi + 2.0 * k2.xi + 2.0 * k3.xi + k4.xi);
@@ -145,6 +149,16 @@ SimStatus Simulate(const Plant& plant, const Gains& gains, Observer&& observer) 
     cur = 1 - cur;
   }
   return status;
+}
+
+}  // namespace internal
+
+/// Runs the closed loop from InitialState() to T (or divergence). The reference's
+/// feed-forward (UsesFeedForward) is decided here, once: each choice has its own loop.
+template <class Observer>
+SimStatus Simulate(const Plant& plant, const Gains& gains, Observer&& observer) {
+  if (UsesFeedForward(plant)) return internal::SimulateLoop<true>(plant, gains, observer);
+  return internal::SimulateLoop<false>(plant, gains, observer);
 }
 
 }  // namespace ringtune

@@ -1,8 +1,10 @@
-// ringtune compare as a library call: the gradient family (mu2 = 0, with its v_ref cap)
-// against the damped family (mu2 searched, no cap) on the same batch, first at their
-// configured gains (compare.gradient and compare.damped), then each tuned with the same budget
-// and seed. Both fronts are normalised by the same scales (tuner.baseline's objectives on the
-// batch), so their hypervolumes are comparable.
+// ringtune compare as a library call: the reference families of compare.families (2 to 4 of
+// gradient: mu2 = 0 with its v_ref cap; damped: mu2 searched, no cap; damped_ff and
+// gradient_ff: the same with the feed-forward of the ring's motion) on the same batch, first
+// at their configured gains (compare.gradient for the gradient families, compare.damped for
+// the damped ones), then each tuned with the same budget and seed. Every front is normalised
+// by the same scales (tuner.baseline's objectives on the batch with the paper's reference,
+// without feed-forward), so their hypervolumes are comparable.
 #pragma once
 
 #include <string>
@@ -12,12 +14,20 @@
 
 namespace ringtune {
 
-/// Which family a comparison favours.
+/// Which of two families (gradient, damped) a comparison favours.
 enum class Verdict { kGradient, kDamped, kTie, kNoneFeasible };
 /// "gradient", "damped", "tie" or "none feasible".
 const char* VerdictName(Verdict v);
 /// The lower value wins; equal within 1e-9 relative is a tie.
 Verdict Winner(double gradient, double damped);
+
+/// A verdict among any number of families: the winner's index, or one of these.
+constexpr int kVerdictTie = -1;
+constexpr int kVerdictNoneFeasible = -2;
+/// The index of the lowest value; NaN means "no value" (a front with no feasible point) and
+/// never wins. kVerdictTie if another value equals the lowest within 1e-9 relative (Winner's
+/// rule), kVerdictNoneFeasible if every value is NaN. For two values this is Winner().
+int WinnerOf(const std::vector<double>& values);
 
 /// One family's fixed gains evaluated once on the batch.
 struct ConfiguredPoint {
@@ -28,7 +38,8 @@ struct ConfiguredPoint {
 };
 
 struct FamilySummary {
-  std::string name;             ///< "gradient" or "damped"
+  CompareFamily family = CompareFamily::kGradient;
+  std::string name;             ///< CompareFamilyName(family)
   ConfiguredPoint configured;
   TuneSummary tuned;            ///< the family's own tuning run (tuned.config: its search space)
   /// Per objective, the best feasible front value and the front index it comes from (-1 and
@@ -41,15 +52,21 @@ struct CompareSummary {
   Config config;                          ///< the base config
   int threads = 1;
   long scenarios = 0;                     ///< the batch size
-  FamilySummary gradient, damped;
-  std::vector<Verdict> configured_verdict;  ///< per objective, at the configured gains
-  std::vector<Verdict> tuned_verdict;       ///< per objective, best on the tuned fronts
-  Verdict hypervolume_verdict = Verdict::kTie;
+  std::vector<FamilySummary> families;    ///< in compare.families order
+  /// Verdicts (WinnerOf: an index into families, kVerdictTie or kVerdictNoneFeasible).
+  std::vector<int> configured_verdict;    ///< per objective, at the configured gains
+  std::vector<int> tuned_verdict;         ///< per objective, best on the tuned fronts
+  int hypervolume_verdict = kVerdictTie;
+
+  /// The winner's family name, "tie" or "none feasible".
+  std::string VerdictText(int verdict) const;
 };
 
 /// The config of one family: `base` with the family's search space (mu2 fixed at 0 and the
-/// cap searched in compare.gradient_vref_max for the gradient family; the cap removed for the
-/// damped one).
+/// cap searched in compare.gradient_vref_max for the gradient families; the cap removed for
+/// the damped ones) and reference.feedforward set for the _ff families, cleared for the others.
+Config FamilyConfig(const Config& base, CompareFamily family);
+/// FamilyConfig(base, gradient ? kGradient : kDamped).
 Config FamilyConfig(const Config& base, bool gradient);
 
 /// Runs the comparison. options.stop and options.on_evaluation apply to both tuning runs;

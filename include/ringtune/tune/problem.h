@@ -54,6 +54,8 @@ class Scoring {
   double Excess(size_t j, double v) const;
   /// Sets the scales from the baseline's (scored) objectives.
   void SetScales(const Evaluation& baseline);
+  /// Sets the scales directly (one per objective, each > 0).
+  void SetScales(const std::vector<double>& scales) { scales_ = scales; }
   const std::vector<double>& scales() const { return scales_; }
   /// Objectives divided by the scales (see the header comment).
   std::vector<double> Normalized(const std::vector<double>& objectives) const;
@@ -87,6 +89,10 @@ class TuningProblem {
   const ResidualSettings& residual_settings() const { return residual_settings_; }
   /// Residuals of one evaluation with want_residuals: every scenario's, stacked.
   long residual_count() const { return residual_count_; }
+
+  /// Normalises by `scales` (one per objective, > 0) instead of the baseline's objectives;
+  /// only before the first evaluation (compare: one normalisation for every family).
+  void SetScales(const std::vector<double>& scales) { scoring_.SetScales(scales); }
 
   /// Asks for a stop before the next evaluation once the token is set.
   void set_stop_token(StopToken token) { stop_ = token; }

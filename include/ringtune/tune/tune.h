@@ -24,6 +24,9 @@ struct TuneOptions {
   int threads = 0;             ///< OpenMP threads for the batch; 0: DefaultThreads()
   StopToken stop;              ///< a set token ends the search with a partial summary
   Journal* journal = nullptr;  ///< journal every evaluation (and replay it on resume)
+  /// If not empty (one per objective, each > 0): normalise by these scales instead of the
+  /// baseline's objectives (compare: the feed-forward families get the paper reference's).
+  std::vector<double> scales;
   /// Called once the batch and the problem are built (the baseline evaluated), before the
   /// search: the batch size and the problem, e.g. for a start line.
   std::function<void(const TuningProblem&, size_t scenarios)> on_start;

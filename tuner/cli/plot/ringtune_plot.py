@@ -526,7 +526,8 @@ def plot_pareto(path, out_dir):
                  % (config_name(report, path), len(front)), out_dir, "pareto_pairs.png")
 
 
-FAMILY_STYLE = {"gradient": ("tab:orange", "s"), "damped": ("tab:blue", "o")}
+FAMILY_STYLE = {"gradient": ("tab:orange", "s"), "damped": ("tab:blue", "o"),
+                "damped_ff": ("tab:green", "^"), "gradient_ff": ("tab:red", "v")}
 OTHER_STYLES = [("tab:green", "^"), ("tab:purple", "D"), ("tab:brown", "v"), ("tab:pink", "P")]
 
 
