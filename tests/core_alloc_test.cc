@@ -1,6 +1,7 @@
 // Simulate() allocates nothing (core/simulate.h's contract), checked by counting every call of the
 // global operator new while it runs: straight, sturn and turn leaders, with disturbances on, and
-// with the optional paths (leader ring frame, sign switching, v_ref cap, filter limits).
+// with the optional paths (leader ring frame, sign switching, v_ref cap, filter limits, the
+// reference's feed-forward).
 //
 // The counting operators (tests/alloc_counter.h) are global for the whole ringtune_core_tests binary. They only
 // count (one relaxed atomic increment) and forward to malloc/free, so the other tests are
@@ -124,6 +125,21 @@ TEST(CoreAlloc, SimulateOptionalPaths) {
     const CountedRun r = CountSimulate(p, c.gains);
     EXPECT_EQ(r.allocations, 0);
     EXPECT_EQ(r.samples, r.status.steps + 1);
+  }
+}
+
+TEST(CoreAlloc, SimulateWithFeedForward) {
+  // reference.feedforward's loop, in both ring frames, on the leaders whose frame turns.
+  const test::PaperCase c = test::PaperSturn();
+  for (LeaderKind kind : {LeaderKind::kSturn, LeaderKind::kTurn}) {
+    for (RingFrame frame : {RingFrame::kInertial, RingFrame::kLeader}) {
+      SCOPED_TRACE(LeaderKindName(kind));
+      Plant p = WithLeader(c.plant, kind);
+      p.ring.frame = frame;
+      p.reference.feedforward = true;
+      ASSERT_TRUE(UsesFeedForward(p));
+      ExpectNoAllocation(p, c.gains);
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ringtune/config/config.h"
+#include "ringtune/eval/batch.h"
 #include "ringtune/eval/plant.h"
 
 namespace ringtune {
@@ -69,6 +70,32 @@ TEST(ConfigTest, ShippedPaperConfigsMatchTheSpec) {
   EXPECT_EQ(s.sim.T, 120.0);
   EXPECT_EQ(s.gains.mu2, 2.0);
   EXPECT_EQ(s.follower.position, Vec3(-320, -550, 1050));
+}
+
+// paper_sturn_ff is paper_sturn with reference.feedforward, and the switch reaches every plant
+// of a batch; the resolved config writes the section only when it is on.
+TEST(ConfigTest, PaperSturnFfIsPaperSturnWithTheFeedForward) {
+  const Config s = LoadConfig("builtin:paper_sturn");
+  const Config ff = LoadConfig("builtin:paper_sturn_ff");
+  EXPECT_FALSE(s.reference.feedforward);
+  EXPECT_TRUE(ff.reference.feedforward);
+  EXPECT_FALSE(s.resolved.contains("reference"));
+  EXPECT_EQ(ff.resolved.at("reference").at("feedforward"), true);
+  nlohmann::json a = s.resolved, b = ff.resolved;
+  for (nlohmann::json* j : {&a, &b}) {
+    j->erase("name");
+    j->erase("description");
+    j->erase("reference");
+  }
+  EXPECT_EQ(a, b);
+  EXPECT_FALSE(MakePlant(s, BaseScenario(s)).reference.feedforward);
+  EXPECT_TRUE(MakePlant(ff, BaseScenario(ff)).reference.feedforward);
+  const Config batch = LoadConfig("builtin:paper_tune", {"reference.feedforward=true"});
+  const Batch b16(batch);
+  ASSERT_GT(b16.size(), 1u);
+  for (size_t i = 0; i < b16.size(); ++i) EXPECT_TRUE(b16.plant(i).reference.feedforward) << i;
+  const Batch plain(LoadConfig("builtin:paper_tune"));
+  for (size_t i = 0; i < plain.size(); ++i) EXPECT_FALSE(plain.plant(i).reference.feedforward);
 }
 
 }  // namespace
