@@ -64,6 +64,34 @@ TEST(CliSimulate, TwoRunsGiveBitIdenticalCsv) {
   EXPECT_TRUE(a == b);
 }
 
+// reference.feedforward through the binary: builtin:paper_sturn_ff is paper_sturn with the
+// switch (the same CSV bytes as --set reference.feedforward=true, other bytes than without),
+// and with a straight leader the switch changes no byte of the CSV.
+TEST(CliSimulate, FeedForwardSwitch) {
+  const std::string dir = ScratchDir("ff");
+  auto csv = [&](const std::string& args, const std::string& name, std::string* out) {
+    const auto r = RunRingtune("simulate " + args + " --set sim.T=30 --csv " + dir + "/" + name);
+    EXPECT_EQ(r.status, 0) << r.err;
+    if (out != nullptr) *out = r.out;
+    return ReadAll(dir + "/" + name);
+  };
+  std::string out_ff, out_plain, out_straight;
+  const std::string ff = csv("builtin:paper_sturn_ff", "ff.csv", &out_ff);
+  const std::string set = csv("builtin:paper_sturn --set reference.feedforward=true", "set.csv", nullptr);
+  const std::string plain = csv("builtin:paper_sturn", "plain.csv", &out_plain);
+  EXPECT_GT(ff.size(), 100000u);
+  EXPECT_TRUE(ff == set);
+  EXPECT_FALSE(ff == plain);
+  EXPECT_NE(out_ff.find("leader sturn, v_ref with feed-forward\n"), std::string::npos) << out_ff;
+  EXPECT_EQ(out_plain.find("feed-forward"), std::string::npos) << out_plain;
+  const std::string s0 = csv("builtin:paper_case2_damped", "s0.csv", nullptr);
+  const std::string s1 =
+      csv("builtin:paper_case2_damped --set reference.feedforward=true", "s1.csv", &out_straight);
+  EXPECT_TRUE(s0 == s1);
+  EXPECT_NE(out_straight.find("(zero: the leader frame does not turn)"), std::string::npos)
+      << out_straight;
+}
+
 TEST(CliSimulate, JsonHoldsEveryMetricByName) {
   const std::string dir = ScratchDir("json");
   const auto r = RunRingtune("simulate builtin:paper_case1_gradient --json " + dir + "/m.json");

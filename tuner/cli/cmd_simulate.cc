@@ -29,8 +29,12 @@ std::string Summary(const Config& config, const Plant& plant, const SimStatus& s
   auto line = [&s](const std::string& key, const std::string& value) {
     s += fmt::format("  {:<22} {}\n", key, value);
   };
-  s += fmt::format("{}: T = {} s, dt = {} s, {} steps, leader {}\n", config.name, plant.sim.T,
-                   plant.sim.dt, plant.sim.Steps(), LeaderKindName(plant.leader.params().kind));
+  s += fmt::format("{}: T = {} s, dt = {} s, {} steps, leader {}{}\n", config.name, plant.sim.T,
+                   plant.sim.dt, plant.sim.Steps(), LeaderKindName(plant.leader.params().kind),
+                   !plant.reference.feedforward ? ""
+                   : UsesFeedForward(plant)
+                       ? ", v_ref with feed-forward"
+                       : ", v_ref with feed-forward (zero: the leader frame does not turn)");
   line("termination", fmt::format("{} at t = {:.2f} s", TerminationName(status.termination),
                                   status.t_end));
   line("final ring error", fmt::format("{:.6g} m", m.final_ring_error));
