@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -94,7 +95,7 @@ TEST(CliCompare, ThreeFamiliesFromTheConfig) {
   EXPECT_TRUE(valid(j.at("hypervolume_verdict").at("winner")));
   // The table: one column per family, the front point of every best value, one overall line.
   for (const std::string& n : names) EXPECT_NE(r.out.find(" " + n), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("(id "), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(\(id [0-9]+\))"))) << r.out;
   size_t overall = 0;
   for (size_t at = r.out.find("\noverall: "); at != std::string::npos;
        at = r.out.find("\noverall: ", at + 1))
@@ -124,9 +125,11 @@ TEST(CliCompare, DefaultFamiliesWriteNoNewConfigKeys) {
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) {
     size_t k = 0;
-    for (size_t at = line.find("(id "); at != std::string::npos; at = line.find("(id ", at + 1), ++k) {
+    const std::regex label(R"(\(id ([0-9]+)\))");
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), label);
+         it != std::sregex_iterator(); ++it, ++k) {
       ASSERT_LT(k, 2u) << line;
-      const long id = std::stol(line.substr(at + 4));
+      const long id = std::stol((*it)[1].str());
       EXPECT_NE(std::find(ids[k].begin(), ids[k].end(), id), ids[k].end()) << line;
     }
     rows += k == 2 ? 1 : 0;

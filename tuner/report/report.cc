@@ -319,7 +319,7 @@ std::string FrontTable(const TuneSummary& s) {
 
 namespace {
 
-/// "gradient (mu2 = 0, capped)", "damped_ff (damped + feed-forward)", ...
+/// "gradient (mu2 = 0, capped)", "damped", "damped_ff (feed-forward)", ...
 std::string FamilyLabel(const FamilySummary& f) {
   switch (f.family) {
     case CompareFamily::kGradient: return f.name + " (mu2 = 0, capped)";
