@@ -103,6 +103,48 @@ TEST(CliCompare, ThreeFamiliesFromTheConfig) {
   EXPECT_EQ(overall, 1u) << r.out;
 }
 
+/// The report without the fields that depend on the machine (threads, wall times).
+nlohmann::json WithoutMachineFields(nlohmann::json j) {
+  if (j.is_object()) {
+    j.erase("threads");
+    j.erase("wall_time_s");
+    for (auto& [k, v] : j.items()) v = WithoutMachineFields(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) v = WithoutMachineFields(v);
+  }
+  return j;
+}
+
+// All four families (the most a comparison takes) at 1 and 2 threads: the same report, bit
+// for bit, apart from the thread count and the wall times; and plot draws all four fronts.
+TEST(CliCompare, FourFamiliesAreDeterministicAndPlotted) {
+  const std::string dir = ScratchDir("cmp4");
+  const std::string args =
+      "compare builtin:ci_sanity --budget 5 --set sim.T=15 "
+      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 "
+      "--set 'compare.families=[\"damped_ff\",\"gradient\",\"gradient_ff\",\"damped\"]'";
+  std::string out[2];
+  for (int threads : {1, 2}) {
+    const auto r = RunRingtune(args + " --threads " + std::to_string(threads) + " --out " + dir +
+                               "/c" + std::to_string(threads) + ".json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    out[threads - 1] = r.out.substr(0, r.out.rfind("report "));  // the path differs
+  }
+  const auto a = nlohmann::json::parse(ReadAll(dir + "/c1.json"));
+  const auto b = nlohmann::json::parse(ReadAll(dir + "/c2.json"));
+  ASSERT_EQ(a.at("families").size(), 4u);
+  ASSERT_GT(a.at("config").at("scenarios").at("generators").size(), 0u);  // a real batch
+  EXPECT_EQ(a.at("families")[0].at("name"), "damped_ff");
+  EXPECT_EQ(a.at("families")[2].at("name"), "gradient_ff");
+  for (const auto& p : a.at("families")[2].at("pareto")) EXPECT_EQ(p.at("gains").at("mu2"), 0.0);
+  EXPECT_TRUE(WithoutMachineFields(a) == WithoutMachineFields(b));
+  EXPECT_EQ(out[0], out[1]);
+  EXPECT_NE(out[0].find("\noverall: "), std::string::npos) << out[0];
+  const auto plot = RunRingtune("plot " + dir + "/c1.json --out " + dir + "/figs");
+  ASSERT_EQ(plot.status, 0) << plot.err;
+  EXPECT_GT(ReadAll(dir + "/figs/compare_fronts.png").size(), 10000u);
+}
+
 // The default families keep the resolved config (and so the report) as it was before
 // compare.families and reference.feedforward existed: neither key is written.
 TEST(CliCompare, DefaultFamiliesWriteNoNewConfigKeys) {
