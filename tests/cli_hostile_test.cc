@@ -368,7 +368,7 @@ TEST(Hostile, ATuneWritesNoGlogLines) {
 
 TEST(Hostile, LeaderKindSturnWorksOnEveryBuiltin) {
   for (const char* name : {"paper_case1_gradient", "paper_case2_damped", "paper_sturn",
-                           "paper_tune", "ci_sanity"}) {
+                           "paper_sturn_ff", "paper_tune", "ci_sanity"}) {
     SCOPED_TRACE(name);
     const auto r = RunRingtune(std::string("simulate builtin:") + name +
                                " --set leader.kind=sturn --set sim.T=1");
