@@ -1,6 +1,12 @@
 // `ringtune compare` and `ringtune sanity`, run as a user runs them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
@@ -46,6 +52,132 @@ TEST(CliCompare, ConfiguredVerdictOnThePapersExampleIsDamped) {
   EXPECT_EQ(j.at("families")[0].at("hypervolume").at("normalization"),
             j.at("families")[1].at("hypervolume").at("normalization"));
   EXPECT_NE(r.out.find("configured gains"), std::string::npos) << r.out;
+}
+
+// compare.families with three families, end to end on the S-turn (where the feed-forward
+// matters), at a small budget: the report, the verdicts and the table hold every family, one
+// normalisation for all, and the damped_ff family really flies with the feed-forward.
+TEST(CliCompare, ThreeFamiliesFromTheConfig) {
+  const std::string dir = ScratchDir("cmp3");
+  const auto r = RunRingtune(
+      "compare builtin:paper_sturn --budget 8 --threads 2 --set sim.T=24 "
+      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 "
+      "--set 'compare.families=[\"gradient\",\"damped\",\"damped_ff\"]' --out " +
+      dir + "/c.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/c.json"));
+  const std::vector<std::string> names = {"gradient", "damped", "damped_ff"};
+  ASSERT_EQ(j.at("families").size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(j.at("families")[k].at("name"), names[k]);
+    EXPECT_TRUE(j.at("configured").contains(names[k]));
+    EXPECT_TRUE(j.at("hypervolume_verdict").contains(names[k]));
+    EXPECT_EQ(j.at("families")[k].at("evaluations").get<long>(), 8);
+    EXPECT_EQ(j.at("families")[k].at("hypervolume").at("normalization"), j.at("normalization"));
+  }
+  EXPECT_EQ(j.at("config").at("compare").at("families"), names);
+  // The damped_ff family's configured point is the damped gains with the feed-forward: the
+  // same gains, other objectives.
+  const auto& d = j.at("configured").at("damped");
+  const auto& ff = j.at("configured").at("damped_ff");
+  EXPECT_EQ(d.at("gains"), ff.at("gains"));
+  EXPECT_NE(d.at("objectives"), ff.at("objectives"));
+  for (const auto& p : j.at("families")[2].at("pareto")) EXPECT_TRUE(p.at("gains").at("vref_max").is_null());
+  // Every verdict names a family of the three, a tie or none.
+  auto valid = [&](const nlohmann::json& v) {
+    const std::string s = v.get<std::string>();
+    return s == "tie" || s == "none feasible" || std::find(names.begin(), names.end(), s) != names.end();
+  };
+  for (const char* block : {"tuned_verdict"}) {
+    for (const auto& [k, v] : j.at(block).items()) EXPECT_TRUE(valid(v)) << k << " " << v;
+  }
+  for (const auto& [k, v] : j.at("configured").at("verdict").items()) EXPECT_TRUE(valid(v)) << k;
+  EXPECT_TRUE(valid(j.at("hypervolume_verdict").at("winner")));
+  // The table: one column per family, the front point of every best value, one overall line.
+  for (const std::string& n : names) EXPECT_NE(r.out.find(" " + n), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(\(id [0-9]+\))"))) << r.out;
+  size_t overall = 0;
+  for (size_t at = r.out.find("\noverall: "); at != std::string::npos;
+       at = r.out.find("\noverall: ", at + 1))
+    ++overall;
+  EXPECT_EQ(overall, 1u) << r.out;
+}
+
+/// The report without the fields that depend on the machine (threads, wall times).
+nlohmann::json WithoutMachineFields(nlohmann::json j) {
+  if (j.is_object()) {
+    j.erase("threads");
+    j.erase("wall_time_s");
+    for (auto& [k, v] : j.items()) v = WithoutMachineFields(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) v = WithoutMachineFields(v);
+  }
+  return j;
+}
+
+// All four families (the most a comparison takes) at 1 and 2 threads: the same report, bit
+// for bit, apart from the thread count and the wall times; and plot draws all four fronts.
+TEST(CliCompare, FourFamiliesAreDeterministicAndPlotted) {
+  const std::string dir = ScratchDir("cmp4");
+  const std::string args =
+      "compare builtin:ci_sanity --budget 5 --set sim.T=15 "
+      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 "
+      "--set 'compare.families=[\"damped_ff\",\"gradient\",\"gradient_ff\",\"damped\"]'";
+  std::string out[2];
+  for (int threads : {1, 2}) {
+    const auto r = RunRingtune(args + " --threads " + std::to_string(threads) + " --out " + dir +
+                               "/c" + std::to_string(threads) + ".json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    out[threads - 1] = r.out.substr(0, r.out.rfind("report "));  // the path differs
+  }
+  const auto a = nlohmann::json::parse(ReadAll(dir + "/c1.json"));
+  const auto b = nlohmann::json::parse(ReadAll(dir + "/c2.json"));
+  ASSERT_EQ(a.at("families").size(), 4u);
+  ASSERT_GT(a.at("config").at("scenarios").at("generators").size(), 0u);  // a real batch
+  EXPECT_EQ(a.at("families")[0].at("name"), "damped_ff");
+  EXPECT_EQ(a.at("families")[2].at("name"), "gradient_ff");
+  for (const auto& p : a.at("families")[2].at("pareto")) EXPECT_EQ(p.at("gains").at("mu2"), 0.0);
+  EXPECT_TRUE(WithoutMachineFields(a) == WithoutMachineFields(b));
+  EXPECT_EQ(out[0], out[1]);
+  EXPECT_NE(out[0].find("\noverall: "), std::string::npos) << out[0];
+  const auto plot = RunRingtune("plot " + dir + "/c1.json --out " + dir + "/figs");
+  ASSERT_EQ(plot.status, 0) << plot.err;
+  EXPECT_GT(ReadAll(dir + "/figs/compare_fronts.png").size(), 10000u);
+}
+
+// The default families keep the resolved config (and so the report) as it was before
+// compare.families and reference.feedforward existed: neither key is written.
+TEST(CliCompare, DefaultFamiliesWriteNoNewConfigKeys) {
+  const std::string dir = ScratchDir("cmp2");
+  const auto r = RunRingtune(
+      "compare builtin:paper_case2_damped --budget 4 --threads 2 --set sim.T=10 "
+      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 --out " +
+      dir + "/c.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/c.json"));
+  EXPECT_FALSE(j.at("config").at("compare").contains("families"));
+  EXPECT_FALSE(j.at("config").contains("reference"));
+  ASSERT_EQ(j.at("families").size(), 2u);
+  // The best tuned values are labelled with the evaluation id of a point of their family's
+  // front: in each row, the k-th label is a point of the k-th family.
+  std::vector<std::vector<long>> ids(2);
+  for (size_t k = 0; k < 2; ++k)
+    for (const auto& p : j.at("families")[k].at("pareto")) ids[k].push_back(p.at("id").get<long>());
+  long rows = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    size_t k = 0;
+    const std::regex label(R"(\(id ([0-9]+)\))");
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), label);
+         it != std::sregex_iterator(); ++it, ++k) {
+      ASSERT_LT(k, 2u) << line;
+      const long id = std::stol((*it)[1].str());
+      EXPECT_NE(std::find(ids[k].begin(), ids[k].end(), id), ids[k].end()) << line;
+    }
+    rows += k == 2 ? 1 : 0;
+  }
+  EXPECT_EQ(rows, static_cast<long>(j.at("objectives").size())) << r.out;
+  EXPECT_NE(r.out.find("\noverall: "), std::string::npos) << r.out;
 }
 
 TEST(CliSanity, PassesOnTheShippedConfig) {
