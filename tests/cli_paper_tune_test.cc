@@ -1,7 +1,6 @@
 // The shipped paper_tune, end to end at its default budget (issue G): exactly that many
-// distinct evaluations, a knee that settles everywhere, is on no bound but mu1's minimum, and
-// dominates the baseline on the batch it was tuned on and on a batch of 64 scenarios it never
-// saw.
+// distinct evaluations, a knee that settles everywhere, is on no bound, and dominates the
+// baseline on the batch it was tuned on and on a batch of 64 scenarios it never saw.
 // The one slow test of the suite (about 40 s on 2 threads); excluded from the ASan stage.
 #include <gtest/gtest.h>
 
@@ -56,16 +55,10 @@ TEST(PaperTune, TheKneeDominatesTheBaselineOnTheBatchAndOnAnUnseenOne) {
   const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
   EXPECT_EQ(j.at("evaluations").get<long>(), 800);
   EXPECT_EQ(j.at("config").at("tuner").at("budget").get<long>(), 800);
-  // The reviewed bounds hold the knee's mu2, k, k2 and k3 and most of the front. mu1 is the
-  // exception the README explains: with mu2 > 0 the objectives keep improving, slightly, as
-  // mu1 -> 0 (the Gauss-Newton limit of the reference), so the knee takes mu1's minimum and
-  // tune says so.
-  for (const auto& w : j.at("warnings")) {
-    const std::string text = w.get<std::string>();
-    EXPECT_EQ(text.rfind("the knee has mu1 = ", 0), 0u) << text;
-    EXPECT_NE(text.find("widen tuner.bounds.mu1.min"), std::string::npos) << text;
-    EXPECT_NE(r.err.find("tune: warning: " + text), std::string::npos) << r.err;
-  }
+  // The reviewed bounds hold the knee and the front: no gain of the knee sits on a bound, and
+  // no bound holds more than a quarter of the front, so tune warns about nothing.
+  EXPECT_TRUE(j.at("warnings").empty()) << j.at("warnings").dump();
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 
   const nlohmann::json& knee = j.at("knee");
   ASSERT_FALSE(knee.is_null());

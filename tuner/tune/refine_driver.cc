@@ -5,10 +5,13 @@
 // contribution (the volume only they dominate), largest first. Candidate i of the batch takes
 // parent p = ranked[i mod K] (K = min(ranked, batch)) and, in the search coordinates
 // (log(gain) for a log-scale gain),
-//   y = y_p + 0.5 (y_a - y_b) + 0.02 * range * z,
+//   y = y_p + 0.5 (y_a - y_b) + sigma * range * z,
 // with a, b two other ranked points drawn at random and z a standard normal vector (a
 // differential-evolution step, whose length follows the spread of the front, plus a small
-// Gaussian one), clipped to the bounds. With fewer than three points in the box, the parents
+// Gaussian one), clipped to the bounds. sigma falls linearly with the share of the budget
+// spent, from 0.05 at the first evaluation to 0.01 at the last: wide steps while the front
+// is young, fine ones at the end (measured on paper_tune against a fixed 0.02: as good or
+// better at budgets 200 and 400 on seeds 1 to 3, see the README). With fewer than three points in the box, the parents
 // are all feasible front points, nearest the ideal point first, and the step is 0.05 * range
 // * z alone. A batch is 8 candidates whatever the thread count, so the result is the same at
 // every thread count. Every draw comes from UniformDraw(seed ^ tag, .,.):
@@ -29,6 +32,11 @@ namespace {
 
 /// Candidates per batch.
 constexpr long kRefineBatch = 8;
+
+/// The Gaussian step's scale (a fraction of each coordinate's range) at the start and at the
+/// end of the budget.
+constexpr double kSigmaStart = 0.05;
+constexpr double kSigmaEnd = 0.01;
 
 /// Indices into the archive's entries of the feasible points inside the reference box, by
 /// exclusive hypervolume contribution (largest first; ties: lower index).
@@ -120,7 +128,10 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream)
         while (b == parent || b == a) b = (b + 1) % n;
         for (int j = 0; j < d; ++j) step[j] = 0.5 * (ys[a][j] - ys[b][j]);
       }
-      const double sigma = differential ? 0.02 : 0.05;
+      const double spent = static_cast<double>(problem->evaluations()) /
+                           static_cast<double>(std::max(1L, problem->budget()));
+      const double sigma =
+          differential ? kSigmaStart + (kSigmaEnd - kSigmaStart) * std::min(1.0, spent) : 0.05;
       std::vector<double> y(d);
       for (int j = 0; j < d; ++j) {
         // Box-Muller from two uniforms per coordinate.
