@@ -1,12 +1,15 @@
 #include "tuner/cli/cli.h"
 
 #include <CLI/CLI.hpp>
+#include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "tuner/cli/commands.h"
 #include "ringtune/config/config.h"
@@ -15,10 +18,104 @@
 
 namespace ringtune {
 
+void EnsureResultsDirectory() {
+  struct stat st {};
+  if (::stat("results", &st) == 0) return;  // a non-directory is refused by the path checks
+  if (::mkdir("results", 0777) != 0 && errno != EEXIST) {
+    throw IoError(std::string("cannot create the default output directory results/: ") +
+                  std::strerror(errno) + " (use --out FILE)");
+  }
+}
+
 std::vector<std::string> InputsOf(const std::string& source) {
   if (source.rfind("builtin:", 0) == 0) return {};
   return {source};
 }
+
+namespace {
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The candidate nearest to `word` (at most 2 edits, or a prefix of it), or "".
+std::string Nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  size_t best_d = 3;
+  for (const std::string& c : candidates) {
+    size_t d = EditDistance(word, c);
+    if (d >= best_d && word.size() >= 3 && c.rfind(word, 0) == 0) d = 1;
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+/// The subcommand path of argv ("tune", "config show"), the App it names and the index of
+/// the first argument after it.
+CLI::App* SelectedCommand(CLI::App* app, int argc, char** argv, int* next) {
+  CLI::App* cmd = app;
+  int i = 1;
+  while (i < argc) {
+    const std::string a = argv[i];
+    if (a.empty() || a[0] == '-') break;
+    CLI::App* sub = nullptr;
+    for (CLI::App* s : cmd->get_subcommands([](CLI::App*) { return true; })) {
+      if (s->get_name() == a) sub = s;
+    }
+    if (sub == nullptr) break;
+    cmd = sub;
+    ++i;
+  }
+  *next = i;
+  return cmd;
+}
+
+/// A did-you-mean hint for a mistyped subcommand or flag on this command line, or "".
+std::string Suggestion(CLI::App* app, int argc, char** argv) {
+  int next = 1;
+  CLI::App* cmd = SelectedCommand(app, argc, argv, &next);
+  std::vector<std::string> subs;
+  for (CLI::App* s : cmd->get_subcommands([](CLI::App*) { return true; })) {
+    subs.push_back(s->get_name());
+  }
+  if (next < argc && argv[next][0] != '-' && !subs.empty()) {
+    const std::string word = argv[next];
+    const std::string near = Nearest(word, subs);
+    std::string list;
+    for (const std::string& n : subs) list += (list.empty() ? "" : ", ") + n;
+    return "'" + word + "' is not a ringtune command" +
+           (near.empty() ? "" : "; did you mean '" + near + "'?") + " (commands: " + list + ")";
+  }
+  std::vector<std::string> flags;
+  for (const CLI::Option* opt : cmd->get_options()) {
+    for (const std::string& n : opt->get_lnames()) flags.push_back("--" + n);
+  }
+  for (int i = next; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) != 0 || a.size() == 2) continue;
+    a = a.substr(0, a.find('='));
+    if (std::find(flags.begin(), flags.end(), a) != flags.end()) continue;
+    const std::string near = Nearest(a, flags);
+    if (!near.empty()) return "unknown option '" + a + "'; did you mean '" + near + "'?";
+  }
+  return "";
+}
+
+}  // namespace
 
 int RunCli(int argc, char** argv) {
   CLI::App app{"ringtune: gain tuning for ring-formation flight control"};
@@ -31,6 +128,8 @@ int RunCli(int argc, char** argv) {
   AddPlotCommand(&app, &status);
   AddCompareCommand(&app, &status);
   AddSanityCommand(&app, &status);
+  AddPickCommand(&app, &status);
+  AddConfigCommand(&app, &status);
 
   try {
     app.parse(argc, argv);
@@ -49,7 +148,10 @@ int RunCli(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "ringtune: %s\nRun 'ringtune --help' for usage.\n", e.what());
+    const std::string hint = Suggestion(&app, argc, argv);
+    std::fprintf(stderr, "ringtune: %s\n%sRun 'ringtune --help' for usage.\n",
+                 hint.empty() ? e.what() : hint.c_str(),
+                 hint.empty() ? "" : (std::string(e.what()) + "\n").c_str());
     return kExitUsage;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "ringtune: config error: %s\n", e.what());

@@ -20,6 +20,7 @@ namespace {
 
 int Run(const SearchRunOptions& o) {
   const Config config = LoadSearchConfig(o);
+  if (o.out.empty()) EnsureResultsDirectory();
   const std::string out =
       o.out.empty() ? "results/" + SafeStem(config.name) + "-compare.json" : o.out;
   CheckWritable(out, InputsOf(o.config), "--out");

@@ -17,6 +17,7 @@
 #include "ringtune/report/report.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
+#include "tuner/cli/pick.h"
 
 namespace ringtune {
 
@@ -37,6 +38,12 @@ Gains ParseGainsList(const std::string& text, const Gains& base) {
     // A JSON number: no hex, no "inf", no leading '+', nothing after it. Read by the one JSON
     // reader, whose only complaint about a well-formed number is that it is too large.
     nlohmann::json x;
+    if (name == "vref_max" && value == "null") {  // no cap (the gains rule allows it here only)
+      obj[name] = nullptr;
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+      continue;
+    }
     try {
       x = ParseJsonText(value, where);
     } catch (const JsonSyntaxError&) {
@@ -70,6 +77,8 @@ namespace {
 
 struct EvaluateOptions {
   std::string config;
+  std::string from_report;
+  PointSelector selector;
   std::vector<std::string> sets;
   std::string gains;
   int threads = 0;
@@ -127,16 +136,59 @@ int RunStdin(const Config& config, const Batch& batch, int threads) {
   return kExitOk;
 }
 
+/// --gains text: a JSON object ({"mu1": 10, ...}) or NAME=VALUE,...; unnamed gains from `base`.
+Gains ParseGainsOption(const std::string& text, const Gains& base) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '{') {
+    try {
+      return GainsFromJsonText(text, base, "--gains");
+    } catch (const ConfigError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  return ParseGainsList(text, base);
+}
+
 int Run(const EvaluateOptions& o) {
-  const Config config = LoadConfig(o.config, o.sets);
   if (o.stdin_mode && !o.gains.empty()) throw UsageError("--stdin and --gains exclude each other");
-  if (!o.stdin_mode && o.gains.empty()) throw UsageError("evaluate needs --gains or --stdin");
+  if (!o.from_report.empty() && !o.config.empty()) {
+    throw UsageError("--from-report takes the config from the report; drop CONFIG '" + o.config +
+                     "' (use --set to change a field)");
+  }
+  if (o.from_report.empty() && o.config.empty()) {
+    throw UsageError("evaluate needs CONFIG, or --from-report REPORT");
+  }
+  if (o.from_report.empty() && o.selector.given()) {
+    throw UsageError("--point, --where and --minimise select a point of --from-report REPORT");
+  }
+  if (!o.from_report.empty() && o.selector.given() && (o.stdin_mode || !o.gains.empty())) {
+    throw UsageError(std::string("--point, --where and --minimise pick the gains; they exclude ") +
+                     (o.stdin_mode ? "--stdin" : "--gains"));
+  }
+  if (o.from_report.empty() && !o.stdin_mode && o.gains.empty()) {
+    throw UsageError("evaluate needs --gains or --stdin");
+  }
+  std::vector<std::string> inputs = InputsOf(o.config);
+  Config config;
+  if (o.from_report.empty()) {
+    config = LoadConfig(o.config, o.sets);
+  } else {
+    inputs = {o.from_report};
+    const PointReport report = ReadPointReport(o.from_report);
+    if (o.stdin_mode || !o.gains.empty()) {
+      config = ConfigFromReport(report, o.sets, nullptr);
+    } else {
+      const ReportPoint& p = SelectOnePoint(report, o.selector);
+      std::fprintf(stderr, "evaluate: %s of %s\n", p.Label().c_str(), o.from_report.c_str());
+      config = ConfigFromReport(report, o.sets, &p.gains);
+    }
+  }
   const int threads = o.threads > 0 ? o.threads : DefaultThreads();
   const Batch batch(config);
   if (o.stdin_mode) return RunStdin(config, batch, threads);
 
-  const Gains gains = ParseGainsList(o.gains, config.gains);
-  if (!o.json.empty()) CheckWritable(o.json, InputsOf(o.config), "--json");
+  const Gains gains = o.gains.empty() ? config.gains : ParseGainsOption(o.gains, config.gains);
+  if (!o.json.empty()) CheckWritable(o.json, inputs, "--json");
   const Evaluation e = Evaluate(batch, config.aggregation, gains, threads);
   std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", config.name,
                          batch.size(), e.settled, e.diverged, threads)
@@ -172,11 +224,14 @@ int RunScenarios(const ScenariosOptions& o) {
 void AddEvaluateCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<EvaluateOptions>();
   CLI::App* cmd = app->add_subcommand("evaluate", "Score gains over a config's scenario batch");
-  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME")->required();
+  cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (or use --from-report)");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--gains", o->gains,
-                  "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..]; unnamed "
-                  "gains keep the config's values");
+                  "Gains to score: mu1=..,mu2=..,k=..,k2=..,k3=..[,vref_max=..|null], or a JSON "
+                  "object {\"mu1\": ..}; unnamed gains keep the config's values");
+  cmd->add_option("--from-report", o->from_report,
+                  "Take the config, and the gains of the --point, from this Pareto report");
+  AddPointSelectorOptions(cmd, &o->selector);
   cmd->add_option("--threads", o->threads, "Threads (default: the number of cores; OMP_NUM_THREADS is not used)")
       ->check(CLI::Range(1, kMaxThreads));
   cmd->add_option("--json", o->json, "Write aggregate and per-scenario metrics to this file");

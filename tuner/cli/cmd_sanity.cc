@@ -1,12 +1,15 @@
-// ringtune sanity CONFIG [--out FILE] [--threads N] [--set k=v ...]
+// ringtune sanity CONFIG [--out FILE] [--junit FILE] [--threads N] [--digits N] [--set k=v ...]
 //
 // A small tuning run for CI (ringtune::Sanity). Exit 0 only if the run is sound (a
-// non-dominated front, finite values, within sanity.max_wall_time_s) and one feasible front
-// point meets every sanity.thresholds bound (and, with sanity.no_worse_than_baseline, is no
-// worse than the baseline on each objective). Otherwise exit 1, naming each failed check and
-// by how much it failed.
+// non-dominated front, finite values, within sanity.max_wall_time_s unless that only warns)
+// and one feasible front point meets every sanity.thresholds bound (and, with
+// sanity.no_worse_than_baseline, is no worse than the baseline on each objective, and with
+// sanity.min_improvement > 0, better than it by that much on one objective). Otherwise exit 1,
+// naming each failed check and by how much it failed. --out writes the Pareto report with a
+// "sanity" block; --junit one JUnit testcase per check.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 
 #include "ringtune/eval/batch.h"
@@ -14,6 +17,7 @@
 #include "ringtune/tune/sanity.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
+#include "tuner/cli/pick.h"
 
 namespace ringtune {
 
@@ -23,19 +27,52 @@ struct SanityOptions {
   std::string config = "builtin:ci_sanity";
   std::vector<std::string> sets;
   std::string out;
+  std::string junit;
   int threads = 0;
+  int digits = kFullPrecision;
 };
 
 int Run(const SanityOptions& o) {
   const Config config = LoadConfig(o.config, o.sets);
-  if (!o.out.empty()) CheckWritable(o.out, InputsOf(o.config), "--out");
+  const std::vector<std::string> inputs = InputsOf(o.config);
+  if (!o.out.empty()) CheckWritable(o.out, inputs, "--out");
+  if (!o.junit.empty()) {
+    if (o.junit == o.out) throw OutputError("--junit and --out name the same file '" + o.out + "'");
+    std::vector<std::string> others = inputs;
+    if (!o.out.empty()) others.push_back(o.out);
+    CheckWritable(o.junit, others, "--junit");
+  }
   TuneOptions options;
   options.threads = o.threads > 0 ? o.threads : DefaultThreads();
   const SanitySummary summary = Sanity(config, options);
-  if (!o.out.empty()) WriteFileAtomic(o.out, TuneReportJson(summary.tune).dump(2) + "\n");
-  std::fputs(FrontTable(summary.tune).c_str(), stdout);
+  if (!o.out.empty()) WriteFileAtomic(o.out, SanityReportJson(summary).dump(2) + "\n");
+  if (!o.junit.empty()) {
+    WriteFileAtomic(o.junit, SanityJunitXml(summary, "ringtune.sanity." + config.name));
+  }
+  std::fputs(FrontTable(summary.tune, o.digits).c_str(), stdout);
   for (const std::string& w : summary.tune.warnings) {
     std::fprintf(stderr, "sanity: warning: %s\n", w.c_str());
+  }
+  for (const std::string& w : summary.warnings) {
+    std::fprintf(stderr, "sanity: warning: %s\n", w.c_str());
+  }
+  for (const SanityCheck& c : summary.checks) {
+    const std::string margin =
+        std::isfinite(c.margin) ? fmt::format(", margin {:.6g}{}{}", c.margin,
+                                              c.unit.empty() ? "" : " ", c.unit)
+                                : "";
+    std::fputs(fmt::format("sanity: {:<4} {}{}: {}\n",
+                           c.passed ? "ok" : c.warning ? "WARN" : "FAIL", c.name, margin, c.detail)
+                   .c_str(),
+               stdout);
+  }
+  if (summary.point >= 0) {
+    const FrontPoint& p = summary.tune.front[static_cast<size_t>(summary.point)];
+    std::fputs(fmt::format("sanity: {} point: pareto[{}], evaluation {}, --gains {}\n",
+                           summary.passed() ? "passing" : "closest", summary.point, p.record.id,
+                           GainsListText(p.record.gains))
+                   .c_str(),
+               stdout);
   }
   if (summary.passed()) {
     std::printf("sanity: PASS (%ld evaluations, %.1f s, %zu front points, hypervolume %.6g)\n",
@@ -58,8 +95,10 @@ void AddSanityCommand(CLI::App* app, int* status) {
   CLI::App* cmd = app->add_subcommand("sanity", "A quick tuning run that passes or fails, for CI");
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:ci_sanity)");
   AddSetOption(cmd, &o->sets);
-  cmd->add_option("--out", o->out, "Also write the Pareto report here");
+  cmd->add_option("--out", o->out, "Also write the Pareto report, with its \"sanity\" block, here");
+  cmd->add_option("--junit", o->junit, "Also write JUnit XML here: one testcase per check");
   cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, kMaxThreads));
+  AddDigitsOption(cmd, &o->digits);
   cmd->callback([o, status]() { *status = Run(*o); });
 }
 

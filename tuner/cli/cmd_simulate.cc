@@ -5,11 +5,14 @@
 #include <memory>
 
 #include "ringtune/config/config.h"
+#include "ringtune/config/json.h"
 #include "ringtune/eval/plant.h"
+#include "ringtune/eval/scenarios.h"
 #include "ringtune/eval/trace.h"
 #include "ringtune/report/report.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
+#include "tuner/cli/pick.h"
 
 namespace ringtune {
 
@@ -17,20 +20,26 @@ namespace {
 
 struct SimulateOptions {
   std::string config = "builtin:paper_case2_damped";
+  bool config_given = false;
+  std::string from_report;
+  PointSelector selector;
+  std::string scenario;
   std::vector<std::string> sets;
   std::string csv;
   long every = 1;
   std::string json;
 };
 
-std::string Summary(const Config& config, const Plant& plant, const SimStatus& status,
-                    const SeriesExtremes& x, const Metrics& m) {
+std::string Summary(const Config& config, const std::string& scenario, const Plant& plant,
+                    const SimStatus& status, const SeriesExtremes& x, const Metrics& m) {
   std::string s;
   auto line = [&s](const std::string& key, const std::string& value) {
     s += fmt::format("  {:<22} {}\n", key, value);
   };
   s += fmt::format("{}: T = {} s, dt = {} s, {} steps, leader {}\n", config.name, plant.sim.T,
                    plant.sim.dt, plant.sim.Steps(), LeaderKindName(plant.leader.params().kind));
+  if (!scenario.empty()) s += fmt::format("  {:<22} {}\n", "scenario", scenario);
+  s += fmt::format("  {:<22} {}\n", "gains", GainsListText(config.gains));
   line("termination", fmt::format("{} at t = {:.2f} s", TerminationName(status.termination),
                                   status.t_end));
   line("final ring error", fmt::format("{:.6g} m", m.final_ring_error));
@@ -54,9 +63,47 @@ std::string Summary(const Config& config, const Plant& plant, const SimStatus& s
   return s;
 }
 
+/// The scenario --scenario names: an index into the resolved batch or a scenario's name.
+ScenarioSpec ChooseScenario(const Config& config, const std::string& which) {
+  const std::vector<ScenarioSpec> list = ResolveScenarios(config);
+  const bool digits = !which.empty() && which.find_first_not_of("0123456789") == std::string::npos;
+  if (digits) {
+    const size_t i = which.size() <= 9 ? std::stoul(which) : list.size();
+    if (i < list.size()) return list[i];
+    throw UsageError(fmt::format("--scenario {}: the batch of {} has {} scenarios (index 0 to {})",
+                                 Clip(which), config.name, list.size(), list.size() - 1));
+  }
+  std::string names;
+  for (const ScenarioSpec& s : list) {
+    if (s.name == which) return s;
+    if (names.size() < 400) names += (names.empty() ? "" : ", ") + s.name;
+  }
+  throw UsageError("--scenario '" + Clip(which) + "': no scenario of that name in the batch of " +
+                   config.name + " (" + std::to_string(list.size()) + " scenarios: " + names +
+                   (names.size() >= 400 ? ", ..." : "") + "; `ringtune scenarios` lists them)");
+}
+
 int Run(const SimulateOptions& o) {
-  const Config config = LoadConfig(o.config, o.sets);
-  const std::vector<std::string> inputs = InputsOf(o.config);
+  if (!o.from_report.empty() && o.config_given) {
+    throw UsageError("--from-report takes the config from the report; drop CONFIG '" + o.config +
+                     "' (use --set to change a field)");
+  }
+  if (o.from_report.empty() && o.selector.given()) {
+    throw UsageError("--point, --where and --minimise select a point of --from-report REPORT");
+  }
+  std::vector<std::string> inputs = InputsOf(o.config);
+  Config config;
+  if (o.from_report.empty()) {
+    config = LoadConfig(o.config, o.sets);
+  } else {
+    inputs = {o.from_report};
+    const PointReport report = ReadPointReport(o.from_report);
+    const ReportPoint& p = SelectOnePoint(report, o.selector);
+    std::fprintf(stderr, "simulate: %s of %s\n", p.Label().c_str(), o.from_report.c_str());
+    config = ConfigFromReport(report, o.sets, &p.gains);
+  }
+  const ScenarioSpec scenario =
+      o.scenario.empty() ? BaseScenario(config) : ChooseScenario(config, o.scenario);
   if (!o.csv.empty()) CheckWritable(o.csv, inputs, "--csv");
   if (!o.json.empty()) {
     if (o.json == o.csv) throw OutputError("--json and --csv name the same file '" + o.csv + "'");
@@ -65,7 +112,7 @@ int Run(const SimulateOptions& o) {
     CheckWritable(o.json, others, "--json");
   }
 
-  const Plant plant = MakePlant(config, BaseScenario(config));
+  const Plant plant = MakePlant(config, scenario);
   MetricsAccumulator metrics(
       MakeMetricSettings(plant, SettleTolerance(config, plant.ring.radius)), plant.ring);
   SeriesExtremes extremes;
@@ -80,7 +127,7 @@ int Run(const SimulateOptions& o) {
   });
   const Metrics m = metrics.Finish(status);
 
-  std::fputs(Summary(config, plant, status, extremes, m).c_str(), stdout);
+  std::fputs(Summary(config, o.scenario.empty() ? "" : scenario.name, plant, status, extremes, m).c_str(), stdout);
   std::fflush(stdout);
   if (want_csv) {
     csv.Finish();
@@ -96,9 +143,16 @@ int Run(const SimulateOptions& o) {
 
 void AddSimulateCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app->add_subcommand("simulate", "Simulate a config's base scenario");
+  CLI::App* cmd = app->add_subcommand("simulate", "Simulate a config's base scenario (or --scenario)");
   cmd->add_option("CONFIG", o->config,
-                  "Config file, or builtin:NAME (default: builtin:paper_case2_damped)");
+                  "Config file, or builtin:NAME (default: builtin:paper_case2_damped)")
+      ->each([o](const std::string&) { o->config_given = true; });
+  cmd->add_option("--from-report", o->from_report,
+                  "Take the config, and the gains of the --point, from this Pareto report");
+  AddPointSelectorOptions(cmd, &o->selector);
+  cmd->add_option("--scenario", o->scenario,
+                  "Simulate this scenario of the batch (a name or an index, as `ringtune "
+                  "scenarios` lists them) instead of the base scenario");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--csv", o->csv, "Write the time series to this CSV file");
   cmd->add_option("--every", o->every, "One CSV row every N steps (default 1)")

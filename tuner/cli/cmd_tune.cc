@@ -22,6 +22,7 @@ namespace ringtune {
 namespace {
 
 struct TuneCommandOptions : SearchRunOptions {
+  int digits = kFullPrecision;
   bool resume = false;
   bool force = false;
 };
@@ -68,6 +69,7 @@ class StopSignals {
 /// journal are both absent, the journal reserved with O_EXCL so that two runs started in the
 /// same second get different names.
 std::string DefaultReportPath(const Config& config, const std::string& stamp) {
+  EnsureResultsDirectory();
   const std::string base = "results/" + SafeStem(config.name) + "-" + stamp;
   for (int n = 1; n < 1000; ++n) {
     const std::string out = base + (n == 1 ? "" : "-" + std::to_string(n)) + ".json";
@@ -186,7 +188,7 @@ int Run(const TuneCommandOptions& o) {
   progress.Finish();
 
   WriteFileAtomic(out, TuneReportJson(summary).dump(2) + "\n");
-  std::fputs(FrontTable(summary).c_str(), stdout);
+  std::fputs(FrontTable(summary, o.digits).c_str(), stdout);
   std::fputs(fmt::format("{} evaluations in {:.1f} s; hypervolume {:.6g}; report {}{}\n",
                          summary.evaluations, summary.wall_time_s, summary.hypervolume, out,
                          summary.partial ? " (PARTIAL: interrupted; --resume continues it)" : "")
@@ -228,6 +230,7 @@ void AddTuneCommand(CLI::App* app, int* status) {
   CLI::App* cmd = app->add_subcommand("tune", "Search the gains and write a Pareto report");
   AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-<UTC time>.json)",
                       "Total evaluations (overrides tuner.budget)");
+  AddDigitsOption(cmd, &o->digits);
   cmd->add_flag("--resume", o->resume, "Replay FILE.journal and continue an interrupted run");
   cmd->add_flag("--force", o->force,
                 "Start over even if FILE.journal holds an earlier run (it is replaced)");

@@ -29,7 +29,17 @@ inline void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
       ->type_name("PATH=VALUE");
 }
 
+/// `--digits N`: significant digits in the printed tables (default: full precision).
+inline void AddDigitsOption(CLI::App* cmd, int* digits) {
+  cmd->add_option("--digits", *digits,
+                  "Significant digits of the table's numbers (default: gains at full "
+                  "precision, objectives with 6)")
+      ->check(CLI::Range(1, 17));
+}
+
 void AddSimulateCommand(CLI::App* app, int* status);
+void AddPickCommand(CLI::App* app, int* status);
+void AddConfigCommand(CLI::App* app, int* status);
 /// The options tune and compare share.
 struct SearchRunOptions {
   std::string config = "builtin:paper_tune";
@@ -48,6 +58,9 @@ Config LoadSearchConfig(const SearchRunOptions& o);
 /// The input files of a run reading config `source` (none for builtin:NAME): what no output
 /// may overwrite.
 std::vector<std::string> InputsOf(const std::string& source);
+/// Creates ./results/ if it is missing (the default output directory of tune and compare);
+/// IoError if it cannot. Called before any search, so a run never fails after it.
+void EnsureResultsDirectory();
 /// The thread count to use: --threads, else DefaultThreads().
 int ThreadsOf(const SearchRunOptions& o);
 

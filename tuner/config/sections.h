@@ -401,6 +401,9 @@ void VisitSanity(A* a, SanitySpec* s) {
                  });
   a->Bool("no_worse_than_baseline", &s->no_worse_than_baseline);
   a->Number("max_wall_time_s", &s->max_wall_time_s, Rule::Positive());
+  a->Enum("on_max_wall_time", &s->on_max_wall_time,
+          {{"fail", SanitySpec::OnWallTime::kFail}, {"warn", SanitySpec::OnWallTime::kWarn}});
+  a->Number("min_improvement", &s->min_improvement, Rule::NonNegative());
 }
 
 template <class A>

@@ -269,29 +269,173 @@ nlohmann::json ScenariosReportJson(const Config& config, const std::vector<Scena
   return {{"schema", "ringtune.scenarios/1"}, {"config", config.name}, {"scenarios", arr}};
 }
 
+namespace {
+
+bool SameGains(const Gains& a, const Gains& b) {
+  for (int g = 0; g < kNumGains; ++g) {
+    if (!(GainAt(a, g) == GainAt(b, g))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+nlohmann::json SanityBlockJson(const SanitySummary& s) {
+  nlohmann::json checks = nlohmann::json::array();
+  for (const SanityCheck& c : s.checks) {
+    checks.push_back({{"name", c.name},
+                      {"passed", c.passed},
+                      {"warning", c.warning},
+                      {"margin", std::isfinite(c.margin) ? nlohmann::json(c.margin)
+                                                         : nlohmann::json(nullptr)},
+                      {"unit", c.unit},
+                      {"detail", c.detail}});
+  }
+  nlohmann::json point = nullptr;
+  if (s.point >= 0 && static_cast<size_t>(s.point) < s.tune.front.size()) {
+    const FrontPoint& p = s.tune.front[static_cast<size_t>(s.point)];
+    point = {{"index", s.point},
+             {"id", p.record.id},
+             {"gains", GainsJson(p.record.gains)},
+             {"objectives", ReportedJson(s.tune.config.tuner.objectives, p.record.objectives)},
+             {"is_baseline_gains", SameGains(p.record.gains, s.tune.baseline.gains)}};
+  }
+  return {{"passed", s.passed()},
+          {"point", point},
+          {"checks", checks},
+          {"failures", s.failures},
+          {"warnings", s.warnings}};
+}
+
+nlohmann::json SanityReportJson(const SanitySummary& s) {
+  nlohmann::json r = TuneReportJson(s.tune);
+  r["sanity"] = SanityBlockJson(s);
+  return r;
+}
+
+namespace {
+
+std::string XmlEscape(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        // XML 1.0 allows no control characters but tab, newline and carriage return.
+        if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
+          out += '?';
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string SanityJunitXml(const SanitySummary& s, const std::string& suite) {
+  long failures = 0;
+  for (const SanityCheck& c : s.checks) failures += (!c.passed && !c.warning) ? 1 : 0;
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x += fmt::format("<testsuites name=\"ringtune sanity\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
+                   "time=\"{:.3f}\">\n",
+                   s.checks.size(), failures, s.tune.wall_time_s);
+  x += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
+                   "skipped=\"0\" time=\"{:.3f}\">\n",
+                   XmlEscape(suite), s.checks.size(), failures, s.tune.wall_time_s);
+  for (const SanityCheck& c : s.checks) {
+    const std::string margin =
+        std::isfinite(c.margin) ? fmt::format("; margin {} {}", c.margin, c.unit) : "";
+    x += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"0\"", XmlEscape(suite),
+                     XmlEscape(c.name));
+    if (c.passed) {
+      x += ">\n      <system-out>" + XmlEscape(c.detail + margin) + "</system-out>\n";
+    } else if (c.warning) {
+      x += ">\n      <system-out>" + XmlEscape("warning: " + c.detail + margin) +
+           "</system-out>\n";
+    } else {
+      x += ">\n      <failure message=\"" + XmlEscape(c.detail + margin) + "\" type=\"" +
+           XmlEscape(c.name) + "\">" + XmlEscape(c.detail + margin) + "</failure>\n";
+    }
+    x += "    </testcase>\n";
+  }
+  x += "  </testsuite>\n</testsuites>\n";
+  return x;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Text
 
-std::string FrontTable(const TuneSummary& s) {
+namespace {
+
+std::string Num(double v, int digits) {
+  if (std::isinf(v)) return v > 0 ? "-" : "-inf";
+  return digits > 0 ? fmt::format("{:.{}g}", v, digits) : fmt::format("{}", v);
+}
+
+std::string ObjectiveHeader(const std::string& name) {
+  const char* unit = MetricUnit(name);
+  return name + " [" + (unit != nullptr ? unit : "-") + "]";
+}
+
+}  // namespace
+
+std::string PointsTable(const std::vector<std::string>& names, const std::vector<PointRow>& rows,
+                        int digits) {
+  std::vector<std::vector<std::string>> cells;
+  std::vector<std::string> header = {"", "id"};
+  for (int g = 0; g < kNumGains; ++g) header.push_back(GainName(g));
+  for (const std::string& n : names) header.push_back(ObjectiveHeader(n));
+  header.push_back("settled");
+  cells.push_back(header);
+  for (const PointRow& r : rows) {
+    std::vector<std::string> c = {r.label, r.id >= 0 ? std::to_string(r.id) : "-"};
+    for (int g = 0; g < kNumGains; ++g) c.push_back(Num(GainAt(r.gains, g), digits));
+    for (double v : r.objectives) c.push_back(digits > 0 ? Num(v, digits) : fmt::format("{:.6g}", v));
+    c.push_back(std::to_string(r.settled) + "/" + std::to_string(r.scenarios));
+    cells.push_back(c);
+  }
+  std::vector<size_t> width(header.size(), 0);
+  for (const auto& row : cells) {
+    for (size_t i = 0; i < row.size() && i < width.size(); ++i) width[i] = std::max(width[i], row[i].size());
+  }
+  std::string t;
+  for (size_t k = 0; k < cells.size(); ++k) {
+    std::string line;
+    for (size_t i = 0; i < cells[k].size(); ++i) {
+      line += (i == 0 ? "" : i == 2 ? "  " : " ") + fmt::format("{:>{}}", cells[k][i], width[i]);
+    }
+    const std::string flags = k == 0 ? "flags" : rows[k - 1].flags;
+    line += "  " + flags;
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    t += line + "\n";
+  }
+  return t;
+}
+
+std::string FrontTable(const TuneSummary& s, int digits) {
   const std::vector<std::string>& names = s.config.tuner.objectives;
-  std::string t = fmt::format("{:>5} {:>6}  {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}", "", "id", "mu1",
-                              "mu2", "k", "k2", "k3", "vref_max");
-  for (const std::string& n : names) t += fmt::format(" {:>14}", n.substr(0, 14));
-  t += fmt::format(" {:>7}  flags\n", "settled");
   auto row = [&](const std::string& label, const Evaluation& e, bool counted,
                  const std::string& flags) {
-    const Gains& g = e.gains;
-    const std::string vm = std::isinf(g.vref_max) ? "-" : fmt::format("{:.3g}", g.vref_max);
-    std::string line = fmt::format("{:>5} {:>6}  {:>9.4g} {:>9.4g} {:>9.4g} {:>9.4g} {:>9.4g} {:>8}",
-                                   label, counted ? std::to_string(e.id) : "-", g.mu1, g.mu2,
-                                   g.k, g.k2, g.k3, vm);
+    PointRow r;
+    r.label = label;
+    r.id = counted ? e.id : -1;
+    r.gains = e.gains;
     for (size_t i = 0; i < e.objectives.size(); ++i) {
-      line += fmt::format(" {:>14.5g}", ReportedObjective(names[i], e.objectives[i]));
+      r.objectives.push_back(ReportedObjective(names[i], e.objectives[i]));
     }
-    line += fmt::format(" {:>7}", std::to_string(e.settled) + "/" + std::to_string(e.scenarios));
-    return line + "  " + flags + "\n";
+    r.settled = e.settled;
+    r.scenarios = e.scenarios;
+    r.flags = flags;
+    return r;
   };
-  t += row("base", s.baseline, false, "baseline gains");
+  std::vector<PointRow> rows;
+  rows.push_back(row("base", s.baseline, false, "baseline gains"));
   const size_t shown = std::min<size_t>(s.front.size(), 30);
   for (size_t i = 0; i < s.front.size(); ++i) {
     const FrontPoint& p = s.front[i];
@@ -302,8 +446,9 @@ std::string FrontTable(const TuneSummary& s) {
     if (p.dominates_baseline) flags += "dominates-baseline ";
     if (!p.record.feasible) flags += "infeasible ";
     for (const std::string& f : p.flags) flags += f + " ";
-    t += row(std::to_string(i), p.record, true, flags);
+    rows.push_back(row(std::to_string(i), p.record, true, flags));
   }
+  std::string t = PointsTable(names, rows, digits);
   if (s.front.size() > shown) {
     t += fmt::format("({} of {} front points shown; all are in the report)\n", shown,
                      s.front.size());

@@ -210,6 +210,14 @@ struct SanitySpec {
   bool no_worse_than_baseline = true;
   /// The run's wall time limit, s.
   double max_wall_time_s = 60.0;
+  /// What exceeding max_wall_time_s does: fail the run (the default) or only warn
+  /// ("on_max_wall_time": "fail" | "warn"), for shared CI runners whose speed varies.
+  enum class OnWallTime { kFail, kWarn };
+  OnWallTime on_max_wall_time = OnWallTime::kFail;
+  /// The search must improve on the baseline: the passing point must also beat the baseline
+  /// by at least this much on one objective, in normalised units (the objective over the
+  /// baseline's value on the batch, so 0.05 is 5 % of the baseline). 0 turns the check off.
+  double min_improvement = 0.0;
 };
 
 /// The whole config.

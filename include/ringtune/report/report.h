@@ -48,10 +48,40 @@ nlohmann::json SimulateReportJson(const Config& config, const SimStatus& status,
 nlohmann::json ScenariosReportJson(const Config& config,
                                    const std::vector<ScenarioSpec>& scenarios);
 
+/// A sanity run's report: TuneReportJson(summary.tune) plus a "sanity" block (passed, the
+/// checked point, each check with its margin, the failures and the warnings).
+nlohmann::json SanityReportJson(const SanitySummary& summary);
+/// The "sanity" block alone.
+nlohmann::json SanityBlockJson(const SanitySummary& summary);
+/// JUnit XML for a sanity run: one <testsuite> named `suite`, one <testcase> per check (a
+/// failed check has a <failure>, a warning-only one passes with the warning in <system-out>).
+std::string SanityJunitXml(const SanitySummary& summary, const std::string& suite);
+
 // --- text ----------------------------------------------------------------------------------
 
+/// Significant digits of numbers in the text tables: kFullPrecision prints gains as the
+/// shortest text that reads back to the same double (so a copied row reproduces its
+/// objectives exactly) and objectives with 6 significant digits; N > 0 prints both with N.
+constexpr int kFullPrecision = 0;
+
+/// One row of a points table.
+struct PointRow {
+  std::string label;                ///< first column: "base", the front index, ...
+  long id = -1;                     ///< the evaluation id, -1 for none ("-")
+  Gains gains;
+  std::vector<double> objectives;   ///< as reported (a maximised objective's value itself)
+  long settled = 0;
+  long scenarios = 0;
+  std::string flags;
+};
+
+/// A table of points: label, id, the six gains, each objective with its unit in the header
+/// ("settling_time [s]"), settled ("14/16") and flags. Columns are as wide as their content.
+std::string PointsTable(const std::vector<std::string>& objectives,
+                        const std::vector<PointRow>& rows, int digits = kFullPrecision);
+
 /// A table of the front (the baseline, up to 30 points and the knee).
-std::string FrontTable(const TuneSummary& summary);
+std::string FrontTable(const TuneSummary& summary, int digits = kFullPrecision);
 /// The side-by-side compare table (without the report path line).
 std::string CompareTable(const CompareSummary& summary);
 /// The aggregated metrics of one evaluation, with the aggregation and the unit of each.

@@ -1,9 +1,12 @@
 // ringtune sanity as a library call: a small tuning run that passes or fails, for CI.
 //
 // It passes only if the summary is sound (finite objectives and gains, a non-dominated front,
-// a finite hypervolume, within sanity.max_wall_time_s) and one feasible front point meets
-// every sanity.thresholds bound (and, with sanity.no_worse_than_baseline, is no worse than the
-// baseline on each objective).
+// a finite hypervolume, within sanity.max_wall_time_s unless that limit only warns) and one
+// feasible front point meets every requirement together: each sanity.thresholds bound, with
+// sanity.no_worse_than_baseline no worse than the baseline on each objective, and with
+// sanity.min_improvement > 0 better than the baseline by at least that much (normalised) on
+// one objective. That last check is what makes a gate fail when the search cannot improve on
+// the baseline: the baseline, re-evaluated as the search's first point, never passes it.
 #pragma once
 
 #include <string>
@@ -13,18 +16,41 @@
 
 namespace ringtune {
 
+/// One check of a sanity run, as the report's "sanity" block and the JUnit file show it.
+struct SanityCheck {
+  std::string name;     ///< e.g. "finite", "wall_time", "threshold:saturation_duration"
+  bool passed = true;
+  bool warning = false;  ///< failed, but configured to warn only (it does not fail the run)
+  /// How far inside its bound the checked value is (negative: outside), in `unit`; NaN for
+  /// a check without a numeric bound.
+  double margin = 0.0;
+  std::string unit;
+  std::string detail;   ///< one line: what was checked and the value found
+};
+
 struct SanitySummary {
   TuneSummary tune;
   /// Each failed check and by how much it failed; empty when the run passes.
   std::vector<std::string> failures;
+  /// Failed checks configured to warn only (sanity.on_max_wall_time = "warn").
+  std::vector<std::string> warnings;
+  /// Every check, passed or not, in the order they are made.
+  std::vector<SanityCheck> checks;
+  /// Index into tune.front of the point the point checks were made on: the passing point, or
+  /// when none passes the one closest to passing; -1 when there is no feasible point (or the
+  /// run is unsound, in which case the point checks are not made).
+  long point = -1;
 
   bool passed() const { return failures.empty(); }
 };
 
-/// The checks above on a tuning summary.
+/// The checks above on a tuning summary (summary.tune is not set).
+SanitySummary CheckSanityDetailed(const TuneSummary& summary, const SanitySpec& spec);
+
+/// The failure messages of CheckSanityDetailed().
 std::vector<std::string> CheckSanity(const TuneSummary& summary, const SanitySpec& spec);
 
-/// Tune(config, options), then CheckSanity() against config.sanity.
+/// Tune(config, options), then the checks above against config.sanity.
 SanitySummary Sanity(const Config& config, const TuneOptions& options = {});
 
 }  // namespace ringtune

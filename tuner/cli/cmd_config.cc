@@ -1,0 +1,64 @@
+// ringtune config show SOURCE [--resolved] [--set k=v ...]
+// ringtune config list
+//
+// `show builtin:NAME` prints an embedded config's text as shipped (configs/NAME.json), to copy
+// and edit; `show FILE` prints the file. --resolved (or any --set) prints the fully resolved
+// config instead: every field, defaults included, as reports record it. `list` prints the
+// names of the embedded configs.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "ringtune/config/config.h"
+#include "tuner/cli/cli.h"
+#include "tuner/cli/commands.h"
+
+namespace ringtune {
+
+namespace {
+
+struct ConfigShowOptions {
+  std::string source;
+  std::vector<std::string> sets;
+  bool resolved = false;
+};
+
+int RunShow(const ConfigShowOptions& o) {
+  // Loading validates the config (and names an unknown builtin with the list of names).
+  const Config config = LoadConfig(o.source, o.sets);
+  if (o.resolved || !o.sets.empty()) {
+    std::fputs((config.resolved.dump(2) + "\n").c_str(), stdout);
+    return kExitOk;
+  }
+  if (o.source.rfind("builtin:", 0) == 0) {
+    std::fputs(BuiltinConfigText(o.source.substr(8)).c_str(), stdout);
+    return kExitOk;
+  }
+  std::ifstream in(o.source, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  std::fputs(ss.str().c_str(), stdout);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddConfigCommand(CLI::App* app, int* status) {
+  CLI::App* cmd = app->add_subcommand("config", "Show a config (builtin:NAME or a file), list the builtins");
+  cmd->require_subcommand(1);
+  auto o = std::make_shared<ConfigShowOptions>();
+  CLI::App* show = cmd->add_subcommand("show", "Print a config: builtin:NAME as shipped, or a file");
+  show->add_option("SOURCE", o->source, "builtin:NAME or a config file")->required();
+  AddSetOption(show, &o->sets);
+  show->add_flag("--resolved", o->resolved, "Print the resolved config (every field, defaults included)");
+  show->callback([o, status]() { *status = RunShow(*o); });
+  CLI::App* list = cmd->add_subcommand("list", "Print the names of the builtin configs");
+  list->callback([status]() {
+    for (const std::string& n : BuiltinConfigNames()) std::printf("builtin:%s\n", n.c_str());
+    *status = kExitOk;
+  });
+}
+
+}  // namespace ringtune

@@ -1,0 +1,328 @@
+#include "tuner/cli/pick.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "ringtune/config/json.h"
+#include "ringtune/objectives/metrics.h"
+#include "tuner/cli/commands.h"
+
+namespace ringtune {
+
+std::string ReportPoint::Label() const {
+  if (index < 0) return "the baseline";
+  return fmt::format("pareto[{}] (evaluation {}{})", index, id, knee ? ", the knee" : "");
+}
+
+std::string GainsListText(const Gains& g) {
+  std::string t;
+  for (int i = 0; i < kNumGains; ++i) {
+    const double v = GainAt(g, i);
+    t += fmt::format("{}{}={}", i == 0 ? "" : ",", GainName(i),
+                     std::isinf(v) ? std::string("null") : fmt::format("{}", v));
+  }
+  return t;
+}
+
+namespace {
+
+[[noreturn]] void Bad(const PointReport& r, const std::string& what) {
+  throw UsageError("report '" + r.path + "': " + what);
+}
+
+const nlohmann::json& Field(const PointReport& r, const nlohmann::json& obj,
+                            const std::string& path, const std::string& key) {
+  if (!obj.is_object() || !obj.contains(key)) Bad(r, path + key + ": missing");
+  return obj.at(key);
+}
+
+ReportPoint ReadPoint(const PointReport& r, const nlohmann::json& j, const std::string& path,
+                      bool counted) {
+  ReportPoint p;
+  const nlohmann::json& gains = Field(r, j, path, "gains");
+  try {
+    p.gains = GainsFromJson(gains, Gains{}, path + "gains");
+  } catch (const ConfigError& e) {
+    Bad(r, e.what());
+  }
+  const nlohmann::json& obj = Field(r, j, path, "objectives");
+  for (const std::string& n : r.objectives) {
+    const nlohmann::json& v = Field(r, obj, path + "objectives.", n);
+    if (!v.is_number()) Bad(r, path + "objectives." + n + ": not a number");
+    p.objectives.push_back(v.get<double>());
+  }
+  const nlohmann::json& settled = Field(r, j, path, "settled");
+  if (!settled.is_number_integer()) Bad(r, path + "settled: not an integer");
+  p.settled = settled.get<long>();
+  if (j.contains("feasible") && j.at("feasible").is_boolean()) p.feasible = j.at("feasible").get<bool>();
+  if (counted) {
+    const nlohmann::json& id = Field(r, j, path, "id");
+    if (!id.is_number_integer()) Bad(r, path + "id: not an integer");
+    p.id = id.get<long>();
+    if (j.contains("dominates_baseline") && j.at("dominates_baseline").is_boolean()) {
+      p.dominates_baseline = j.at("dominates_baseline").get<bool>();
+    }
+    if (j.contains("flags") && j.at("flags").is_array()) {
+      for (const auto& f : j.at("flags")) {
+        if (f.is_string()) p.flags.push_back(f.get<std::string>());
+      }
+    }
+  }
+  return p;
+}
+
+std::string IdList(const PointReport& r) {
+  std::string ids;
+  const size_t n = std::min<size_t>(r.front.size(), 20);
+  for (size_t i = 0; i < n; ++i) ids += (i == 0 ? "" : ", ") + std::to_string(r.front[i].id);
+  if (r.front.size() > n) ids += ", ...";
+  return ids;
+}
+
+std::string ValidNames(const PointReport& r) {
+  std::string s;
+  for (const std::string& n : r.objectives) s += n + ", ";
+  for (int g = 0; g < kNumGains; ++g) s += std::string(GainName(g)) + ", ";
+  return s + "settled, settled_fraction, feasible, dominates_baseline, id";
+}
+
+/// The value of NAME for a point; UsageError (naming `option`) for a name the report lacks.
+double ValueOf(const PointReport& r, const ReportPoint& p, const std::string& name,
+               const std::string& option) {
+  for (size_t i = 0; i < r.objectives.size(); ++i) {
+    if (r.objectives[i] == name) return p.objectives[i];
+  }
+  for (int g = 0; g < kNumGains; ++g) {
+    if (name == GainName(g)) return GainAt(p.gains, g);
+  }
+  if (name == "settled") return static_cast<double>(p.settled);
+  if (name == "settled_fraction") {
+    return r.scenarios > 0 ? static_cast<double>(p.settled) / static_cast<double>(r.scenarios) : 0.0;
+  }
+  if (name == "feasible") return p.feasible ? 1.0 : 0.0;
+  if (name == "dominates_baseline") return p.dominates_baseline ? 1.0 : 0.0;
+  if (name == "id") return static_cast<double>(p.id);
+  if (MetricIndex(name) >= 0) {
+    throw UsageError(option + ": '" + Clip(name) + "' is a metric but not an objective of this "
+                     "report, which holds only its objectives per point (" + ValidNames(r) +
+                     "); `ringtune evaluate --from-report` gives every metric of one point");
+  }
+  throw UsageError(option + ": unknown name '" + Clip(name) + "'; valid names: " + ValidNames(r));
+}
+
+struct Comparison {
+  std::string name, op;
+  double value = 0.0;
+  std::string text;
+};
+
+std::string Trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  const size_t b = s.find_last_not_of(" \t");
+  return s.substr(a, b - a + 1);
+}
+
+std::vector<Comparison> ParseWhere(const PointReport& r, const std::string& where) {
+  std::vector<Comparison> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = where.find(',', start);
+    const std::string clause =
+        Trim(where.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    const size_t at = clause.find_first_of("<>=!");
+    if (clause.empty() || at == std::string::npos || at == 0) {
+      throw UsageError("--where: '" + Clip(clause) + "' must be NAME OP VALUE with OP one of <, "
+                       "<=, >, >=, ==, != (e.g. 'overshoot<0.5,settled==all')");
+    }
+    Comparison c;
+    c.text = clause;
+    c.name = Trim(clause.substr(0, at));
+    size_t len = 1;
+    if (at + 1 < clause.size() && clause[at + 1] == '=') len = 2;
+    c.op = clause.substr(at, len);
+    if (c.op == "=" || c.op == "!") {
+      throw UsageError("--where: '" + Clip(clause) + "': '" + c.op + "' is not an operator (use "
+                       "==, !=, <, <=, > or >=)");
+    }
+    const std::string value = Trim(clause.substr(at + len));
+    // The name must exist (ValueOf throws otherwise), on the baseline as on any point.
+    ValueOf(r, r.baseline, c.name, "--where");
+    if (value == "all" && c.name == "settled") {
+      c.value = static_cast<double>(r.scenarios);
+    } else if (value == "true" || value == "false") {
+      c.value = value == "true" ? 1.0 : 0.0;
+    } else {
+      char* end = nullptr;
+      errno = 0;
+      c.value = std::strtod(value.c_str(), &end);
+      if (value.empty() || end != value.c_str() + value.size() || errno == ERANGE ||
+          std::isnan(c.value)) {
+        throw UsageError("--where: '" + Clip(clause) + "': '" + Clip(value) + "' is not a number" +
+                         (c.name == "settled" ? " (or all)" : ""));
+      }
+    }
+    out.push_back(c);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool Holds(double x, const std::string& op, double v) {
+  if (op == "<") return x < v;
+  if (op == "<=") return x <= v;
+  if (op == ">") return x > v;
+  if (op == ">=") return x >= v;
+  if (op == "==") return x == v;
+  return x != v;  // "!="
+}
+
+}  // namespace
+
+PointReport ReadPointReport(const std::string& path) {
+  PointReport r;
+  r.path = path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError("report '" + path + "': cannot read it: " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.size() > kMaxJsonInputBytes) Bad(r, "larger than the limit of 64 MiB");
+  nlohmann::json doc;
+  try {
+    doc = ParseJsonText(text, "report '" + path + "'");
+  } catch (const ConfigError& e) {
+    throw UsageError(e.what());
+  }
+  if (!doc.is_object()) Bad(r, "not a JSON object");
+  const std::string schema = doc.value("schema", "");
+  if (schema == "ringtune.compare/1") {
+    Bad(r, "a compare report; pick, --from-report read the Pareto report of `ringtune tune` or "
+           "`ringtune sanity --out` (schema ringtune.pareto/1)");
+  }
+  if (schema != "ringtune.pareto/1") {
+    Bad(r, "schema is '" + Clip(schema) + "', not ringtune.pareto/1 (the report of `ringtune "
+           "tune` or `ringtune sanity --out`)");
+  }
+  r.config = Field(r, doc, "", "config");
+  const nlohmann::json& names = Field(r, doc, "", "objectives");
+  if (!names.is_array()) Bad(r, "objectives: not an array");
+  for (const auto& n : names) {
+    if (!n.is_string()) Bad(r, "objectives: not an array of names");
+    r.objectives.push_back(n.get<std::string>());
+  }
+  const nlohmann::json& sc = Field(r, doc, "", "scenarios");
+  if (!sc.is_number_integer()) Bad(r, "scenarios: not an integer");
+  r.scenarios = sc.get<long>();
+  r.baseline = ReadPoint(r, Field(r, doc, "", "baseline"), "baseline.", false);
+  const nlohmann::json& front = Field(r, doc, "", "pareto");
+  if (!front.is_array()) Bad(r, "pareto: not an array");
+  for (size_t i = 0; i < front.size(); ++i) {
+    ReportPoint p = ReadPoint(r, front[i], fmt::format("pareto[{}].", i), true);
+    p.index = static_cast<long>(i);
+    r.front.push_back(p);
+  }
+  const nlohmann::json& knee = Field(r, doc, "", "knee");
+  if (!knee.is_null()) {
+    const nlohmann::json& k = Field(r, knee, "knee.", "index");
+    if (!k.is_number_integer() || k.get<long>() < 0 ||
+        k.get<long>() >= static_cast<long>(r.front.size())) {
+      Bad(r, "knee.index: not an index into pareto");
+    }
+    r.knee = k.get<long>();
+    r.front[static_cast<size_t>(r.knee)].knee = true;
+  }
+  return r;
+}
+
+void AddPointSelectorOptions(CLI::App* cmd, PointSelector* s) {
+  cmd->add_option("--point", s->point,
+                  "The point: knee (default), baseline, or an evaluation id (the table's id "
+                  "column)");
+  cmd->add_option("--where", s->where,
+                  "Comparisons that must all hold, e.g. 'overshoot<0.5,settled==all' (on "
+                  "objectives, gains, settled, settled_fraction, feasible, dominates_baseline)");
+  cmd->add_option("--minimise,--minimize", s->minimise,
+                  "Of the matching points, the one with the smallest value of this objective or "
+                  "gain");
+}
+
+std::vector<const ReportPoint*> SelectPoints(const PointReport& r, const PointSelector& s) {
+  if (!s.point.empty() && (!s.where.empty() || !s.minimise.empty())) {
+    throw UsageError("--point names one point; it excludes --where and --minimise");
+  }
+  if (!s.point.empty() || !s.given()) {
+    const std::string p = s.point.empty() ? "knee" : s.point;
+    if (p == "baseline") return {&r.baseline};
+    if (p == "knee") {
+      if (r.knee < 0) {
+        throw UsageError("--point knee: report '" + r.path + "' has no knee (no feasible front "
+                         "point); use --point baseline or --point ID");
+      }
+      return {&r.front[static_cast<size_t>(r.knee)]};
+    }
+    char* end = nullptr;
+    errno = 0;
+    const long id = std::strtol(p.c_str(), &end, 10);
+    if (end != p.c_str() + p.size() || errno == ERANGE || id < 0) {
+      throw UsageError("--point: '" + Clip(p) + "' is not knee, baseline or an evaluation id");
+    }
+    for (const ReportPoint& q : r.front) {
+      if (q.id == id) return {&q};
+    }
+    throw UsageError(fmt::format("--point {}: no front point has evaluation id {}; the front "
+                                 "has {} points, ids {}",
+                                 id, id, r.front.size(), IdList(r)));
+  }
+  std::vector<const ReportPoint*> matches;
+  const std::vector<Comparison> where =
+      s.where.empty() ? std::vector<Comparison>{} : ParseWhere(r, s.where);
+  for (const ReportPoint& q : r.front) {
+    bool ok = true;
+    for (const Comparison& c : where) ok = ok && Holds(ValueOf(r, q, c.name, "--where"), c.op, c.value);
+    if (ok) matches.push_back(&q);
+  }
+  if (matches.empty()) {
+    throw UsageError(fmt::format("--where '{}': none of the {} front points matches", Clip(s.where),
+                                 r.front.size()));
+  }
+  if (!s.minimise.empty()) {
+    ValueOf(r, r.baseline, s.minimise, "--minimise");  // the name is checked even for one match
+    const ReportPoint* best = matches.front();
+    for (const ReportPoint* q : matches) {
+      if (ValueOf(r, *q, s.minimise, "--minimise") < ValueOf(r, *best, s.minimise, "--minimise")) {
+        best = q;
+      }
+    }
+    return {best};
+  }
+  return matches;
+}
+
+const ReportPoint& SelectOnePoint(const PointReport& r, const PointSelector& s, bool all_hint) {
+  const std::vector<const ReportPoint*> m = SelectPoints(r, s);
+  if (m.size() == 1) return *m.front();
+  std::string ids;
+  for (size_t i = 0; i < m.size() && i < 20; ++i) ids += (i == 0 ? "" : ", ") + std::to_string(m[i]->id);
+  if (m.size() > 20) ids += ", ...";
+  throw UsageError(fmt::format("--where '{}': {} front points match (ids {}); choose one with "
+                               "--minimise NAME or --point ID{}",
+                               Clip(s.where), m.size(), ids, all_hint ? ", or list them with --all" : ""));
+}
+
+Config ConfigFromReport(const PointReport& r, const std::vector<std::string>& sets,
+                        const Gains* gains) {
+  nlohmann::json doc = r.config;
+  if (gains != nullptr) doc["gains"] = GainsJson(*gains);
+  return ParseConfig(doc.dump(), "report '" + r.path + "' config", sets);
+}
+
+}  // namespace ringtune
