@@ -57,6 +57,20 @@ TEST(CliSanity, PassesOnTheShippedConfig) {
   const auto j = nlohmann::json::parse(ReadAll(dir + "/s.json"));
   EXPECT_EQ(j.at("schema"), "ringtune.pareto/1");
   EXPECT_LT(j.at("wall_time_s").get<double>(), 60.0);
+  // The gate passed through a point the search found, not through the baseline's gains, and
+  // by a margin; the report says which point and validates against its schema.
+  const auto& s = j.at("sanity");
+  EXPECT_TRUE(s.at("passed").get<bool>());
+  EXPECT_FALSE(s.at("point").at("is_baseline_gains").get<bool>());
+  EXPECT_NE(s.at("point").at("id"), 0);
+  bool improved = false;
+  for (const auto& c : s.at("checks")) {
+    EXPECT_TRUE(c.at("passed").get<bool>()) << c.dump();
+    if (c.at("name") == "improves_on_baseline") improved = c.at("margin").get<double>() > 0;
+  }
+  EXPECT_TRUE(improved) << s.dump();
+  EXPECT_NE(r2.out.find("sanity: passing point: pareto["), std::string::npos) << r2.out;
+  EXPECT_EQ(ringtune_test::ValidateJson(dir + "/s.json"), 0);
 }
 
 TEST(CliSanity, ImpossibleThresholdFailsAndSaysByHowMuch) {

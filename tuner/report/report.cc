@@ -271,9 +271,13 @@ nlohmann::json ScenariosReportJson(const Config& config, const std::vector<Scena
 
 namespace {
 
+/// Equal up to the rounding of a trip through the search space (a log-scaled gain comes back
+/// within a few ulps: the baseline re-evaluated as evaluation 0 has mu1 = 10.000000000000002).
 bool SameGains(const Gains& a, const Gains& b) {
   for (int g = 0; g < kNumGains; ++g) {
-    if (!(GainAt(a, g) == GainAt(b, g))) return false;
+    const double x = GainAt(a, g), y = GainAt(b, g);
+    if (x == y) continue;
+    if (!(std::fabs(x - y) <= 1e-12 * std::max(std::fabs(x), std::fabs(y)))) return false;
   }
   return true;
 }
