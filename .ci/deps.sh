@@ -14,6 +14,7 @@ PACKAGES=(
   libgtest-dev           # tests
   libbenchmark-dev       # bench
   python3 python3-matplotlib  # ringtune plot (tuner/cli/plot/ringtune_plot.py)
+  python3-jsonschema     # tests: every output validated against schemas/ (tests/validate_json.py)
   python3-optuna python3-numpy  # bench/peer_hv.py: search quality against Optuna's NSGA-II
   clang libclang-rt-14-dev libomp-dev  # fuzz: clang, libFuzzer, LLVM OpenMP (tests/fuzz)
 )

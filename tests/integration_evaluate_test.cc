@@ -138,8 +138,8 @@ TEST(CliEvaluate, StdinGivesOneLinePerInputMatchingGains) {
                       EvaluateJson("--gains mu1=5,mu2=1 --threads 1").at("aggregate"));
   ExpectSameAggregate(out[2].at("aggregate"),
                       EvaluateJson("--gains mu1=8").at("aggregate"));  // {} = the config's
-  // --gains cannot remove the cap (vref_max=null is rejected), so compare line 2 with the
-  // library directly.
+  // Line 2 is compared with the library directly (--gains vref_max=null, which removes the
+  // cap, is tested in cli_pick_test.cc).
   const Config config = LoadConfig(kConfig);
   Gains g = config.gains;
   g.k2 = 3, g.k3 = 0.5, g.vref_max = kInf;
