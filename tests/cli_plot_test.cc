@@ -342,3 +342,48 @@ TEST(CliPlot, AMissingScriptOverrideExitsOne) {
 }
 
 }  // namespace
+
+namespace {
+
+// The figures issue 12 added: parallel coordinates of a front, the ring error of a simulate
+// CSV with its settling band, and per-scenario bars of an evaluate report.
+TEST(CliPlot, TuneReportAlsoGivesParallelCoordinates) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-par");
+  auto r = RunRingtune("tune builtin:ci_sanity --budget 12 --threads 2 --set sim.T=10 --out " +
+                       dir + "/report.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/report.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/pareto_pairs.png", 1200, 800);
+  ExpectPng(dir + "/pareto_parallel.png", 1200, 600);
+  EXPECT_NE(r.out.find("wrote " + dir + "/pareto_parallel.png (1200x600 px)"), std::string::npos)
+      << r.out;
+}
+
+TEST(CliPlot, SimulateCsvAlsoGivesTheRingErrorWithItsSettlingBand) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-err");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  const auto r = RunRingtune("plot " + csv + " --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/ring_error.png", 800, 500);
+}
+
+TEST(CliPlot, EvaluateJsonGivesPerScenarioBars) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-eval");
+  auto r = RunRingtune("evaluate builtin:ci_sanity --set sim.T=10 --gains mu1=5 --threads 2 --json " +
+                       dir + "/e.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/e.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/evaluate_scenarios.png", 1200, 800);
+  WriteText(dir + "/empty.json", R"({"schema": "ringtune.evaluate/1", "per_scenario": []})");
+  r = RunRingtune("plot " + dir + "/empty.json --out " + dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is an evaluate report without a non-empty \"per_scenario\""), std::string::npos)
+      << r.err;
+}
+
+}  // namespace

@@ -1,7 +1,7 @@
 // ringtune plot INPUT [INPUT ...] --out DIR
 //
-// Detects each INPUT's kind by its content (a simulate CSV, a simulate JSON, a Pareto report or
-// a compare report), then runs the matplotlib script the tool ships (tuner/plot/ringtune_plot.py)
+// Detects each INPUT's kind by its content (a simulate CSV, a simulate JSON, a Pareto report,
+// a compare report or an evaluate report), then runs the matplotlib script the tool ships (tuner/plot/ringtune_plot.py)
 // with posix_spawn: `PYTHON SCRIPT KIND --out DIR --unit METRIC=UNIT ... -- INPUT ...`.
 //
 // The script is looked for in this order: $RINGTUNE_PLOT_SCRIPT; <bin>/../share/ringtune/;
@@ -47,7 +47,7 @@ namespace {
 constexpr const char* kScriptName = "ringtune_plot.py";
 constexpr int kScriptNoMatplotlib = 3;  ///< the script's exit status when the import fails
 
-enum class InputKind { kCsv, kSimulateJson, kPareto, kCompare };
+enum class InputKind { kCsv, kSimulateJson, kPareto, kCompare, kEvaluate };
 
 const char* KindArg(InputKind k) {
   switch (k) {
@@ -59,6 +59,8 @@ const char* KindArg(InputKind k) {
       return "pareto";
     case InputKind::kCompare:
       return "compare";
+    case InputKind::kEvaluate:
+      return "evaluate";
   }
   return "?";
 }
@@ -73,6 +75,8 @@ const char* KindName(InputKind k) {
       return "a Pareto report";
     case InputKind::kCompare:
       return "a compare report";
+    case InputKind::kEvaluate:
+      return "an evaluate report";
   }
   return "?";
 }
@@ -192,6 +196,10 @@ InputKind DetectKind(const std::string& path, const std::string& text) {
       }
     };
     if (schema == "ringtune.simulate/1") return InputKind::kSimulateJson;
+    if (schema == "ringtune.evaluate/1") {
+      require_array("per_scenario", "an evaluate report");
+      return InputKind::kEvaluate;
+    }
     if (schema == "ringtune.pareto/1") {
       require_array("objectives", "a Pareto report");
       require_array("pareto", "a Pareto report");

@@ -13,10 +13,18 @@ KIND is what ringtune detected:
                                            the ring's plane (q_y, q_z) with the ring circle
                fig4_sqrt_f.png    800x600  sqrt|f1| and sqrt|f2| against t
                fig5_xi_s_u.png   (400(N+1))x900  xi, s and u against t, one column per input
+               ring_error.png     800x500  e(t) (log scale) with the default settling band
+                                           0.05 Rr and each run's settling time marked
   simulate  a `ringtune simulate --json` file (no time series)
             -> simulate_metrics.png 800x600  the metrics and the range of u against +-ubar
   pareto    a `ringtune tune` report (schema ringtune.pareto/1)
             -> pareto_pairs.png 1200x800  pairwise scatter of the objectives, baseline and knee
+               pareto_parallel.png 1200x600  parallel coordinates over the gains and the
+                                           objectives, each point labelled with its id,
+                                           the baseline and the knee drawn over them
+  evaluate  an `ringtune evaluate --json` report (schema ringtune.evaluate/1)
+            -> evaluate_scenarios.png 1200x800  one bar per scenario for each metric,
+                                           unsettled scenarios hatched, the aggregate as a line
   compare   a compare report (schema ringtune.compare/1)
             -> compare_fronts.png 1200x800  every family's front on the same axes
 
@@ -335,11 +343,61 @@ def fig_xi_s_u(runs, out_dir):
     save(fig, out_dir, "fig5_xi_s_u.png")
 
 
+def settling_time_of(run, tol):
+    """The first row time after which the ring error stays within tol (None if e(T) > tol).
+    From the CSV's rows: with --every N it is the time of a kept row, so it can come up to
+    N-1 steps after the metric's."""
+    e = run.col["ring_error"]
+    outside = np.nonzero(~(e <= tol))[0]
+    if len(outside) == 0:
+        return float(run.t[0])
+    last = outside[-1]
+    if last == len(e) - 1:
+        return None
+    return float(run.t[last + 1])
+
+
+def fig_ring_error(runs, out_dir):
+    fig = new_figure(800, 500, layout="constrained")
+    ax = fig.subplots()
+    styles = run_styles(len(runs))
+    colors = ["tab:blue", "tab:orange", "tab:green", "tab:purple"]
+    for i, (run, ls) in enumerate(zip(runs, styles)):
+        color = colors[i % len(colors)]
+        e = np.maximum(run.col["ring_error"], 1e-12)
+        ax.plot(run.t, e, color=color, ls=ls, lw=line_width(ls), label="e(t), %s" % run.label)
+        tol = 0.05 * run.radius
+        ax.axhline(tol, color=color, lw=0.8, alpha=0.6, ls=":")
+        ts = settling_time_of(run, tol)
+        if ts is None:
+            ax.annotate("%s: not settled (e(T) = %.3g m > %.3g m)" % (run.label, e[-1], tol),
+                        xy=(run.t[-1], e[-1]), xytext=(-10, 12 + 14 * i),
+                        textcoords="offset points", ha="right", fontsize=9, color=color)
+        else:
+            ax.axvline(ts, color=color, lw=1.2, ls="--")
+            ax.annotate("%s settles at t = %.2f s" % (run.label, ts), xy=(ts, tol),
+                        xytext=(6, 10 + 14 * i), textcoords="offset points", fontsize=9,
+                        color=color)
+    ax.axhspan(1e-12, 0.05 * runs[0].radius, color="tab:green", alpha=0.08,
+               label="settling band e <= 0.05 Rr (the default metrics.settle_tol)")
+    ax.set_yscale("log")
+    ax.set_xlim(min(r.t[0] for r in runs), max(r.t[-1] for r in runs))
+    lo = min(float(np.min(np.maximum(r.col["ring_error"], 1e-12))) for r in runs)
+    ax.set_ylim(max(lo * 0.5, 1e-6), None)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("ring error e [m] (distance to the nearest point of the ring)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=9, loc="upper right")
+    fig.suptitle("Ring error and settling: %s" % ", ".join(r.label for r in runs), fontsize=11)
+    save(fig, out_dir, "ring_error.png")
+
+
 def plot_csv(paths, out_dir):
     runs = [Run(p) for p in paths]
     fig_paths(runs, out_dir)
     fig_sqrt_f(runs, out_dir)
     fig_xi_s_u(runs, out_dir)
+    fig_ring_error(runs, out_dir)
 
 
 # ---- simulate JSON --------------------------------------------------------------------------
@@ -524,6 +582,135 @@ def plot_pareto(path, out_dir):
         raise PlotError("%s: the report has no points to plot" % path)
     pairs_figure(names, series, "Pareto front of %s: %d points, pairwise"
                  % (config_name(report, path), len(front)), out_dir, "pareto_pairs.png")
+    fig_parallel(report, names, path, out_dir)
+
+
+GAIN_NAMES = ["mu1", "mu2", "k", "k2", "k3", "vref_max"]
+
+
+def gain_vector(entry, gains):
+    g = entry.get("gains") if isinstance(entry, dict) else None
+    if not isinstance(g, dict):
+        return None
+    out = []
+    for name in gains:
+        v = g.get(name)
+        out.append(float(v) if isinstance(v, (int, float)) else float("nan"))
+    return out
+
+
+def fig_parallel(report, names, path, out_dir):
+    """Parallel coordinates: one vertical axis per gain and objective, each scaled to the
+    range of the front and the baseline; every front point is a polyline labelled with its
+    evaluation id at the right end."""
+    front = [e for e in (report.get("pareto") or []) if isinstance(e, dict)]
+    if not front:
+        return
+    gains = [g for g in GAIN_NAMES
+             if any(isinstance((e.get("gains") or {}).get(g), (int, float)) for e in front)]
+    base = report.get("baseline") if isinstance(report.get("baseline"), dict) else None
+    knee = report.get("knee") if isinstance(report.get("knee"), dict) else None
+
+    def row(entry):
+        gv = gain_vector(entry, gains) or [float("nan")] * len(gains)
+        ov = list(objective_vector(entry, names))
+        return gv + ov
+
+    rows = np.array([row(e) for e in front], dtype=float)
+    extra = [row(x) for x in (base, knee) if x is not None]
+    everything = np.vstack([rows] + ([np.array(extra, dtype=float)] if extra else []))
+    lo = np.nanmin(everything, axis=0)
+    hi = np.nanmax(everything, axis=0)
+    span = np.where(hi > lo, hi - lo, 1.0)
+
+    def scaled(r):
+        return (np.asarray(r, dtype=float) - lo) / span
+
+    labels = gains + [unit_label(n).replace(" [", "\n[") for n in names]
+    x = np.arange(len(labels))
+    fig = new_figure(1200, 600, layout="constrained")
+    ax = fig.subplots()
+    cmap = plt.get_cmap("viridis")
+    for i, (entry, r) in enumerate(zip(front, rows)):
+        color = cmap(i / max(1, len(front) - 1))
+        ax.plot(x, scaled(r), color=color, lw=0.9, alpha=0.55, zorder=2)
+        if (len(front) <= 40 or i % max(1, len(front) // 20) == 0) and "id" in entry:
+            ax.annotate(str(entry["id"]), xy=(x[-1], scaled(r)[-1]), xytext=(4, 0),
+                        textcoords="offset points", fontsize=7, color=color, va="center")
+    if base is not None:
+        ax.plot(x, scaled(row(base)), color="black", lw=2.4, ls="--", zorder=5, label="baseline")
+    if knee is not None:
+        ax.plot(x, scaled(row(knee)), color="tab:red", lw=2.6, zorder=6,
+                label="knee (id %s)" % knee.get("id", "?"))
+    for xi, (a, b) in enumerate(zip(lo, hi)):
+        ax.axvline(xi, color="gray", lw=0.8, zorder=1)
+        ax.annotate("%.3g" % b, xy=(xi, 1.0), xytext=(0, 4), textcoords="offset points",
+                    ha="center", fontsize=8)
+        ax.annotate("%.3g" % a, xy=(xi, 0.0), xytext=(0, -12), textcoords="offset points",
+                    ha="center", fontsize=8)
+    ax.set_xticks(x)
+    ax.set_xticklabels(labels, fontsize=9)
+    ax.tick_params(axis="x", pad=16)
+    ax.set_yticks([])
+    ax.set_xlim(-0.3, len(labels) - 0.5)
+    ax.set_ylim(-0.08, 1.08)
+    ax.axvspan(len(gains) - 0.5, len(labels) - 0.5, color="tab:blue", alpha=0.05)
+    ax.legend(fontsize=9, loc="upper left", bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
+    ax.set_title("Gains (left) and objectives (right) of the %d front points of %s\n"
+                 "each axis runs from its minimum (bottom) to its maximum (top); labels are "
+                 "evaluation ids%s"
+                 % (len(front), config_name(report, path),
+                    "" if len(front) <= 40 else " (every %d-th point)" % max(1, len(front) // 20)),
+                 fontsize=10)
+    save(fig, out_dir, "pareto_parallel.png")
+
+
+def plot_evaluate(path, out_dir):
+    with open(path, "r", encoding="utf-8") as f:
+        report = json.load(f)
+    per = [p for p in (report.get("per_scenario") or []) if isinstance(p, dict)]
+    if not per:
+        raise PlotError("%s: the evaluate report has no per_scenario metrics" % path)
+    metrics = [m for m in ["settling_time", "overshoot", "saturation_duration",
+                           "f2_oscillation_energy", "final_ring_error", "control_effort",
+                           "peak_xi", "overshoot_axial", "overshoot_radial"]
+               if all(isinstance(p.get(m), (int, float)) for p in per)]
+    aggregate = report.get("aggregate") if isinstance(report.get("aggregate"), dict) else {}
+    aggregation = report.get("aggregation") if isinstance(report.get("aggregation"), dict) else {}
+    names = [str(p.get("name", i)) for i, p in enumerate(per)]
+    settled = [bool(p.get("settled")) for p in per]
+    fig = new_figure(1200, 800, layout="constrained")
+    cols = 3
+    rows = int(math.ceil(len(metrics) / cols))
+    axes = np.array(fig.subplots(rows, cols, squeeze=False)).ravel()
+    x = np.arange(len(per))
+    for ax, m in zip(axes, metrics):
+        values = np.array([float(p[m]) for p in per])
+        worst = int(np.argmax(values))
+        colors = ["tab:blue" if s else "tab:orange" for s in settled]
+        bars = ax.bar(x, values, color=colors, edgecolor="black", linewidth=0.4)
+        for b, s in zip(bars, settled):
+            if not s:
+                b.set_hatch("//")
+        bars[worst].set_edgecolor("tab:red")
+        bars[worst].set_linewidth(1.6)
+        if isinstance(aggregate.get(m), (int, float)):
+            ax.axhline(float(aggregate[m]), color="black", lw=1.0, ls="--",
+                       label="%s = %.3g" % (aggregation.get(m, "aggregate"), aggregate[m]))
+            ax.legend(fontsize=8, loc="best", framealpha=0.6)
+        ax.set_title("%s (worst: %s)" % (unit_label(m), names[worst]), fontsize=9)
+        ax.set_xticks(x)
+        ax.set_xticklabels(names if len(per) <= 16 else [str(i) for i in x], rotation=60,
+                           fontsize=7, ha="right")
+        ax.grid(True, axis="y", alpha=0.3)
+    for ax in axes[len(metrics):]:
+        ax.set_visible(False)
+    gains = report.get("gains") if isinstance(report.get("gains"), dict) else {}
+    gtext = ", ".join("%s=%s" % (k, "-" if v is None else "%.4g" % v) for k, v in gains.items())
+    fig.suptitle("Per-scenario metrics of %s (%d scenarios, %d settled; orange hatched: not "
+                 "settled; red edge: worst)\ngains %s"
+                 % (config_name(report, path), len(per), sum(settled), gtext), fontsize=10)
+    save(fig, out_dir, "evaluate_scenarios.png")
 
 
 FAMILY_STYLE = {"gradient": ("tab:orange", "s"), "damped": ("tab:blue", "o")}
@@ -607,7 +794,7 @@ def plot_compare(path, out_dir):
 def main(argv):
     parser = argparse.ArgumentParser(prog="ringtune_plot.py",
                                      description="The figures of `ringtune plot`.")
-    parser.add_argument("kind", choices=["csv", "simulate", "pareto", "compare"])
+    parser.add_argument("kind", choices=["csv", "simulate", "pareto", "compare", "evaluate"])
     parser.add_argument("inputs", nargs="+")
     parser.add_argument("--out", required=True)
     parser.add_argument("--unit", action="append", default=[], metavar="METRIC=UNIT")
@@ -626,6 +813,8 @@ def main(argv):
             plot_simulate_json(args.inputs[0], args.out)
         elif args.kind == "pareto":
             plot_pareto(args.inputs[0], args.out)
+        elif args.kind == "evaluate":
+            plot_evaluate(args.inputs[0], args.out)
         else:
             plot_compare(args.inputs[0], args.out)
     except (PlotError, OSError, ValueError, KeyError) as exc:
