@@ -85,6 +85,11 @@ TEST(CliSanityGate, WithoutMinImprovementTheBaselineAlonePasses) {
   EXPECT_TRUE(j.at("sanity").at("point").at("is_baseline_gains").get<bool>());
   for (const auto& c : j.at("sanity").at("checks")) EXPECT_NE(c.at("name"), "improves_on_baseline");
   EXPECT_EQ(ValidateJson(dir + "/s.json"), 0);
+  // pick reads a sanity report: the passing point's gains, by its id.
+  const auto p = RunRingtune("pick " + dir + "/s.json --format json --point " +
+                             std::to_string(j.at("sanity").at("point").at("id").get<long>()));
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_EQ(nlohmann::json::parse(p.out), j.at("sanity").at("point").at("gains"));
 }
 
 TEST(CliSanityGate, WallTimeCanBeAWarningOnly) {
