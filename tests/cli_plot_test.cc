@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_util.h"
 
 namespace {
@@ -384,6 +386,38 @@ TEST(CliPlot, EvaluateJsonGivesPerScenarioBars) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("is an evaluate report without a non-empty \"per_scenario\""), std::string::npos)
       << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+// hv_history.png from the report's journal: its last value is the report's hypervolume,
+// recomputed independently (Python, from the journal's aggregates) to 1e-12.
+TEST(CliPlot, HypervolumeHistoryFromTheJournalEndsAtTheReportsValue) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-hv");
+  auto r = RunRingtune("tune builtin:paper_tune --budget 30 --threads 2 --set sim.T=10 "
+                       "--set scenarios.generators.0.count=2 --out " + dir + "/report.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/report.json --out " + dir + "/figs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/figs/hv_history.png", 900, 500);
+  const std::string key = "hv_history: final hypervolume ";
+  const size_t at = r.out.find(key);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double drawn = std::strtod(r.out.c_str() + at + key.size(), nullptr);
+  const double reported = nlohmann::json::parse(ReadAll(dir + "/report.json"))
+                              .at("hypervolume").at("value").get<double>();
+  ASSERT_GT(reported, 0.0);
+  EXPECT_NEAR(drawn, reported, 1e-12 * reported);
+  // Without a journal next to the report there is no history figure.
+  const std::string copy = dir + "/copy.json";
+  WriteText(copy, ReadAll(dir + "/report.json"));
+  r = RunRingtune("plot " + copy + " --out " + dir + "/figs2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(Exists(dir + "/figs2/hv_history.png"));
+  ExpectPng(dir + "/figs2/pareto_parallel.png", 1200, 600);
 }
 
 }  // namespace

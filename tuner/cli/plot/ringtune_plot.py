@@ -22,6 +22,9 @@ KIND is what ringtune detected:
                pareto_parallel.png 1200x600  parallel coordinates over the gains and the
                                            objectives, each point labelled with its id,
                                            the baseline and the knee drawn over them
+               hv_history.png 900x500  (when REPORT.journal is next to the report) the
+                                           hypervolume of the feasible front against
+                                           evaluations, each run's stretch shaded
   evaluate  an `ringtune evaluate --json` report (schema ringtune.evaluate/1)
             -> evaluate_scenarios.png 1200x800  one bar per scenario for each metric,
                                            unsettled scenarios hatched, the aggregate as a line
@@ -583,6 +586,150 @@ def plot_pareto(path, out_dir):
     pairs_figure(names, series, "Pareto front of %s: %d points, pairwise"
                  % (config_name(report, path), len(front)), out_dir, "pareto_pairs.png")
     fig_parallel(report, names, path, out_dir)
+    journal = path + ".journal"
+    if os.path.isfile(journal):
+        fig_hv_history(report, names, journal, out_dir)
+
+
+METRIC_ORDER = ["settling_time", "overshoot", "overshoot_axial", "overshoot_radial",
+                "saturation_duration", "f2_oscillation_energy", "final_ring_error",
+                "control_effort", "peak_xi"]
+
+
+def hv2(pts, ref):
+    """Area dominated by 2-D points (minimised) below ref."""
+    if len(pts) == 0:
+        return 0.0
+    order = np.argsort(pts[:, 0], kind="stable")
+    xs, ys = pts[order, 0], np.minimum.accumulate(pts[order, 1])
+    widths = np.diff(np.append(xs, ref[0]))
+    return float(np.sum(widths * (ref[1] - ys)))
+
+
+def hypervolume(pts, ref):
+    """Exact hypervolume by slicing along the last objective (up to 4 objectives)."""
+    if len(pts) == 0:
+        return 0.0
+    d = pts.shape[1]
+    if d == 1:
+        return float(ref[0] - np.min(pts[:, 0]))
+    if d == 2:
+        return hv2(pts, ref)
+    order = np.argsort(pts[:, -1], kind="stable")
+    pts = pts[order]
+    total = 0.0
+    for i in range(len(pts)):
+        top = pts[i + 1, -1] if i + 1 < len(pts) else ref[-1]
+        if top > pts[i, -1]:
+            total += hypervolume(pts[: i + 1, :-1], ref[:-1]) * (top - pts[i, -1])
+    return total
+
+
+def nondominated(pts):
+    keep = []
+    for i, p in enumerate(pts):
+        dominated = False
+        for j, q in enumerate(pts):
+            if j != i and np.all(q <= p) and np.any(q < p):
+                dominated = True
+                break
+        if not dominated:
+            keep.append(p)
+    return np.array(keep).reshape(-1, pts.shape[1]) if keep else np.zeros((0, pts.shape[1]))
+
+
+def fig_hv_history(report, names, journal, out_dir):
+    """Hypervolume of the feasible archive against evaluations, from the report's journal
+    (REPORT.journal, every evaluation in id order), normalised as the report is; the stretch
+    of evaluations of each run (report["runs"], in order) in its own colour."""
+    scales = ((report.get("hypervolume") or {}).get("normalization") or {}).get("scales")
+    scenarios = report.get("scenarios")
+    if not isinstance(scales, dict) or not isinstance(scenarios, int) or len(names) > 4:
+        return
+    ref = np.full(len(names), 1.1)
+    constraints = report.get("constraints") or []
+    records = []
+    with open(journal, "r", encoding="utf-8") as f:
+        next(f, None)  # the header
+        for line in f:
+            try:
+                r = json.loads(line)
+            except ValueError:
+                break  # a torn last line
+            if isinstance(r, dict) and isinstance(r.get("aggregate"), list) and "id" in r:
+                records.append(r)
+    records.sort(key=lambda r: r["id"])
+    if not records:
+        return
+
+    def metric(r, name):
+        if name == "settled_fraction":
+            return r.get("settled", 0) / scenarios if scenarios > 0 else 0.0
+        return float(r["aggregate"][METRIC_ORDER.index(name)])
+
+    def feasible(r):
+        for c in constraints:
+            v = metric(r, c["metric"])
+            if "max" in c and (v - c["max"]) / max(c["max"], 1e-9) > 0:
+                return False
+            if "min" in c and (c["min"] - v) / max(c["min"], 1e-9) > 0:
+                return False
+        return True
+
+    n = len(records)
+    checkpoints = sorted(set([int(round(x)) for x in np.linspace(1, n, min(n, 80))]
+                             + [n]))
+    runs = [r for r in (report.get("runs") or []) if isinstance(r, dict)]
+    bounds = np.cumsum([int(r.get("evaluations", 0)) for r in runs]) if runs else np.array([n])
+    for b in bounds:
+        if 0 < b <= n:
+            checkpoints.append(int(b))
+    checkpoints = sorted(set(checkpoints))
+    front = np.zeros((0, len(names)))
+    values = []
+    done = 0
+    for c in checkpoints:
+        new = []
+        for r in records[done:c]:
+            if not feasible(r):
+                continue
+            f = np.array([(1.0 - metric(r, m)) if m == "settled_fraction" else metric(r, m)
+                          for m in names]) / np.array([scales[m] for m in names])
+            if np.all(f < ref):
+                new.append(f)
+        done = c
+        if new:
+            front = nondominated(np.vstack([front] + [np.array(new)]))
+        values.append(hypervolume(front, ref))
+    fig = new_figure(900, 500, layout="constrained")
+    ax = fig.subplots()
+    x = np.array(checkpoints)
+    y = np.array(values)
+    ax.plot(x, y, color="black", lw=1.0, zorder=3)
+    colors = {"design": "tab:gray", "nlopt": "tab:blue", "ceres": "tab:orange",
+              "refine": "tab:green"}
+    start = 0
+    labelled = set()
+    for r, end in zip(runs, bounds):
+        driver = str(r.get("driver", "?"))
+        label = None if driver in labelled else driver
+        labelled.add(driver)
+        ax.axvspan(start + 0.5, end + 0.5, color=colors.get(driver, "tab:purple"), alpha=0.15,
+                   label=label, lw=0)
+        start = end
+    final = (report.get("hypervolume") or {}).get("value")
+    title = "Hypervolume of the feasible front against evaluations (%d evaluations" % n
+    if isinstance(final, (int, float)):
+        title += "; the report's final value %.6g" % final
+    ax.set_title(title + ")", fontsize=10)
+    ax.set_xlabel("evaluations")
+    ax.set_ylabel("hypervolume (normalised objectives, reference 1.1)")
+    ax.set_xlim(0.5, n + 0.5)
+    ax.set_ylim(bottom=0.0)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=9, loc="lower right", title="run (driver)")
+    save(fig, out_dir, "hv_history.png")
+    print("hv_history: final hypervolume %.17g (from %s)" % (values[-1], journal))
 
 
 GAIN_NAMES = ["mu1", "mu2", "k", "k2", "k3", "vref_max"]
