@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_util.h"
 
 namespace {
@@ -339,6 +341,83 @@ TEST(CliPlot, AMissingScriptOverrideExitsOne) {
   const auto r = RunRingtune("plot " + csv + " --out " + dir + "/out");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, "ringtune: plot: RINGTUNE_PLOT_SCRIPT='" + dir + "/nope.py' is not a file\n");
+}
+
+}  // namespace
+
+namespace {
+
+// The figures issue 12 added: parallel coordinates of a front, the ring error of a simulate
+// CSV with its settling band, and per-scenario bars of an evaluate report.
+TEST(CliPlot, TuneReportAlsoGivesParallelCoordinates) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-par");
+  auto r = RunRingtune("tune builtin:ci_sanity --budget 12 --threads 2 --set sim.T=10 --out " +
+                       dir + "/report.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/report.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/pareto_pairs.png", 1200, 800);
+  ExpectPng(dir + "/pareto_parallel.png", 1200, 600);
+  EXPECT_NE(r.out.find("wrote " + dir + "/pareto_parallel.png (1200x600 px)"), std::string::npos)
+      << r.out;
+}
+
+TEST(CliPlot, SimulateCsvAlsoGivesTheRingErrorWithItsSettlingBand) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-err");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  const auto r = RunRingtune("plot " + csv + " --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/ring_error.png", 800, 500);
+}
+
+TEST(CliPlot, EvaluateJsonGivesPerScenarioBars) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-eval");
+  auto r = RunRingtune("evaluate builtin:ci_sanity --set sim.T=10 --gains mu1=5 --threads 2 --json " +
+                       dir + "/e.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/e.json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/evaluate_scenarios.png", 1200, 800);
+  WriteText(dir + "/empty.json", R"({"schema": "ringtune.evaluate/1", "per_scenario": []})");
+  r = RunRingtune("plot " + dir + "/empty.json --out " + dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is an evaluate report without a non-empty \"per_scenario\""), std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+// hv_history.png from the report's journal: its last value is the report's hypervolume,
+// recomputed independently (Python, from the journal's aggregates) to 1e-12.
+TEST(CliPlot, HypervolumeHistoryFromTheJournalEndsAtTheReportsValue) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-hv");
+  auto r = RunRingtune("tune builtin:paper_tune --budget 30 --threads 2 --set sim.T=10 "
+                       "--set scenarios.generators.0.count=2 --out " + dir + "/report.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("plot " + dir + "/report.json --out " + dir + "/figs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/figs/hv_history.png", 900, 500);
+  const std::string key = "hv_history: final hypervolume ";
+  const size_t at = r.out.find(key);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double drawn = std::strtod(r.out.c_str() + at + key.size(), nullptr);
+  const double reported = nlohmann::json::parse(ReadAll(dir + "/report.json"))
+                              .at("hypervolume").at("value").get<double>();
+  ASSERT_GT(reported, 0.0);
+  EXPECT_NEAR(drawn, reported, 1e-12 * reported);
+  // Without a journal next to the report there is no history figure.
+  const std::string copy = dir + "/copy.json";
+  WriteText(copy, ReadAll(dir + "/report.json"));
+  r = RunRingtune("plot " + copy + " --out " + dir + "/figs2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(Exists(dir + "/figs2/hv_history.png"));
+  ExpectPng(dir + "/figs2/pareto_parallel.png", 1200, 600);
 }
 
 }  // namespace

@@ -419,6 +419,17 @@ void VisitSanity(A* a, SanitySpec* s) {
                  });
   a->Bool("no_worse_than_baseline", &s->no_worse_than_baseline);
   a->Number("max_wall_time_s", &s->max_wall_time_s, Rule::Positive());
+  // The two keys below are written to the resolved config only when they are not the
+  // default, so that every report of a config without them is what it was before they existed.
+  const SanitySpec defaults;
+  constexpr bool reading = A::kReading;
+  if (reading || s->on_max_wall_time != defaults.on_max_wall_time) {
+    a->Enum("on_max_wall_time", &s->on_max_wall_time,
+            {{"fail", SanitySpec::OnWallTime::kFail}, {"warn", SanitySpec::OnWallTime::kWarn}});
+  }
+  if (reading || s->min_improvement != defaults.min_improvement) {
+    a->Number("min_improvement", &s->min_improvement, Rule::NonNegative());
+  }
 }
 
 template <class A>
