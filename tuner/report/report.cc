@@ -489,14 +489,14 @@ std::string CompareTable(const CompareSummary& s) {
   t += "\n";
   auto num = [](double v) { return std::isnan(v) ? std::string("-") : fmt::format("{:.5g}", v); };
   auto header = [&](const std::string& title) {
-    std::string h = fmt::format("  -- {} --\n  {:<22}", title, "objective");
+    std::string h = fmt::format("  -- {} --\n  {:<32}", title, "objective [unit]");
     for (const FamilySummary& f : s.families) h += fmt::format(" {:>22}", f.name);
     return h + fmt::format("   {}\n", "verdict");
   };
   // 1. The configured gains: one gains vector per family, so each column is one design.
   t += header("configured gains");
   for (size_t i = 0; i < names.size(); ++i) {
-    t += fmt::format("  {:<22}", names[i]);
+    t += fmt::format("  {:<32}", ObjectiveHeader(names[i]));
     for (const FamilySummary& f : s.families)
       t += fmt::format(" {:>22}", num(ReportedObjective(names[i], f.configured.objectives[i])));
     t += fmt::format("   {}\n", s.VerdictText(s.configured_verdict[i]));
@@ -505,7 +505,7 @@ std::string CompareTable(const CompareSummary& s) {
   // of the point it comes from. A column joins several points, not one design.
   t += header("best on each tuned front, (id N) = the front point of that value");
   for (size_t i = 0; i < names.size(); ++i) {
-    t += fmt::format("  {:<22}", names[i]);
+    t += fmt::format("  {:<32}", ObjectiveHeader(names[i]));
     for (const FamilySummary& f : s.families) {
       const int k = i < f.best_index.size() ? f.best_index[i] : -1;
       const double b = i < f.best.size() ? f.best[i] : std::nan("");
@@ -515,7 +515,7 @@ std::string CompareTable(const CompareSummary& s) {
     }
     t += fmt::format("   {}\n", s.VerdictText(s.tuned_verdict[i]));
   }
-  t += fmt::format("  {:<22}", "hypervolume");
+  t += fmt::format("  {:<32}", "hypervolume [-]");
   for (const FamilySummary& f : s.families) t += fmt::format(" {:>22.5g}", f.tuned.hypervolume);
   t += fmt::format("   {}\n", s.VerdictText(s.hypervolume_verdict));
   // 3. One line: the family whose front is best as a whole (the hypervolume, the only
