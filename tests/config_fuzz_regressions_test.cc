@@ -124,6 +124,16 @@ TEST(FuzzRegressions, NumberTooLargeForADouble) {
             "controller.ubar[1]: 1e400 must be a finite number (too large for a double)");
 }
 
+// The stdin fuzzer's finding: a 380-digit number was echoed whole, so the message outgrew its
+// 400-byte bound. The number is clipped to 40 bytes.
+TEST(FuzzRegressions, AHugeNumberIsClippedInItsMessage) {
+  const std::string digits(380, '2');
+  const std::string message = ErrorOf(digits);
+  EXPECT_EQ(message, "fuzz: " + digits.substr(0, 37) +
+                         "... must be a finite number (too large for a double)");
+  EXPECT_LT(message.size(), 120u);
+}
+
 // nlohmann keeps the last of two equal keys silently; ringtune refuses them.
 TEST(FuzzRegressions, DuplicateKeys) {
   EXPECT_EQ(ErrorOf(R"({"tuner": {"constraints": [{"metric": "overshoot", "max": 1, "max": 2}]}})"),

@@ -186,7 +186,8 @@ nlohmann::json ParseJson(const std::string& text, const std::string& origin,
     const std::string token =
         open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
     const std::string path = scanner.Path();
-    throw ConfigError((path.empty() ? origin : path) + ": " + token +
+    // The token is clipped: a number can be as long as the text, the message must not be.
+    throw ConfigError((path.empty() ? origin : path) + ": " + Clip(token, 40) +
                       " must be a finite number (too large for a double)");
   }
 }
