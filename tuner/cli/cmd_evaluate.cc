@@ -168,21 +168,9 @@ int Run(const EvaluateOptions& o) {
   if (o.from_report.empty() && !o.stdin_mode && o.gains.empty()) {
     throw UsageError("evaluate needs --gains or --stdin");
   }
-  std::vector<std::string> inputs = InputsOf(o.config);
-  Config config;
-  if (o.from_report.empty()) {
-    config = LoadConfig(o.config, o.sets);
-  } else {
-    inputs = {o.from_report};
-    const PointReport report = ReadPointReport(o.from_report);
-    if (o.stdin_mode || !o.gains.empty()) {
-      config = ConfigFromReport(report, o.sets, nullptr);
-    } else {
-      const ReportPoint& p = SelectOnePoint(report, o.selector);
-      std::fprintf(stderr, "evaluate: %s of %s\n", p.Label().c_str(), o.from_report.c_str());
-      config = ConfigFromReport(report, o.sets, &p.gains);
-    }
-  }
+  std::vector<std::string> inputs;
+  const Config config = CommandConfig("evaluate", o.config, o.from_report, o.sets, o.selector,
+                                      !o.stdin_mode && o.gains.empty(), &inputs);
   const int threads = o.threads > 0 ? o.threads : DefaultThreads();
   const Batch batch(config);
   if (o.stdin_mode) return RunStdin(config, batch, threads);

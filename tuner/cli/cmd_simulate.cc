@@ -95,17 +95,9 @@ int Run(const SimulateOptions& o) {
   if (o.from_report.empty() && o.selector.given()) {
     throw UsageError("--point, --where and --minimise select a point of --from-report REPORT");
   }
-  std::vector<std::string> inputs = InputsOf(o.config);
-  Config config;
-  if (o.from_report.empty()) {
-    config = LoadConfig(o.config, o.sets);
-  } else {
-    inputs = {o.from_report};
-    const PointReport report = ReadPointReport(o.from_report);
-    const ReportPoint& p = SelectOnePoint(report, o.selector);
-    std::fprintf(stderr, "simulate: %s of %s\n", p.Label().c_str(), o.from_report.c_str());
-    config = ConfigFromReport(report, o.sets, &p.gains);
-  }
+  std::vector<std::string> inputs;
+  Config config = CommandConfig("simulate", o.config, o.from_report, o.sets, o.selector, true,
+                                &inputs);
   const ScenarioSpec scenario =
       o.scenario.empty() ? BaseScenario(config) : ChooseScenario(config, o.scenario);
   if (!o.csv.empty()) CheckWritable(o.csv, inputs, "--csv");

@@ -325,4 +325,20 @@ Config ConfigFromReport(const PointReport& r, const std::vector<std::string>& se
   return ParseConfig(doc.dump(), "report '" + r.path + "' config", sets);
 }
 
+Config CommandConfig(const char* command, const std::string& config,
+                     const std::string& from_report, const std::vector<std::string>& sets,
+                     const PointSelector& selector, bool select,
+                     std::vector<std::string>* inputs) {
+  if (from_report.empty()) {
+    *inputs = InputsOf(config);
+    return LoadConfig(config, sets);
+  }
+  *inputs = {from_report};
+  const PointReport report = ReadPointReport(from_report);
+  if (!select) return ConfigFromReport(report, sets, nullptr);
+  const ReportPoint& p = SelectOnePoint(report, selector);
+  std::fprintf(stderr, "%s: %s of %s\n", command, p.Label().c_str(), from_report.c_str());
+  return ConfigFromReport(report, sets, &p.gains);
+}
+
 }  // namespace ringtune

@@ -70,6 +70,15 @@ const ReportPoint& SelectOnePoint(const PointReport& report, const PointSelector
 Config ConfigFromReport(const PointReport& report, const std::vector<std::string>& sets,
                         const Gains* gains);
 
+/// The config of a command that takes CONFIG or --from-report REPORT (simulate, evaluate).
+/// Without a report: LoadConfig(config, sets), and `inputs` is the config's file. With one:
+/// the report's config with `sets`, and `inputs` is the report; if `select`, its gains are
+/// those of the point the selector picks, announced on stderr as "COMMAND: POINT of REPORT".
+Config CommandConfig(const char* command, const std::string& config,
+                     const std::string& from_report, const std::vector<std::string>& sets,
+                     const PointSelector& selector, bool select,
+                     std::vector<std::string>* inputs);
+
 /// "mu1=..,mu2=..,k=..,k2=..,k3=..,vref_max=.." with every value the shortest text that reads
 /// back to the same double (vref_max=null: no cap), as --gains reads it.
 std::string GainsListText(const Gains& g);
