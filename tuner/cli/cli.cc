@@ -15,6 +15,7 @@
 #include "ringtune/config/config.h"
 #include "ringtune/config/errors.h"
 #include "ringtune/config/version.h"
+#include "ringtune/eval/distributor.h"
 
 namespace ringtune {
 
@@ -117,26 +118,114 @@ std::string Suggestion(CLI::App* app, int argc, char** argv) {
 
 }  // namespace
 
-int RunCli(int argc, char** argv) {
-  CLI::App app{"ringtune: gain tuning for ring-formation flight control"};
+namespace {
+CliRuntime g_runtime;
+
+/// A failure of the writing rank, passed on to the others (OnWriter): exit with its status.
+struct RankError {
+  int status;
+};
+}  // namespace
+
+Distributor* CliDistributor() { return g_runtime.distributor; }
+
+bool IsWriter() { return g_runtime.distributor == nullptr || g_runtime.distributor->rank() == 0; }
+
+void AddRanksPerRunOption(CLI::App* cmd, int* ranks_per_run) {
+  if (g_runtime.distributor == nullptr) return;
+  cmd->add_option("--ranks-per-run", *ranks_per_run,
+                  "MPI ranks per independent run (a compare family, a block of candidates); "
+                  "default: as many groups as runs, the ranks split evenly")
+      ->check(CLI::Range(1, 1 << 20));
+}
+
+void ApplyRanksPerRun(int ranks_per_run) {
+  if (g_runtime.set_ranks_per_run) g_runtime.set_ranks_per_run(ranks_per_run);
+}
+
+int StatusOfError(const std::exception_ptr& error, bool print) {
+  const char* program = g_runtime.program;
+  auto say = [&](const std::string& text) {
+    if (print) std::fprintf(stderr, "%s: %s\n", program, text.c_str());
+  };
+  try {
+    std::rethrow_exception(error);
+  } catch (const RankError& e) {
+    return e.status;  // the writing rank printed the message
+  } catch (const ConfigError& e) {
+    say(std::string("config error: ") + e.what());
+    return kExitUsage;
+  } catch (const IoError& e) {
+    say(e.what());
+    return kExitFailure;
+  } catch (const Error& e) {  // OutputError, ResumeError: refused before anything was written
+    say(e.what());
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    say(e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    say(std::string("internal error: ") + e.what());
+    return kExitFailure;
+  }
+}
+
+void OnWriter(const std::function<void()>& f) {
+  Distributor* d = g_runtime.distributor;
+  if (d == nullptr) {
+    f();
+    return;
+  }
+  if (d->rank() == 0) {
+    try {
+      f();
+    } catch (...) {
+      d->Broadcast(std::to_string(StatusOfError(std::current_exception(), false)));
+      throw;
+    }
+    d->Broadcast("0");
+    return;
+  }
+  const int status = std::stoi(d->Broadcast(""));
+  if (status != 0) throw RankError{status};
+}
+
+std::string FromWriter(const std::string& text) {
+  return g_runtime.distributor == nullptr ? text : g_runtime.distributor->Broadcast(text);
+}
+
+namespace {
+std::string mpi_title(const CliRuntime& runtime) {
+  return runtime.distributor == nullptr
+             ? "ringtune: gain tuning for ring-formation flight control"
+             : "ringtune-mpi: ringtune's evaluate, tune, compare and sanity over MPI ranks "
+               "(results identical to ringtune's)";
+}
+}  // namespace
+
+int RunCli(int argc, char** argv, const CliRuntime& runtime) {
+  g_runtime = runtime;
+  CLI::App app{mpi_title(runtime)};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(Version()) + " (" + GitHash() + ")");
   int status = kExitOk;
-  AddSimulateCommand(&app, &status);
+  // ringtune-mpi has the commands that evaluate batches; the others have nothing to share out.
+  const bool mpi = runtime.distributor != nullptr;
+  if (!mpi) AddSimulateCommand(&app, &status);
   AddEvaluateCommand(&app, &status);
   AddTuneCommand(&app, &status);
-  AddPlotCommand(&app, &status);
+  if (!mpi) AddPlotCommand(&app, &status);
   AddCompareCommand(&app, &status);
   AddSanityCommand(&app, &status);
-  AddPickCommand(&app, &status);
-  AddConfigCommand(&app, &status);
+  if (!mpi) AddPickCommand(&app, &status);
+  if (!mpi) AddConfigCommand(&app, &status);
 
   try {
     app.parse(argc, argv);
     // Every command's stdout is checked: a full disk or a closed pipe is a failure, not a
     // silent success.
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      std::fprintf(stderr, "ringtune: cannot write to stdout%s\n",
+      std::fprintf(stderr, "%s: cannot write to stdout%s\n", g_runtime.program,
                    errno != 0 ? (std::string(": ") + std::strerror(errno)).c_str() : "");
       return kExitFailure;
     }
@@ -149,25 +238,12 @@ int RunCli(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     const std::string hint = Suggestion(&app, argc, argv);
-    std::fprintf(stderr, "ringtune: %s\n%sRun 'ringtune --help' for usage.\n",
+    std::fprintf(stderr, "%s: %s\n%sRun '%s --help' for usage.\n", g_runtime.program,
                  hint.empty() ? e.what() : hint.c_str(),
-                 hint.empty() ? "" : (std::string(e.what()) + "\n").c_str());
+                 hint.empty() ? "" : (std::string(e.what()) + "\n").c_str(), g_runtime.program);
     return kExitUsage;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "ringtune: config error: %s\n", e.what());
-    return kExitUsage;
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "ringtune: %s\n", e.what());
-    return kExitFailure;
-  } catch (const Error& e) {  // OutputError, ResumeError: refused before anything was written
-    std::fprintf(stderr, "ringtune: %s\n", e.what());
-    return kExitUsage;
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "ringtune: %s\n", e.what());
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ringtune: internal error: %s\n", e.what());
-    return kExitFailure;
+  } catch (...) {
+    return StatusOfError(std::current_exception(), true);
   }
 }
 

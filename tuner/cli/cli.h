@@ -6,13 +6,26 @@
 // the journal kept).
 #pragma once
 
+#include <functional>
+
 namespace ringtune {
+
+class Distributor;
 
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitInterrupted = 130;  ///< tune stopped by SIGINT (128 + the signal in general)
 
-int RunCli(int argc, char** argv);
+/// What ringtune-mpi (tuner/mpi/main.cc) hands the command line: the world's ranks. Then
+/// evaluate, tune, compare and sanity run in lockstep on every rank, rank 0 alone reads stdin
+/// and writes files, and --ranks-per-run is accepted.
+struct CliRuntime {
+  Distributor* distributor = nullptr;            ///< null: ringtune, one process
+  std::function<void(int)> set_ranks_per_run;    ///< --ranks-per-run K (0: automatic)
+  const char* program = "ringtune";              ///< the name in messages
+};
+
+int RunCli(int argc, char** argv, const CliRuntime& runtime = {});
 
 }  // namespace ringtune

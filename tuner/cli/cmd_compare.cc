@@ -20,18 +20,24 @@ namespace ringtune {
 namespace {
 
 int Run(const SearchRunOptions& o) {
+  ApplyRanksPerRun(o.ranks_per_run);
   const Config config = LoadSearchConfig(o);
-  if (o.out.empty()) EnsureResultsDirectory();
   const std::string out =
       o.out.empty() ? "results/" + SafeStem(config.name) + "-compare.json" : o.out;
-  CheckWritable(out, InputsOf(o.config), "--out");
+  OnWriter([&] {
+    if (o.out.empty()) EnsureResultsDirectory();
+    CheckWritable(out, InputsOf(o.config), "--out");
+  });
   TuneOptions options;
   options.threads = ThreadsOf(o);
+  options.distributor = CliDistributor();
+  // Under MPI, rank 0 tells of the families it tunes itself (the others are replayed).
   const CompareSummary summary =
       Compare(config, options, [](const Config& fc, const char* family) {
         std::fprintf(stderr, "compare: tuning the %s family (budget %ld, seed %ld)...\n", family,
                      fc.tuner.budget, fc.tuner.seed);
       });
+  if (!IsWriter()) return kExitOk;
   for (const FamilySummary& f : summary.families) {
     std::fprintf(stderr, "compare: %s: %ld evaluations, %zu front points, HV %.6g\n",
                  f.name.c_str(), f.tuned.evaluations, f.tuned.front.size(),

@@ -13,6 +13,7 @@
 #include "ringtune/config/config.h"
 #include "ringtune/config/json.h"
 #include "ringtune/eval/batch.h"
+#include "ringtune/eval/distributor.h"
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/report/report.h"
 #include "tuner/cli/cli.h"
@@ -84,6 +85,7 @@ struct EvaluateOptions {
   int threads = 0;
   std::string json;
   bool stdin_mode = false;
+  int ranks_per_run = 0;
 };
 
 /// Reads one line (without its '\n') of at most `max` bytes; a longer line is read to its
@@ -113,11 +115,41 @@ void PutLine(const std::string& text) {
   }
 }
 
+/// Evaluate(), over ringtune-mpi's ranks when there are some.
+Evaluation EvaluateHere(const Batch& batch, const AggregationSpec& aggregation, const Gains& g,
+                        int threads) {
+  Distributor* d = CliDistributor();
+  return d != nullptr ? d->Evaluate(batch, aggregation, g, threads, nullptr)
+                      : Evaluate(batch, aggregation, g, threads);
+}
+
 int RunStdin(const Config& config, const Batch& batch, int threads) {
   std::string line;
   bool too_long = false;
   long n = 0;
-  while (ReadLine(stdin, &line, kMaxJsonInputBytes, &too_long)) {
+  for (;;) {
+    // The writer reads; under MPI every rank gets the line ("D" + line, "L" for one too long,
+    // "Z0" at the end of the input, "Z1" on a read error) and evaluates it with the others.
+    std::string message;
+    if (IsWriter()) {
+      if (ReadLine(stdin, &line, kMaxJsonInputBytes, &too_long)) {
+        message = too_long ? "L" : "D" + line;
+      } else {
+        message = std::ferror(stdin) ? "Z1" : "Z0";
+      }
+    }
+    const int read_errno = errno;
+    if (CliDistributor() != nullptr) {
+      message = FromWriter(message);
+      too_long = message[0] == 'L';
+      line = message[0] == 'D' ? message.substr(1) : std::string();
+    }
+    if (message[0] == 'Z') {
+      if (message == "Z1") {
+        throw IoError(std::string("cannot read stdin: ") + std::strerror(read_errno));
+      }
+      break;
+    }
     ++n;  // physical line number, blank lines included
     if (!too_long && line.find_first_not_of(" \t\r") == std::string::npos) continue;
     nlohmann::json result;
@@ -126,13 +158,12 @@ int RunStdin(const Config& config, const Batch& batch, int threads) {
     try {
       if (too_long) throw ConfigError(where + ": longer than the limit of 64 MiB");
       const Gains g = GainsFromJsonText(line, config.gains, where);
-      result.update(EvaluationLineJson(Evaluate(batch, config.aggregation, g, threads)));
+      result.update(EvaluationLineJson(EvaluateHere(batch, config.aggregation, g, threads)));
     } catch (const ConfigError& e) {
       result["error"] = e.what();
     }
-    PutLine(result.dump() + "\n");
+    if (IsWriter()) PutLine(result.dump() + "\n");
   }
-  if (std::ferror(stdin)) throw IoError(std::string("cannot read stdin: ") + std::strerror(errno));
   return kExitOk;
 }
 
@@ -150,6 +181,7 @@ Gains ParseGainsOption(const std::string& text, const Gains& base) {
 }
 
 int Run(const EvaluateOptions& o) {
+  ApplyRanksPerRun(o.ranks_per_run);
   if (o.stdin_mode && !o.gains.empty()) throw UsageError("--stdin and --gains exclude each other");
   if (!o.from_report.empty() && !o.config.empty()) {
     throw UsageError("--from-report takes the config from the report; drop CONFIG '" + o.config +
@@ -176,8 +208,12 @@ int Run(const EvaluateOptions& o) {
   if (o.stdin_mode) return RunStdin(config, batch, threads);
 
   const Gains gains = o.gains.empty() ? config.gains : ParseGainsOption(o.gains, config.gains);
-  if (!o.json.empty()) CheckWritable(o.json, inputs, "--json");
-  const Evaluation e = Evaluate(batch, config.aggregation, gains, threads);
+  OnWriter([&] {
+    if (!o.json.empty()) CheckWritable(o.json, inputs, "--json");
+  });
+  const Evaluation e = EvaluateHere(batch, config.aggregation, gains, threads);
+  if (!IsWriter()) return kExitOk;
+  Distributor* d = CliDistributor();
   std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", config.name,
                          batch.size(), e.settled, e.diverged, threads)
                  .c_str(),
@@ -186,7 +222,8 @@ int Run(const EvaluateOptions& o) {
   std::fputs(AggregateTable(e, config.aggregation).c_str(), stdout);
   std::fflush(stdout);
   if (!o.json.empty()) {
-    WriteFileAtomic(o.json, EvaluateReportJson(config, batch, e).dump(2) + "\n");
+    WriteFileAtomic(o.json,
+                    EvaluateReportJson(config, batch, e, d != nullptr ? d->size() : 0).dump(2) + "\n");
   }
   return kExitOk;
 }
@@ -199,7 +236,10 @@ struct ScenariosOptions {
 
 int RunScenarios(const ScenariosOptions& o) {
   const Config config = LoadConfig(o.config, o.sets);
-  if (!o.json.empty()) CheckWritable(o.json, InputsOf(o.config), "--json");
+  OnWriter([&] {
+    if (!o.json.empty()) CheckWritable(o.json, InputsOf(o.config), "--json");
+  });
+  if (!IsWriter()) return kExitOk;
   const std::vector<ScenarioSpec> list = ResolveScenarios(config);
   std::fputs(fmt::format("{}: {} scenarios\n", config.name, list.size()).c_str(), stdout);
   std::fputs(ScenarioTable(list).c_str(), stdout);
@@ -225,6 +265,7 @@ void AddEvaluateCommand(CLI::App* app, int* status) {
   cmd->add_option("--json", o->json, "Write aggregate and per-scenario metrics to this file");
   cmd->add_flag("--stdin", o->stdin_mode,
                 "Read one JSON object of gains per line, write one JSON result per line");
+  AddRanksPerRunOption(cmd, &o->ranks_per_run);
   cmd->callback([o, status]() { *status = Run(*o); });
 
   auto so = std::make_shared<ScenariosOptions>();

@@ -30,21 +30,28 @@ struct SanityOptions {
   std::string junit;
   int threads = 0;
   int digits = kFullPrecision;
+  int ranks_per_run = 0;
 };
 
 int Run(const SanityOptions& o) {
+  ApplyRanksPerRun(o.ranks_per_run);
   const Config config = LoadConfig(o.config, o.sets);
   const std::vector<std::string> inputs = InputsOf(o.config);
-  if (!o.out.empty()) CheckWritable(o.out, inputs, "--out");
-  if (!o.junit.empty()) {
-    if (o.junit == o.out) throw OutputError("--junit and --out name the same file '" + o.out + "'");
-    std::vector<std::string> others = inputs;
-    if (!o.out.empty()) others.push_back(o.out);
-    CheckWritable(o.junit, others, "--junit");
-  }
+  OnWriter([&] {
+    if (!o.out.empty()) CheckWritable(o.out, inputs, "--out");
+    if (!o.junit.empty()) {
+      if (o.junit == o.out) throw OutputError("--junit and --out name the same file '" + o.out + "'");
+      std::vector<std::string> others = inputs;
+      if (!o.out.empty()) others.push_back(o.out);
+      CheckWritable(o.junit, others, "--junit");
+    }
+  });
   TuneOptions options;
   options.threads = o.threads > 0 ? o.threads : DefaultThreads();
+  options.distributor = CliDistributor();
   const SanitySummary summary = Sanity(config, options);
+  // Every rank has the same checks but its own clock: rank 0's status is the job's (main.cc).
+  if (!IsWriter()) return summary.passed() ? kExitOk : kExitFailure;
   if (!o.out.empty()) WriteFileAtomic(o.out, SanityReportJson(summary).dump(2) + "\n");
   if (!o.junit.empty()) {
     WriteFileAtomic(o.junit, SanityJunitXml(summary, "ringtune.sanity." + config.name));
@@ -99,6 +106,7 @@ void AddSanityCommand(CLI::App* app, int* status) {
   cmd->add_option("--junit", o->junit, "Also write JUnit XML here: one testcase per check");
   cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, kMaxThreads));
   AddDigitsOption(cmd, &o->digits);
+  AddRanksPerRunOption(cmd, &o->ranks_per_run);
   cmd->callback([o, status]() { *status = Run(*o); });
 }
 

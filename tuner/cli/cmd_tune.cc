@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "ringtune/eval/batch.h"
+#include "ringtune/eval/distributor.h"
 #include "ringtune/report/report.h"
 #include "ringtune/tune/tune.h"
 #include "tuner/cli/cli.h"
@@ -146,6 +147,7 @@ class Progress {
 };
 
 int Run(const TuneCommandOptions& o) {
+  ApplyRanksPerRun(o.ranks_per_run);
   const Config config = LoadSearchConfig(o);
   if (o.resume && o.out.empty()) {
     throw UsageError("--resume needs --out FILE (the journal FILE.journal is next to it)");
@@ -153,39 +155,65 @@ int Run(const TuneCommandOptions& o) {
   // Signals stop the run from here on: before the journal and before any simulation.
   StopSignals signals;
   const std::vector<std::string> inputs = InputsOf(o.config);
-  if (!o.out.empty()) CheckOutputPath(o.out, inputs, "--out");
-  const std::string out = o.out.empty() ? DefaultReportPath(config, UtcStamp()) : o.out;
-  CheckWritable(out, inputs, "--out");  // before any work
-  CheckOutputPath(out + ".journal", inputs, "journal");
+  Distributor* distributor = CliDistributor();
+  std::string out;
   const int threads = ThreadsOf(o);
 
-  // The journal header pins what a resume must match. It is locked until the run ends.
-  Journal journal(out + ".journal", JournalHeader(config), o.resume, o.force);
+  // The journal header pins what a resume must match. It is locked until the run ends. Under
+  // MPI rank 0 holds the file and the other ranks an in-memory copy of its records.
+  std::unique_ptr<Journal> journal;
+  OnWriter([&] {
+    if (!o.out.empty()) CheckOutputPath(o.out, inputs, "--out");
+    out = o.out.empty() ? DefaultReportPath(config, UtcStamp()) : o.out;
+    CheckWritable(out, inputs, "--out");  // before any work
+    CheckOutputPath(out + ".journal", inputs, "journal");
+    journal = std::make_unique<Journal>(out + ".journal", JournalHeader(config), o.resume, o.force);
+  });
+  if (distributor != nullptr) {
+    out = FromWriter(out);
+    std::string records;
+    if (IsWriter()) {
+      for (const Evaluation& e : journal->replay()) records += JournalRecordJson(e).dump() + "\n";
+    }
+    records = FromWriter(records);
+    if (!IsWriter()) {
+      const nlohmann::json header = JournalHeader(config);
+      journal = std::make_unique<Journal>(
+          out + ".journal", ParseJournalText(header.dump() + "\n" + records, header, out + ".journal"));
+    }
+  }
 
   Progress progress(config.tuner.progress_every);
   TuneOptions options;
   options.threads = threads;
-  options.journal = &journal;
+  options.journal = journal.get();
   options.stop = StopToken(&g_stop);
-  options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { progress.Update(p, r); };
+  options.distributor = distributor;
+  if (IsWriter()) {
+    options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { progress.Update(p, r); };
+  }
   options.on_start = [&](const TuningProblem& p, size_t scenarios) {
     std::string objectives;
     for (const std::string& n : config.tuner.objectives) {
       objectives += (objectives.empty() ? "" : "/") + n;
     }
     const std::string resuming =
-        o.resume ? fmt::format(", resuming {} journaled evaluations", journal.replay().size())
+        o.resume ? fmt::format(", resuming {} journaled evaluations", journal->replay().size())
                  : "";
+    const std::string ranks =
+        distributor != nullptr ? fmt::format(" on each of {} ranks", distributor->size()) : "";
     std::fprintf(stderr,
-                 "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s\n"
+                 "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s%s\n"
                  "tune: best/baseline = each objective's best front value over the baseline's "
                  "(%s)\n",
                  config.name.c_str(), scenarios, p.space().dim(), p.budget(), threads,
-                 resuming.c_str(), objectives.c_str());
+                 ranks.c_str(), resuming.c_str(), objectives.c_str());
   };
 
   const TuneSummary summary = Tune(config, options);
   progress.Finish();
+  const int status = summary.partial ? StopSignals::ExitStatus() : kExitOk;
+  if (!IsWriter()) return status;
 
   WriteFileAtomic(out, TuneReportJson(summary).dump(2) + "\n");
   std::fputs(FrontTable(summary, o.digits).c_str(), stdout);
@@ -196,7 +224,7 @@ int Run(const TuneCommandOptions& o) {
              stdout);
   std::fflush(stdout);
   for (const std::string& w : summary.warnings) std::fprintf(stderr, "tune: warning: %s\n", w.c_str());
-  return summary.partial ? StopSignals::ExitStatus() : kExitOk;
+  return status;
 }
 
 }  // namespace
@@ -211,6 +239,7 @@ void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& 
   cmd->add_option("--budget", o->budget, budget_help)->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--seed", o->seed, "Seed (overrides tuner.seed)")
       ->check(CLI::Range(0L, 9007199254740992L));
+  AddRanksPerRunOption(cmd, &o->ranks_per_run);
 }
 
 Config LoadSearchConfig(const SearchRunOptions& o) {

@@ -3,6 +3,8 @@
 // (ConfigError, UsageError, IoError) and turned into exit statuses by RunCli().
 #pragma once
 
+#include <exception>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,6 +31,26 @@ inline void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
       ->type_name("PATH=VALUE");
 }
 
+class Distributor;
+/// ringtune-mpi's ranks (CliRuntime), or null in ringtune.
+Distributor* CliDistributor();
+/// True where outputs are written and stdin is read: always in ringtune, on rank 0 in
+/// ringtune-mpi.
+bool IsWriter();
+/// Runs `f` (the checks of the outputs, opening the journal) on the writing rank only, then
+/// tells every rank how it went: the writer's exception propagates there, and the other ranks
+/// throw an error with the same exit status (so every rank stops at the same point). Plain
+/// f() in ringtune.
+void OnWriter(const std::function<void()>& f);
+/// The writer's `text` on every rank (text itself in ringtune).
+std::string FromWriter(const std::string& text);
+/// The exit status RunCli gives an exception (printing its message when `print`).
+int StatusOfError(const std::exception_ptr& error, bool print);
+/// `--ranks-per-run K` on the commands of ringtune-mpi (not registered in ringtune).
+void AddRanksPerRunOption(CLI::App* cmd, int* ranks_per_run);
+/// Sets the world's group size for independent runs (0: automatic); no-op in ringtune.
+void ApplyRanksPerRun(int ranks_per_run);
+
 /// `--digits N`: significant digits in the printed tables (default: full precision).
 inline void AddDigitsOption(CLI::App* cmd, int* digits) {
   cmd->add_option("--digits", *digits,
@@ -48,8 +70,10 @@ struct SearchRunOptions {
   int threads = 0;
   long budget = 0;  ///< 0: tuner.budget
   long seed = -1;   ///< -1: tuner.seed
+  int ranks_per_run = 0;  ///< ringtune-mpi's --ranks-per-run (0: automatic)
 };
-/// Registers CONFIG, --set, --out, --threads, --budget and --seed.
+/// Registers CONFIG, --set, --out, --threads, --budget and --seed (and, in ringtune-mpi,
+/// --ranks-per-run).
 void AddSearchRunOptions(CLI::App* cmd, SearchRunOptions* o, const std::string& out_help,
                          const std::string& budget_help);
 /// Loads the config with --set applied, then --budget and --seed as typed edits.

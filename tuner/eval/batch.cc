@@ -22,26 +22,36 @@ Batch::Batch(const Config& config) : specs_(ResolveScenarios(config)) {
 void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario,
                 const ResidualSettings* residual_settings, std::vector<double>* residuals) const {
   assert(per_scenario->size() == plants_.size());
+  assert(residual_settings == nullptr ||
+         residuals->size() == plants_.size() * static_cast<size_t>(
+                                                   ResidualsPerScenario(*residual_settings)));
+  RunRange(gains, threads, 0, plants_.size(), per_scenario->data(), residual_settings,
+           residual_settings ? residuals->data() : nullptr);
+}
+
+void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last, Metrics* out,
+                     const ResidualSettings* residual_settings, double* res) const {
+  assert(first <= last && last <= plants_.size());
   assert(threads >= 1);
-  const long n = static_cast<long>(plants_.size());
-  Metrics* out = per_scenario->data();
+  const long n = static_cast<long>(last - first);
+  if (n <= 0) return;
   const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
-  assert(residual_settings == nullptr || static_cast<long>(residuals->size()) == n * per);
-  double* res = residual_settings ? residuals->data() : nullptr;
+  if (residual_settings == nullptr) res = nullptr;
   // No more threads than scenarios (or than kMaxThreads): extra ones would only cost memory.
   const int team = static_cast<int>(std::min<long>({static_cast<long>(threads), n, kMaxThreads}));
   // The one parallel loop. Each iteration owns its accumulators (the per-thread workspace,
   // on the stack) and writes only out[i] and its residual slice; nothing is reduced here.
 #pragma omp parallel for num_threads(team) schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
-    MetricsAccumulator acc(settings_[i], plants_[i].ring);
+    const size_t s = first + static_cast<size_t>(i);
+    MetricsAccumulator acc(settings_[s], plants_[s].ring);
     if (res == nullptr) {
-      out[i] = acc.Finish(Simulate(plants_[i], gains, acc));
+      out[i] = acc.Finish(Simulate(plants_[s], gains, acc));
     } else {
-      ResidualAccumulator racc(*residual_settings, plants_[i], res + i * per);
-      const SimStatus status = Simulate(plants_[i], gains, [&](const Sample& s) {
-        acc(s);
-        racc(s);
+      ResidualAccumulator racc(*residual_settings, plants_[s], res + i * per);
+      const SimStatus status = Simulate(plants_[s], gains, [&](const Sample& x) {
+        acc(x);
+        racc(x);
       });
       out[i] = acc.Finish(status);
       racc.Finish(status, out[i]);
@@ -77,13 +87,19 @@ Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, cons
     e.residuals.resize(batch.size() * batch.ResidualsPerScenario(*residual_settings));
   }
   batch.Run(gains, threads, &e.per_scenario, residual_settings, &e.residuals);
-  e.aggregate = AggregateMetrics(e.per_scenario, aggregation);
-  e.scenarios = static_cast<long>(batch.size());
-  for (const Metrics& m : e.per_scenario) {
-    e.settled += m.settled ? 1 : 0;
-    e.diverged += m.diverged ? 1 : 0;
-  }
+  FinishEvaluation(aggregation, &e);
   return e;
+}
+
+void FinishEvaluation(const AggregationSpec& aggregation, Evaluation* e) {
+  e->aggregate = AggregateMetrics(e->per_scenario, aggregation);
+  e->scenarios = static_cast<long>(e->per_scenario.size());
+  e->settled = 0;
+  e->diverged = 0;
+  for (const Metrics& m : e->per_scenario) {
+    e->settled += m.settled ? 1 : 0;
+    e->diverged += m.diverged ? 1 : 0;
+  }
 }
 
 std::vector<Evaluation> EvaluateEach(const Batch& batch, const AggregationSpec& aggregation,

@@ -126,6 +126,7 @@ nlohmann::json TuneReportJson(const TuneSummary& s) {
   r["config"] = c.resolved;
   r["seed"] = t.seed;
   r["threads"] = s.threads;
+  if (s.ranks > 0) r["ranks"] = s.ranks;
   r["evaluations"] = s.evaluations;
   r["wall_time_s"] = s.wall_time_s;
   r["objectives"] = t.objectives;
@@ -205,6 +206,7 @@ nlohmann::json CompareReportJson(const CompareSummary& s) {
   report["seed"] = s.config.tuner.seed;
   report["budget"] = s.config.tuner.budget;
   report["threads"] = s.threads;
+  if (s.ranks > 0) report["ranks"] = s.ranks;
   report["objectives"] = names;
   // Every family has the same normalisation (compare.h).
   report["normalization"] = families[1]["hypervolume"]["normalization"];
@@ -232,8 +234,10 @@ nlohmann::json EvaluationLineJson(const Evaluation& e) {
   return result;
 }
 
-nlohmann::json EvaluateReportJson(const Config& config, const Batch& batch, const Evaluation& e) {
+nlohmann::json EvaluateReportJson(const Config& config, const Batch& batch, const Evaluation& e,
+                                  int ranks) {
   nlohmann::json out;
+  if (ranks > 0) out["ranks"] = ranks;
   out["schema"] = "ringtune.evaluate/1";
   out["tool"] = ToolJson();
   out["config"] = config.resolved;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 namespace ringtune {
 
@@ -78,8 +81,16 @@ Config FamilyConfig(const Config& base, bool gradient) {
 
 namespace {
 
-ConfiguredPoint Configured(const Config& config, const Batch& batch, const Gains& g, int threads) {
-  const Evaluation e = Evaluate(batch, config.aggregation, g, threads);
+/// Evaluate(), over the distributor's ranks when there is one.
+Evaluation EvaluateOn(Distributor* d, const Batch& batch, const AggregationSpec& aggregation,
+                      const Gains& g, int threads) {
+  return d != nullptr ? d->Evaluate(batch, aggregation, g, threads, nullptr)
+                      : Evaluate(batch, aggregation, g, threads);
+}
+
+ConfiguredPoint Configured(const Config& config, const Batch& batch, const Gains& g, int threads,
+                           Distributor* d) {
+  const Evaluation e = EvaluateOn(d, batch, config.aggregation, g, threads);
   ConfiguredPoint p;
   p.gains = g;
   Evaluation scored = e;
@@ -134,7 +145,7 @@ CompareSummary Compare(
     s.scenarios = static_cast<long>(batch.size());
     const Gains& g = IsGradientFamily(s.families[k].family) ? config.compare.gradient
                                                              : config.compare.damped;
-    s.families[k].configured = Configured(config, batch, g, s.threads);
+    s.families[k].configured = Configured(config, batch, g, s.threads, options.distributor);
   }
   for (size_t i = 0; i < m; ++i) {
     std::vector<double> v;
@@ -152,21 +163,72 @@ CompareSummary Compare(
   if (any_feedforward) {
     const Config paper = FamilyConfig(config, CompareFamily::kDamped);
     const Batch batch(paper);
-    Evaluation b = Evaluate(batch, paper.aggregation, paper.tuner.baseline, s.threads);
+    Evaluation b = EvaluateOn(options.distributor, batch, paper.aggregation, paper.tuner.baseline,
+                              s.threads);
     Scoring scoring(paper.tuner);
     scoring.Score(&b);
     scoring.SetScales(b);
     paper_scales = scoring.scales();
   }
-  for (size_t k = 0; k < n; ++k) {
-    FamilySummary* f = &s.families[k];
-    const Config& fc = family_configs[k];
-    if (on_family) on_family(fc, f->name.c_str());
+  auto options_of = [&](size_t k) {
     TuneOptions o = family_options;
-    if (IsFeedForwardFamily(f->family)) o.scales = paper_scales;
-    f->tuned = Tune(fc, o);
-    BestOfFront(f, m);
-    if (f->tuned.partial) break;
+    if (IsFeedForwardFamily(s.families[k].family)) o.scales = paper_scales;
+    return o;
+  };
+  if (options.distributor == nullptr) {
+    for (size_t k = 0; k < n; ++k) {
+      FamilySummary* f = &s.families[k];
+      if (on_family) on_family(family_configs[k], f->name.c_str());
+      f->tuned = Tune(family_configs[k], options_of(k));
+      BestOfFront(f, m);
+      if (f->tuned.partial) break;
+    }
+  } else {
+    // Independent runs: family k on rank group k mod G, its evaluations journaled in memory.
+    // A rank that did not run family k replays them: the same search with every evaluation
+    // answered from the journal, so the same summary, at the cost of the search alone.
+    s.ranks = options.distributor->size();
+    std::vector<char> ran;
+    const std::vector<std::string> texts = options.distributor->RunIndependent(
+        n,
+        [&](size_t k, Distributor* group) {
+          FamilySummary* f = &s.families[k];
+          if (on_family) on_family(family_configs[k], f->name.c_str());
+          Journal memory(f->name, {});
+          TuneOptions o = options_of(k);
+          o.distributor = group;
+          o.journal = &memory;
+          f->tuned = Tune(family_configs[k], o);
+          const nlohmann::json meta = {{"wall_time_s", f->tuned.wall_time_s},
+                                       {"partial", f->tuned.partial}};
+          return meta.dump() + "\n" + memory.text();
+        },
+        &ran);
+    for (size_t k = 0; k < n; ++k) {
+      FamilySummary* f = &s.families[k];
+      if (!ran[k]) {
+        const Config& fc = family_configs[k];
+        const size_t eol = texts[k].find('\n');
+        const nlohmann::json meta = nlohmann::json::parse(texts[k].substr(0, eol));
+        const nlohmann::json header = JournalHeader(fc);
+        Journal replay(f->name, ParseJournalText(header.dump() + "\n" + texts[k].substr(eol + 1),
+                                                 header, f->name));
+        TuneOptions o = options_of(k);
+        o.journal = &replay;
+        o.distributor = nullptr;
+        o.on_evaluation = nullptr;
+        o.on_start = nullptr;
+        f->tuned = Tune(fc, o);
+        f->tuned.wall_time_s = meta.at("wall_time_s").get<double>();
+        f->tuned.replayed = 0;
+        if (meta.at("partial").get<bool>() != f->tuned.partial) {
+          throw std::logic_error("compare: the replay of family " + f->name +
+                                 " did not end as its run did");
+        }
+      }
+      f->tuned.ranks = 0;
+      BestOfFront(f, m);
+    }
   }
   for (size_t i = 0; i < m; ++i) {
     std::vector<double> v;

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "ringtune/config/config.h"
 #include "ringtune/config/errors.h"
@@ -214,11 +215,28 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
   if (!resume) Append(header);
 }
 
+Journal::Journal(const std::string& name, std::vector<Evaluation> replay)
+    : path_(name), replay_(std::move(replay)) {}
+
+nlohmann::json JournalRecordJson(const Evaluation& r) {
+  nlohmann::json j = {{"id", r.id},
+                      {"gains", GainsJson(r.gains)},
+                      {"aggregate", r.aggregate},
+                      {"settled", r.settled},
+                      {"diverged", r.diverged}};
+  if (!r.residuals.empty()) j["residuals"] = r.residuals;
+  return j;
+}
+
 Journal::~Journal() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
 void Journal::Append(const nlohmann::json& record) {
+  if (file_ == nullptr) {
+    text_ += record.dump() + "\n";
+    return;
+  }
   const std::string line = record.dump() + "\n";
   if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0 ||
       ::fsync(fileno(file_)) != 0) {

@@ -73,16 +73,6 @@ std::vector<double> Scoring::Normalized(const std::vector<double>& objectives) c
 
 namespace {
 
-nlohmann::json RecordJson(const Evaluation& r) {
-  nlohmann::json j = {{"id", r.id},
-                      {"gains", GainsJson(r.gains)},
-                      {"aggregate", r.aggregate},
-                      {"settled", r.settled},
-                      {"diverged", r.diverged}};
-  if (!r.residuals.empty()) j["residuals"] = r.residuals;
-  return j;
-}
-
 bool SameBits(const Gains& a, const Gains& b) {
   for (int i = 0; i < kNumGains; ++i) {
     const double x = GainAt(a, i), y = GainAt(b, i);
@@ -106,18 +96,21 @@ std::vector<double> DecisionVector(const Gains& g) {
 }  // namespace
 
 TuningProblem::TuningProblem(const Config& config, const Batch& batch, int threads,
-                             Journal* journal)
+                             Journal* journal, Distributor* distributor)
     : TuningProblem(
           config,
-          [&batch, &config, threads](const Gains& g, bool want_residuals) {
+          [&batch, &config, threads, distributor](const Gains& g, bool want_residuals) {
             const ResidualSettings rs = ResidualSettingsOf(config.tuner.ceres);
-            return ringtune::Evaluate(batch, config.aggregation, g, threads,
-                                      want_residuals ? &rs : nullptr);
+            const ResidualSettings* r = want_residuals ? &rs : nullptr;
+            return distributor != nullptr
+                       ? distributor->Evaluate(batch, config.aggregation, g, threads, r)
+                       : ringtune::Evaluate(batch, config.aggregation, g, threads, r);
           },
           static_cast<long>(batch.size()) *
               batch.ResidualsPerScenario(ResidualSettingsOf(config.tuner.ceres)),
           threads, journal) {
   batch_ = &batch;
+  distributor_ = distributor;
 }
 
 TuningProblem::TuningProblem(const Config& config, Evaluator evaluator, long residual_count,
@@ -164,11 +157,14 @@ std::vector<Evaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& li
   }
   std::vector<Evaluation> computed;
   const long n = static_cast<long>(todo.size());
-  if (batch_ != nullptr && n > 1 && threads_ > 1 && !stop_.requested()) {
+  const bool parallel = threads_ > 1 || (distributor_ != nullptr && distributor_->size() > 1);
+  if (batch_ != nullptr && n > 1 && parallel && !StopRequested()) {
     std::vector<Gains> fresh;
     fresh.reserve(todo.size());
     for (size_t i : todo) fresh.push_back(list[i]);
-    computed = EvaluateEach(*batch_, config_.aggregation, fresh, threads_);
+    computed = distributor_ != nullptr
+                   ? distributor_->EvaluateEach(*batch_, config_.aggregation, fresh, threads_)
+                   : EvaluateEach(*batch_, config_.aggregation, fresh, threads_);
   } else {
     todo.clear();  // one at a time, through Evaluate()
   }
@@ -182,9 +178,14 @@ std::vector<Evaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& li
   return out;
 }
 
+bool TuningProblem::StopRequested() {
+  const bool local = stop_.requested();
+  return distributor_ != nullptr ? distributor_->Any(local) : local;
+}
+
 Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
                                        Evaluation* computed) {
-  if (stop_.requested()) throw StopRequest{StopReason::kInterrupted};
+  if (StopRequested()) throw StopRequest{StopReason::kInterrupted};
   if (next_id_ >= budget()) throw StopRequest{StopReason::kBudget};
 
   // The exact cache: the same bits give the same evaluation.
@@ -228,7 +229,7 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
   r.gains = gains;
   scoring_.Score(&r);
   if (!want_residuals) r.residuals.clear();
-  if (journal_ != nullptr && !replayed) journal_->Append(RecordJson(r));
+  if (journal_ != nullptr && !replayed) journal_->Append(JournalRecordJson(r));
   ++next_id_;
   {
     Evaluation compact = r;

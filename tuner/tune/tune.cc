@@ -297,7 +297,7 @@ TuneSummary Tune(const Config& config, const TuneOptions& options) {
   const int threads = options.threads > 0 ? options.threads : DefaultThreads();
   const Batch batch(config);
   const auto t0 = std::chrono::steady_clock::now();
-  TuningProblem problem(config, batch, threads, options.journal);
+  TuningProblem problem(config, batch, threads, options.journal, options.distributor);
   if (!options.scales.empty()) problem.SetScales(options.scales);
   problem.set_stop_token(options.stop);
   problem.on_evaluation = options.on_evaluation;
@@ -305,7 +305,9 @@ TuneSummary Tune(const Config& config, const TuneOptions& options) {
   TuneOutcome outcome = RunTune(&problem);
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return Summarize(problem, outcome, threads);
+  TuneSummary s = Summarize(problem, outcome, threads);
+  if (options.distributor != nullptr) s.ranks = options.distributor->size();
+  return s;
 }
 
 nlohmann::json JournalHeader(const Config& config) {

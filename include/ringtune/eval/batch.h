@@ -35,6 +35,13 @@ class Batch {
            const ResidualSettings* residual_settings = nullptr,
            std::vector<double>* residuals = nullptr) const;
 
+  /// Run() of scenarios [first, last) only (an MPI rank's slice): scenario first + i into
+  /// out[i] and its residuals into residuals[i * ResidualsPerScenario() ...] (with
+  /// `residual_settings`). Each scenario's result is bit-identical to Run()'s.
+  void RunRange(const Gains& gains, int threads, size_t first, size_t last, Metrics* out,
+                const ResidualSettings* residual_settings = nullptr,
+                double* residuals = nullptr) const;
+
   /// Residuals per scenario (all scenarios share the sim settings).
   int ResidualsPerScenario(const ResidualSettings& rs) const {
     return ResidualCount(rs, plants_.front().sim);
@@ -74,7 +81,11 @@ double TunerMetricValue(const Evaluation& e, int index);
 std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
                                      const AggregationSpec& aggregation);
 
-/// Run() then AggregateMetrics().
+/// Fills e->aggregate (AggregateMetrics), e->scenarios, e->settled and e->diverged from
+/// e->per_scenario: the reduction every evaluation ends with, on one thread, in scenario order.
+void FinishEvaluation(const AggregationSpec& aggregation, Evaluation* e);
+
+/// Run() then FinishEvaluation().
 Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
                     int threads, const ResidualSettings* residual_settings = nullptr);
 

@@ -36,9 +36,10 @@ nlohmann::json MetricsJson(const Metrics& m);
 nlohmann::json TuneReportJson(const TuneSummary& summary);
 /// The comparison report ("ringtune.compare/1").
 nlohmann::json CompareReportJson(const CompareSummary& summary);
-/// One gains vector over a batch ("ringtune.evaluate/1"), with per-scenario metrics.
+/// One gains vector over a batch ("ringtune.evaluate/1"), with per-scenario metrics; `ranks`
+/// > 0 (ringtune-mpi) adds "ranks". Tune, compare and sanity reports carry their summary's.
 nlohmann::json EvaluateReportJson(const Config& config, const Batch& batch,
-                                  const Evaluation& evaluation);
+                                  const Evaluation& evaluation, int ranks = 0);
 /// One line of `evaluate --stdin`: gains, aggregate, settled, diverged.
 nlohmann::json EvaluationLineJson(const Evaluation& evaluation);
 /// One simulated scenario ("ringtune.simulate/1").

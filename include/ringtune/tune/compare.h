@@ -51,6 +51,7 @@ struct FamilySummary {
 struct CompareSummary {
   Config config;                          ///< the base config
   int threads = 1;
+  int ranks = 0;                          ///< MPI ranks (0: not a distributed run; not reported)
   long scenarios = 0;                     ///< the batch size
   std::vector<FamilySummary> families;    ///< in compare.families order
   /// Verdicts (WinnerOf: an index into families, kVerdictTie or kVerdictNoneFeasible).
@@ -70,7 +71,11 @@ Config FamilyConfig(const Config& base, CompareFamily family);
 Config FamilyConfig(const Config& base, bool gradient);
 
 /// Runs the comparison. options.stop and options.on_evaluation apply to both tuning runs;
-/// options.journal must be null. `on_family` (optional) is told when a family starts.
+/// options.journal must be null. `on_family` (optional) is told when a family starts. With
+/// options.distributor, the families' searches are independent runs (Distributor::
+/// RunIndependent): family k is tuned on rank group k mod G, and the other ranks rebuild its
+/// summary by replaying its evaluations, so every rank ends with the same summary as a run
+/// without a distributor.
 CompareSummary Compare(const Config& config, const TuneOptions& options = {},
                        const std::function<void(const Config& family_config, const char* name)>&
                            on_family = {});

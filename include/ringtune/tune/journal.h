@@ -24,6 +24,10 @@ std::vector<Evaluation> ParseJournalText(const std::string& text, const nlohmann
 
 /// One JSON line per finished evaluation, flushed (and fsync'ed) as it is written. A truncated
 /// last line (a kill mid-write) is dropped on replay.
+/// The journal line of a finished evaluation: {"id", "gains", "aggregate", "settled",
+/// "diverged"[, "residuals"]}.
+nlohmann::json JournalRecordJson(const Evaluation& e);
+
 class Journal {
  public:
   /// Opens `path` and holds an exclusive lock (flock) on it until destroyed: a second run on
@@ -33,6 +37,10 @@ class Journal {
   /// existing non-empty journal unless `force`. A symlink or a file that is not regular is
   /// refused (OutputError). IoError if the file cannot be read or written.
   Journal(const std::string& path, const nlohmann::json& header, bool resume, bool force = false);
+  /// An in-memory journal named `name`, replaying `replay`: Append() keeps each line in
+  /// text() instead of a file. The other ranks of an MPI run hold one (rank 0 holds the file),
+  /// and so does a compare family's run on a rank group (its text goes to the other ranks).
+  Journal(const std::string& name, std::vector<Evaluation> replay);
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
@@ -43,8 +51,11 @@ class Journal {
   /// ResumeError naming its line, never a crash or a silent value.
   const std::vector<Evaluation>& replay() const { return replay_; }
   void Append(const nlohmann::json& record);
+  /// An in-memory journal's lines (every Append, in order, each ending in '\n').
+  const std::string& text() const { return text_; }
 
  private:
+  std::string text_;
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<Evaluation> replay_;

@@ -24,6 +24,7 @@
 
 #include "ringtune/config/config.h"
 #include "ringtune/eval/batch.h"
+#include "ringtune/eval/distributor.h"
 #include "ringtune/tune/journal.h"
 #include "ringtune/tune/pareto.h"
 #include "ringtune/tune/space.h"
@@ -68,8 +69,10 @@ class Scoring {
 
 class TuningProblem {
  public:
-  /// Evaluates over `batch` on `threads` threads.
-  TuningProblem(const Config& config, const Batch& batch, int threads, Journal* journal);
+  /// Evaluates over `batch` on `threads` threads; with a `distributor`, over its ranks (every
+  /// rank then runs this problem in lockstep, see ringtune/eval/distributor.h).
+  TuningProblem(const Config& config, const Batch& batch, int threads, Journal* journal,
+                Distributor* distributor = nullptr);
   /// Evaluates with `evaluator`, whose residual vectors have `residual_count` entries.
   TuningProblem(const Config& config, Evaluator evaluator, long residual_count, int threads,
                 Journal* journal);
@@ -94,7 +97,8 @@ class TuningProblem {
   /// only before the first evaluation (compare: one normalisation for every family).
   void SetScales(const std::vector<double>& scales) { scoring_.SetScales(scales); }
 
-  /// Asks for a stop before the next evaluation once the token is set.
+  /// Asks for a stop before the next evaluation once the token is set (on any rank, with a
+  /// distributor: the ranks agree before each evaluation, so all stop at the same one).
   void set_stop_token(StopToken token) { stop_ = token; }
 
   /// Scores gains over the batch. Each new gains vector is one evaluation: counted, archived,
@@ -137,10 +141,13 @@ class TuningProblem {
   static GainsKey KeyOf(const Gains& gains);
   /// Evaluate(), with the simulation already done when `computed` is not null.
   Evaluation EvaluateWith(const Gains& gains, bool want_residuals, Evaluation* computed);
+  /// The stop token, agreed over the distributor's ranks when there is one.
+  bool StopRequested();
 
   const Config& config_;
   Evaluator evaluator_;
   const Batch* batch_ = nullptr;  ///< the batch, for EvaluateMany's parallel candidates
+  Distributor* distributor_ = nullptr;  ///< null: this process alone
   long residual_count_;
   int threads_;
   Journal* journal_;

@@ -32,6 +32,10 @@ struct TuneOptions {
   std::function<void(const TuningProblem&, size_t scenarios)> on_start;
   /// Called after every evaluation (e.g. a progress line).
   std::function<void(const TuningProblem&, const Evaluation&)> on_evaluation;
+  /// With a distributor (ringtune-mpi), every rank runs the search in lockstep and each
+  /// evaluation is shared out over the ranks (ringtune/eval/distributor.h); the summary is the
+  /// same on every rank and, but for wall_time_s and ranks, the same as without.
+  Distributor* distributor = nullptr;
 };
 
 /// What the drivers did on a problem.
@@ -57,6 +61,7 @@ struct TuneSummary {
   long evaluations = 0;
   long replayed = 0;               ///< of which replayed from a journal
   double wall_time_s = 0.0;
+  int ranks = 0;                   ///< MPI ranks of a distributed run (0: not one; not reported)
   bool partial = false;
   StopReason stop = StopReason::kNone;
   Evaluation baseline;             ///< tuner.baseline on the batch (not counted)
