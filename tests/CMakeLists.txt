@@ -37,6 +37,16 @@ ringtune_test_executable(ringtune_report_tests "report_*.cc" ringtune::report)
 ringtune_test_executable(ringtune_cli_tests "cli_*.cc" nlohmann_json::nlohmann_json)
 ringtune_test_executable(ringtune_integration_tests "integration_*.cc" ringtune::ringtune)
 
+# ringtune-mpi against ringtune (mpirun with 1, 2 and 3 ranks, oversubscribed). With
+# RINGTUNE_MPI=OFF there is no ringtune-mpi and so no Mpi* test: .ci/run configures with
+# RINGTUNE_MPI=ON, which fails the configure when OpenMPI is missing.
+if(RINGTUNE_MPI)
+  ringtune_test_executable(ringtune_mpi_tests "mpi_*.cc" nlohmann_json::nlohmann_json)
+  target_compile_definitions(ringtune_mpi_tests PRIVATE
+    RINGTUNE_MPI_BIN="$<TARGET_FILE:ringtune-mpi>" RINGTUNE_MPIEXEC="${RINGTUNE_MPIEXEC}")
+  add_dependencies(ringtune_mpi_tests ringtune-mpi)
+endif()
+
 # Install, then build and run the C++ example against the installed package, out of tree.
 add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
