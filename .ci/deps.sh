@@ -18,6 +18,7 @@ PACKAGES=(
   python3-optuna python3-numpy  # bench/peer_hv.py: search quality against Optuna's NSGA-II
   python3-dev pybind11-dev python3-pytest  # python/: the ringtune Python package and its tests
   clang libclang-rt-14-dev libomp-dev  # fuzz: clang, libFuzzer, LLVM OpenMP (tests/fuzz)
+  libopenmpi-dev openmpi-bin  # ringtune-mpi (tuner/mpi/) and its tests, mpirun
 )
 
 export DEBIAN_FRONTEND=noninteractive

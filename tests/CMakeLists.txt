@@ -45,6 +45,13 @@ if(RINGTUNE_MPI)
   target_compile_definitions(ringtune_mpi_tests PRIVATE
     RINGTUNE_MPI_BIN="$<TARGET_FILE:ringtune-mpi>" RINGTUNE_MPIEXEC="${RINGTUNE_MPIEXEC}")
   add_dependencies(ringtune_mpi_tests ringtune-mpi)
+  # The scaling script at a toy size: it fails if the output lines differ between rank counts.
+  add_test(NAME Bench.MpiScalingSmoke
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/mpi_scaling.py
+            --ringtune-mpi $<TARGET_FILE:ringtune-mpi> --mpirun ${RINGTUNE_MPIEXEC}
+            --ranks 1 2 3 --scenarios 6 --evaluations 3 --repeats 1 --tune-budget 8)
+  set_tests_properties(Bench.MpiScalingSmoke PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "per-scenario cost at 1 rank: [0-9.]+ ms")
 endif()
 
 # Install, then build and run the C++ example against the installed package, out of tree.
