@@ -230,9 +230,9 @@ TEST(MpiFaults, AKilledRankAbortsTheJobTheJournalKeepsItsRecordsAndResumes) {
   const std::string dir = ScratchDir("mpi-kill");
   const std::string args = "tune " + kSmall + " --budget 400 --out " + dir + "/r.json";
   // SIGKILL to rank 1 (found by OpenMPI's OMPI_COMM_WORLD_RANK in its environment) once 11
-  // evaluations are journaled.
+  // evaluations are journaled. Only this job's ranks: their command line holds `dir`.
   const std::string kill_rank_1 =
-      "for q in $(pgrep -f ringtune-mpi); do if tr '\\0' '\\n' < /proc/$q/environ 2>/dev/null "
+      "for q in $(pgrep -f 'ringtune-mpi.*" + dir + "'); do if tr '\\0' '\\n' < /proc/$q/environ 2>/dev/null "
       "| grep -qx OMPI_COMM_WORLD_RANK=1; then kill -9 $q; fi; done";
   const std::string cmd = "(" + MpiCommand(3, args) + " >" + dir + "/out 2>" + dir +
                           "/err & p=$!; " + WaitForJournal(dir + "/r.json.journal", 12) +
