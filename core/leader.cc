@@ -31,10 +31,10 @@ Mat3 RotationFrom(double cg, double sg, double cc, double sc) {
 }  // namespace
 
 LeaderModel::LeaderModel(const LeaderParams& params) : params_(params) {
-  cos_gamma0_ = std::cos(params_.gamma0);
-  sin_gamma0_ = std::sin(params_.gamma0);
-  cos_chi0_ = std::cos(params_.chi0);
-  sin_chi0_ = std::sin(params_.chi0);
+  cos_gamma0_ = lane::Cos(params_.gamma0);
+  sin_gamma0_ = lane::Sin(params_.gamma0);
+  cos_chi0_ = lane::Cos(params_.chi0);
+  sin_chi0_ = lane::Sin(params_.chi0);
   rotation0_ = LeaderRotation(params_.gamma0, params_.chi0);
   velocity0_ = params_.speed * rotation0_.col(0);
   if (params_.kind != LeaderKind::kSturn) return;
@@ -78,7 +78,7 @@ LeaderState LeaderModel::Eval(double t) const {
       const double w = lp.turn_rate;
       s.gamma = lp.gamma0;
       s.chi = lp.chi0 + w * t;
-      const double cc = std::cos(s.chi), sc = std::sin(s.chi);
+      const double cc = lane::Cos(s.chi), sc = lane::Sin(s.chi);
       s.R = RotationFrom(cos_gamma0_, sin_gamma0_, cc, sc);
       s.v = lp.speed * s.R.col(0);
       const double vh = lp.speed * cos_gamma0_;  // horizontal speed
@@ -89,8 +89,8 @@ LeaderState LeaderModel::Eval(double t) const {
         // sin(a+wt) - sin(a) = 2 cos(a + wt/2) sin(wt/2), cos(a) - cos(a+wt) = 2 sin(a + wt/2)
         // sin(wt/2): no cancellation at small rates.
         const double mid = lp.chi0 + 0.5 * w * t;
-        const double chord = 2.0 * std::sin(0.5 * w * t) / w;
-        s.p = lp.position + Vec3(vh * std::cos(mid) * chord, vh * std::sin(mid) * chord,
+        const double chord = 2.0 * lane::Sin(0.5 * w * t) / w;
+        s.p = lp.position + Vec3(vh * lane::Cos(mid) * chord, vh * lane::Sin(mid) * chord,
                                  s.v.z() * t);
       }
       s.a = Vec3(-vh * w * sc, vh * w * cc, 0.0);
@@ -101,9 +101,9 @@ LeaderState LeaderModel::Eval(double t) const {
       const double w = 2.0 * M_PI / lp.period;
       const double th = w * t;
       s.gamma = 0.0;
-      s.chi = lp.chi0 + lp.amplitude * std::sin(th);
-      const double chidot = lp.amplitude * w * std::cos(th);
-      const double cc = std::cos(s.chi), sc = std::sin(s.chi);
+      s.chi = lp.chi0 + lp.amplitude * lane::Sin(th);
+      const double chidot = lp.amplitude * w * lane::Cos(th);
+      const double cc = lane::Cos(s.chi), sc = lane::Sin(s.chi);
       s.R = RotationFrom(1.0, 0.0, cc, sc);  // LeaderRotation(0, chi)
       s.v = Vec3(lp.speed * cc, lp.speed * sc, 0.0);
       s.a = Vec3(-lp.speed * sc * chidot, lp.speed * cc * chidot, 0.0);
@@ -112,7 +112,7 @@ LeaderState LeaderModel::Eval(double t) const {
       double c_int = bessel_[0] * t;
       double s_int = 0.0;
       // sin(n th), cos(n th) by the Chebyshev recurrence.
-      const double c1 = std::cos(th), s1 = std::sin(th);
+      const double c1 = lane::Cos(th), s1 = lane::Sin(th);
       double cn = c1, sn = s1;  // n = 1
       for (int n = 1; n < terms_; ++n) {
         if (n % 2 == 0) {

@@ -33,7 +33,7 @@ void ResidualAccumulator::operator()(const Sample& s) {
   if (s.k % stride_ == 0) {
     const long j = s.k / stride_;
     if (j < k_count_) {
-      const double desired = e0_ * std::exp(-s.t / rs_.decay_time);
+      const double desired = e0_ * lane::Exp(-s.t / rs_.decay_time);
       out_[j] = rs_.weight_tracking * std::max(0.0, s.ring_error - desired) /
                 (radius_ * std::sqrt(static_cast<double>(k_count_)));
     }

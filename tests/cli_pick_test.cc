@@ -7,6 +7,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -292,11 +293,22 @@ TEST(CliPick, TablesShowUnitsFullPrecisionGainsAndSettledOnEveryRow) {
     EXPECT_NE(rows[i].find(" " + std::to_string(p.at("settled").get<long>()) + scenarios),
               std::string::npos)
         << rows[i];
-    // The gains as nlohmann writes them (shortest round trip), e.g. 0.5863523776365807.
+    // The gains at full precision: a token of the row reads back as the report's double
+    // exactly. (Not a string match: nlohmann's Grisu2 output is not always the shortest round
+    // trip, e.g. 3.1560535492504602 where the table prints 3.15605354925046, the same double.)
+    std::vector<double> tokens;
+    {
+      std::istringstream in(rows[i]);
+      for (std::string tok; in >> tok;) {
+        char* end = nullptr;
+        const double d = std::strtod(tok.c_str(), &end);
+        if (end != tok.c_str() && *end == '\0') tokens.push_back(d);
+      }
+    }
     for (const char* g : {"mu2", "k", "k2"}) {
-      std::string v = p.at("gains").at(g).dump();
-      if (v.size() > 2 && v.substr(v.size() - 2) == ".0") v.resize(v.size() - 2);
-      EXPECT_NE(rows[i].find(" " + v + " "), std::string::npos) << g << " " << v << "\n" << rows[i];
+      const double v = p.at("gains").at(g).get<double>();
+      EXPECT_NE(std::find(tokens.begin(), tokens.end(), v), tokens.end())
+          << g << " " << p.at("gains").at(g).dump() << "\n" << rows[i];
     }
   }
   // tune prints the same table (and its baseline row).

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ringtune/core/lane_math.h"
 #include "ringtune/core/leader.h"
 #include "ringtune/core/ring.h"
 #include "ringtune/core/types.h"
@@ -57,7 +58,7 @@ struct Disturbance {
     Vec3 w = constant;
     for (int i = 0; i < 3; ++i) {
       if (gust_amplitude[i] != 0.0)
-        w[i] += gust_amplitude[i] * std::sin(2.0 * M_PI * gust_frequency[i] * t + gust_phase[i]);
+        w[i] += gust_amplitude[i] * lane::Sin(2.0 * M_PI * gust_frequency[i] * t + gust_phase[i]);
     }
     return w;
   }
@@ -140,7 +141,7 @@ struct Outputs {
 inline double Sat(double x, double limit) { return x > limit ? limit : (x < -limit ? -limit : x); }
 
 inline double Switch(const ControllerParams& c, double s) {
-  if (c.switching == Switching::kTanh) return std::tanh(c.beta * s);
+  if (c.switching == Switching::kTanh) return lane::Tanh(c.beta * s);
   return s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
 }
 
@@ -203,7 +204,7 @@ inline void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex,
   Vec3 sw;
   if (c.switching == Switching::kTanh) {
     const double beta = c.beta;
-    for (int i = 0; i < 3; ++i) sw[i] = std::tanh(beta * s[i]);
+    for (int i = 0; i < 3; ++i) sw[i] = lane::Tanh(beta * s[i]);
   } else {
     for (int i = 0; i < 3; ++i) sw[i] = Switch(c, s[i]);
   }

@@ -36,13 +36,31 @@ struct RingResidual {
   double f2 = 0.0;        ///< q_y^2 + q_z^2 - Rr^2, m^2
 };
 
+/// R * c with each row summed left to right, (r0 c0 + r1 c1) + r2 c2: the one order the SIMD
+/// lanes (core/batch_kernel.h) repeat, so that every width computes the same bits.
+inline Vec3 MulRc(const Mat3& R, const Vec3& c) {
+  return Vec3(R(0, 0) * c[0] + R(0, 1) * c[1] + R(0, 2) * c[2],
+              R(1, 0) * c[0] + R(1, 1) * c[1] + R(1, 2) * c[2],
+              R(2, 0) * c[0] + R(2, 1) * c[1] + R(2, 2) * c[2]);
+}
+
+/// R^T * c in the same order.
+inline Vec3 MulRtc(const Mat3& R, const Vec3& c) {
+  return Vec3(R(0, 0) * c[0] + R(1, 0) * c[1] + R(2, 0) * c[2],
+              R(0, 1) * c[0] + R(1, 1) * c[1] + R(2, 1) * c[2],
+              R(0, 2) * c[0] + R(1, 2) * c[1] + R(2, 2) * c[2]);
+}
+
+/// |v|^2 as (v0^2 + v1^2) + v2^2.
+inline double SquaredNorm3(const Vec3& v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
+
 /// q, f1 and f2 for a relative position p_d = p_f - p_l (inertial) and leader rotation R.
 inline RingResidual EvalRing(const RingParams& ring, const Mat3& R, const Vec3& p_d) {
   RingResidual r;
   if (ring.frame == RingFrame::kInertial) {
-    r.q = p_d - R * ring.center;
+    r.q = p_d - MulRc(R, ring.center);
   } else {
-    r.q = R.transpose() * p_d - ring.center;
+    r.q = MulRtc(R, p_d) - ring.center;
   }
   r.f1 = r.q.x() * r.q.x();
   r.f2 = r.q.y() * r.q.y() + r.q.z() * r.q.z() - ring.radius * ring.radius;
@@ -82,9 +100,9 @@ inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingR
   const double ax = r.f1 / (mu1 + mu2 * qx * qx);
   const double ayz = r.f2 / (mu1 + mu2 * (qy * qy + qz * qz));
   Vec3 v(-qx * ax, -qy * ayz, -qz * ayz);
-  if (ring.frame == RingFrame::kLeader) v = R * v;
+  if (ring.frame == RingFrame::kLeader) v = MulRc(R, v);
   if (vref_max < std::numeric_limits<double>::infinity()) {
-    const double n2 = v.squaredNorm();
+    const double n2 = SquaredNorm3(v);
     if (n2 > vref_max * vref_max) v *= vref_max / std::sqrt(n2);
   }
   return v;
@@ -107,7 +125,7 @@ inline Vec3 RingFeedForward(const RingParams& ring, const Mat3& R, const Vec3& o
     return Vec3(a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(),
                 a.x() * b.y() - a.y() * b.x());
   };
-  if (ring.frame == RingFrame::kInertial) return cross(omega, R * ring.center);
+  if (ring.frame == RingFrame::kInertial) return cross(omega, MulRc(R, ring.center));
   return cross(omega, p_d);
 }
 

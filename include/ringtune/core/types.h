@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 
+#include "ringtune/core/lane_math.h"
+
 namespace ringtune {
 
 using Vec3 = Eigen::Vector3d;
@@ -12,8 +14,9 @@ using Mat23 = Eigen::Matrix<double, 2, 3>;
 
 /// Rz(chi) * Ry(gamma), exactly as in the paper's (6): leader frame -> inertial.
 inline Mat3 LeaderRotation(double gamma, double chi) {
-  const double cg = std::cos(gamma), sg = std::sin(gamma);
-  const double cc = std::cos(chi), sc = std::sin(chi);
+  double cg, sg, cc, sc;
+  lane::SinCos(gamma, &sg, &cg);
+  lane::SinCos(chi, &sc, &cc);
   Mat3 r;
   r << cc * cg, -sc, cc * sg,  //
       sc * cg, cc, sc * sg,    //
