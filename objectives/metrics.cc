@@ -189,6 +189,30 @@ Metrics MetricsAccumulator::Finish(const SimStatus& status) const {
   return m;
 }
 
+Metrics MetricsAccumulator::FinishLane(const MetricSettings& settings, const LaneResult& r) {
+  MetricsAccumulator acc(settings);
+  acc.count_ = r.count;
+  acc.stream_ok_ = true;
+  acc.all_finite_ = r.all_finite;
+  acc.last_outside_ = r.last_outside;
+  acc.final_error_ = r.final_error;
+  acc.axial0_ = r.axial0;
+  acc.radial0_ = r.radial0;
+  acc.axial_excursion_ = r.axial_excursion;
+  acc.radial_excursion_ = r.radial_excursion;
+  acc.saturated_ = r.saturated;
+  acc.prev_f2_ = r.prev_f2;
+  acc.oscillating_ = r.oscillating;
+  acc.f2_sum_ = r.f2_sum;
+  acc.effort_sum_ = r.effort_sum;
+  acc.peak_xi_ = r.peak_xi;
+  SimStatus status;
+  status.termination = static_cast<Termination>(r.termination);
+  status.steps = r.steps;
+  status.t_end = r.t_end;
+  return acc.Finish(status);
+}
+
 Metrics SimulateMetrics(const Plant& plant, const Gains& gains, double settle_tol) {
   MetricsAccumulator acc(MakeMetricSettings(plant, settle_tol), plant.ring);
   const SimStatus status = Simulate(plant, gains, acc);

@@ -1,8 +1,8 @@
 // core/lane_math.h against glibc: <= 2 ulp over the ranges the model uses, on >= 10^6 random
 // points per range plus the edges (0, -0, subnormals, the reduction and cut-over boundaries,
 // +-inf, NaN, huge arguments). The measured maxima are printed. That every SIMD width computes
-// the same bits as this scalar instantiation is checked in eval_batch_width_test.cc
-// (LaneMathWidths.*), which runs the functions through the per-target translation units.
+// the same bits as this scalar instantiation is checked through the simulator that uses them,
+// in eval_batch_width_test.cc (BatchWidths.*: every trajectory compared bit for bit).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <exception>
 
@@ -28,6 +29,29 @@ void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scena
   const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
   assert(residual_settings == nullptr || static_cast<long>(residuals->size()) == n * per);
   double* res = residual_settings ? residuals->data() : nullptr;
+  if (res == nullptr) {
+    // Groups of W scenarios in SIMD lanes, lane j of group g = scenario g * W + j: the grouping
+    // does not depend on the thread count, and each group writes only out[g * W ..].
+    const SimdWidth width = ResolveSimdWidth(simd_ != SimdWidth::kAuto ? simd_ : DefaultSimdWidth());
+    const long w = SimdLanes(width);
+    const long groups = (n + w - 1) / w;
+    const int gteam =
+        static_cast<int>(std::min<long>({static_cast<long>(threads), groups, kMaxThreads}));
+#pragma omp parallel for num_threads(std::max(1, gteam)) schedule(dynamic, 1)
+    for (long g = 0; g < groups; ++g) {
+      const Plant* plants[8];
+      const MetricSettings* settings[8];
+      const long first = g * w;
+      const int count = static_cast<int>(std::min(w, n - first));
+      for (int j = 0; j < count; ++j) {
+        plants[j] = &plants_[first + j];
+        settings[j] = &settings_[first + j];
+      }
+      SimulateMetricsLanes(width, plants, settings, count, gains, out + first);
+    }
+    return;
+  }
+  // With residuals: one scenario at a time through Simulate(), which computes the same Metrics.
   // No more threads than scenarios (or than kMaxThreads): extra ones would only cost memory.
   const int team = static_cast<int>(std::min<long>({static_cast<long>(threads), n, kMaxThreads}));
   // The one parallel loop. Each iteration owns its accumulators (the per-thread workspace,
@@ -111,6 +135,14 @@ std::vector<Evaluation> EvaluateEach(const Batch& batch, const AggregationSpec& 
   }
   return out;
 }
+
+namespace {
+std::atomic<int> g_default_simd{static_cast<int>(SimdWidth::kAuto)};
+}  // namespace
+
+void SetDefaultSimdWidth(SimdWidth w) { g_default_simd.store(static_cast<int>(w)); }
+
+SimdWidth DefaultSimdWidth() { return static_cast<SimdWidth>(g_default_simd.load()); }
 
 int DefaultThreads() {
   // The cores, not omp_get_max_threads(): OMP_NUM_THREADS does not choose ringtune's thread

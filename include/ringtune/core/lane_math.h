@@ -63,6 +63,7 @@ struct Traits<double> {
     return x;
   }
   static double Abs(double x) { return std::fabs(x); }
+  static double Sqrt(double x) { return std::sqrt(x); }
   static double Get(double x, int) { return x; }
   static void Set(double* x, int, double v) { *x = v; }
   static bool GetMask(bool m, int) { return m; }

@@ -8,6 +8,8 @@
 // code would change the ABI. Everything has internal linkage (see lane_math.h).
 #pragma once
 
+#include <immintrin.h>
+
 #include <cstdint>
 #include <cstring>
 
@@ -56,10 +58,24 @@ struct VectorTraits {
   static bool GetMask(M m, int j) { return m[j] != 0; }
 };
 
+// sqrt is correctly rounded in every form, so the instruction gives the scalar's bits.
+#ifdef __AVX__
 template <>
-struct Traits<V4d> : VectorTraits<V4d, V4m, V4u, 4> {};
+struct Traits<V4d> : VectorTraits<V4d, V4m, V4u, 4> {
+  static V4d Sqrt(V4d x) { return (V4d)_mm256_sqrt_pd((__m256d)x); }
+};
+#endif
+#ifdef __AVX512F__
 template <>
-struct Traits<V8d> : VectorTraits<V8d, V8m, V8u, 8> {};
+struct Traits<V8d> : VectorTraits<V8d, V8m, V8u, 8> {
+  // Two 256-bit halves (GCC 12's _mm512_sqrt_pd trips -Wmaybe-uninitialized); the same bits.
+  static V8d Sqrt(V8d x) {
+    const V4d lo = (V4d)_mm256_sqrt_pd((__m256d)__builtin_shufflevector(x, x, 0, 1, 2, 3));
+    const V4d hi = (V4d)_mm256_sqrt_pd((__m256d)__builtin_shufflevector(x, x, 4, 5, 6, 7));
+    return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+  }
+};
+#endif
 
 }  // namespace
 }  // namespace lane

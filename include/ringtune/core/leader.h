@@ -70,6 +70,16 @@ class LeaderModel {
   /// an S-turn of amplitude 0.
   bool Rotates() const;
 
+  // The precomputed constants, for the batched simulator (core/batch_sim.h).
+  const Mat3& rotation0() const { return rotation0_; }
+  const Vec3& velocity0() const { return velocity0_; }
+  double cos_gamma0() const { return cos_gamma0_; }
+  double sin_gamma0() const { return sin_gamma0_; }
+  double cos_chi0() const { return cos_chi0_; }
+  double sin_chi0() const { return sin_chi0_; }
+  const std::array<double, kMaxTerms>& bessel() const { return bessel_; }
+  int terms() const { return terms_; }
+
  private:
   LeaderParams params_;
   // Precomputed at construction (Eval() is in the simulator's innermost loop): the rotation

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ringtune/objectives/aggregate.h"
+#include "ringtune/objectives/batch_metrics.h"
 #include "ringtune/objectives/metrics.h"
 #include "ringtune/objectives/residuals.h"
 #include "ringtune/config/config.h"
@@ -26,6 +27,13 @@ class Batch {
   const std::vector<ScenarioSpec>& scenarios() const { return specs_; }
   const Plant& plant(size_t i) const { return plants_[i]; }
   const MetricSettings& metric_settings(size_t i) const { return settings_[i]; }
+
+  /// The SIMD width Run() uses: kAuto (the default) takes DefaultSimdWidth(). Scenarios run in
+  /// groups of SimdLanes() lanes, lane j of group g holding scenario g * W + j; a group is the
+  /// unit of OpenMP work. The Metrics are the same bits at every width and thread count.
+  /// @pre SimdWidthSupported(w).
+  void set_simd(SimdWidth w) { simd_ = w; }
+  SimdWidth simd() const { return simd_; }
 
   /// Simulates every scenario with `gains` on `threads` OpenMP threads (>= 1).
   /// @pre per_scenario->size() == size() (so the loop allocates nothing).
@@ -44,7 +52,13 @@ class Batch {
   std::vector<ScenarioSpec> specs_;
   std::vector<Plant> plants_;
   std::vector<MetricSettings> settings_;
+  SimdWidth simd_ = SimdWidth::kAuto;
 };
+
+/// The width of every Batch left at kAuto (the CLI's --simd). Default kAuto: the widest the CPU
+/// has. @pre SimdWidthSupported(w). Results do not depend on it.
+void SetDefaultSimdWidth(SimdWidth w);
+SimdWidth DefaultSimdWidth();
 
 /// One gains vector scored over a batch: the one in-memory shape of an evaluation, from the
 /// batch loop to a tuning problem's archive and the report. Evaluate() fills the batch part;

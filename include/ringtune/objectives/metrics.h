@@ -69,6 +69,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ringtune/core/batch_sim.h"
 #include "ringtune/core/model.h"
 #include "ringtune/core/ring.h"
 #include "ringtune/core/simulate.h"
@@ -149,6 +150,10 @@ class MetricsAccumulator {
 
   /// The penalty Metrics of a diverged run (the table at the top of this file).
   static Metrics Penalty(const MetricSettings& settings, Termination termination, double t_end);
+
+  /// The Metrics of a lane of the batched simulator (objectives/lane_metrics.h): its running
+  /// totals and SimStatus, finished exactly as Finish() would.
+  static Metrics FinishLane(const MetricSettings& settings, const LaneResult& lane);
 
   const MetricSettings& settings() const { return settings_; }
   long samples() const { return count_; }  ///< number of samples added

@@ -1,0 +1,49 @@
+// Metrics of several scenarios at once, in SIMD lanes: the batched simulator
+// (core/batch_kernel.h) with the per-lane metrics (objectives/lane_metrics.h), compiled for
+// three widths and chosen at run time.
+//
+//   scalar   W = 1, any CPU (and the only width off x86-64);
+//   avx2     W = 4, where the CPU has AVX2;
+//   avx512   W = 8, where the CPU has AVX-512 F and DQ.
+//
+// Every width computes, for each scenario, exactly the Metrics of SimulateMetrics(): the same
+// IEEE operations in the same order, whatever the width and the other lanes of the group.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "ringtune/core/model.h"
+#include "ringtune/objectives/metrics.h"
+
+namespace ringtune {
+
+enum class SimdWidth { kAuto, kScalar, kAvx2, kAvx512 };
+
+/// "auto", "scalar", "avx2", "avx512".
+const char* SimdWidthName(SimdWidth w);
+
+/// Parses one of the names above; false (and *out untouched) otherwise.
+bool ParseSimdWidth(std::string_view name, SimdWidth* out);
+
+/// Whether this binary has the width compiled in and the CPU supports it (kAuto: true).
+bool SimdWidthSupported(SimdWidth w);
+
+/// kAuto -> the widest supported width; any other width unchanged.
+SimdWidth ResolveSimdWidth(SimdWidth w);
+
+/// Scenarios per group: 1, 4 or 8 (kAuto: of ResolveSimdWidth(kAuto)).
+int SimdLanes(SimdWidth w);
+
+/// The supported widths, e.g. "scalar, avx2, avx512", for messages.
+std::string SupportedSimdWidths();
+
+/// The Metrics of plants[j] with gains, for j < count, into out[j]. 1 <= count <=
+/// SimdLanes(width); settings[j] as for plants[j] (MakeMetricSettings). Plants whose shared
+/// structure (frame, switching, filter, sim settings) differs from plants[0] are run one lane at
+/// a time, with the same result. Allocates nothing. @pre SimdWidthSupported(width).
+void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
+                          const MetricSettings* const* settings, int count, const Gains& gains,
+                          Metrics* out);
+
+}  // namespace ringtune

@@ -1,0 +1,16 @@
+// The batched metrics at width 4, compiled with -mavx2 (never -mfma; contraction is off): called
+// only where the CPU has AVX2. Includes no header with inline functions shared with generic code.
+#include "objectives/batch_group.h"
+#include "ringtune/core/lanes_x86.h"
+#include "ringtune/objectives/lane_metrics.h"
+
+namespace ringtune {
+namespace internal {
+
+void SimulateGroupAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                       LaneCheckFn check, LaneResult* result) {
+  lane::SimulateMetricsGroup<lane::V4d>(s, lanes, count, check, result);
+}
+
+}  // namespace internal
+}  // namespace ringtune

@@ -1,0 +1,162 @@
+// The batched (SIMD lane) simulator at every width the CPU has: per-scenario Metrics bit-identical
+// to SimulateMetrics() (the scalar simulator), to each other on 256 mixed paper_tune scenarios,
+// and at every thread count. A width the CPU lacks is skipped with a message.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "ringtune/config/config.h"
+#include "ringtune/eval/batch.h"
+#include "ringtune/eval/scenarios.h"
+#include "ringtune/objectives/batch_metrics.h"
+
+namespace ringtune {
+namespace {
+
+const std::string kBatchConfig = std::string(RINGTUNE_TEST_DATA) + "/evaluate_batch.json";
+
+std::vector<double> Fields(const Metrics& m) {
+  return {m.settling_time,         m.true_settling_time, m.overshoot,
+          m.overshoot_axial,       m.overshoot_radial,   m.saturation_duration,
+          m.f2_oscillation_energy, m.final_ring_error,   m.control_effort,
+          m.peak_xi,               m.t_end,              m.settled ? 1.0 : 0.0,
+          m.diverged ? 1.0 : 0.0,  static_cast<double>(static_cast<int>(m.termination))};
+}
+
+bool SameBits(const Metrics& a, const Metrics& b) {
+  const std::vector<double> x = Fields(a), y = Fields(b);
+  return std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
+}
+
+/// 256 scenarios of paper_tune's mix (base, its S-turn, 254 Monte Carlo ones: straight, S-turn
+/// and turning leaders, offsets, wind and gusts), at a shorter horizon plus `extra` overrides.
+Config MixedPaperTune(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> o = {"scenarios.generators.0.count=254", "sim.T=20"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return LoadConfig("builtin:paper_tune", o);
+}
+
+class BatchWidths : public ::testing::TestWithParam<SimdWidth> {
+ protected:
+  void SetUp() override {
+    if (!SimdWidthSupported(GetParam())) {
+      GTEST_SKIP() << "this CPU has no " << SimdWidthName(GetParam())
+                   << " (supported: " << SupportedSimdWidths() << ")";
+    }
+  }
+  Evaluation Run(const Batch& batch, const Config& c, const Gains& g, int threads) {
+    Batch b = batch;
+    b.set_simd(GetParam());
+    return Evaluate(b, c.aggregation, g, threads);
+  }
+};
+
+// Every scenario's Metrics, at this width, are SimulateMetrics()'s bits; at 1, 2 and 3 threads.
+TEST_P(BatchWidths, PerScenarioMetricsEqualTheScalarSimulatorAtEveryThreadCount) {
+  const Config c = LoadConfig(kBatchConfig);
+  const Batch batch(c);
+  for (const Gains& g : {c.gains, Gains{}, Gains{4.0, 0.5, 1.2, 1.0, 2.0, 15.0},
+                         Gains{1e-9, 1e-9, 1.0, 1e4, 0.0, kInf}}) {
+    const Evaluation e1 = Run(batch, c, g, 1);
+    for (int threads : {2, 3}) {
+      const Evaluation et = Run(batch, c, g, threads);
+      for (size_t i = 0; i < batch.size(); ++i)
+        EXPECT_TRUE(SameBits(e1.per_scenario[i], et.per_scenario[i])) << i << " @" << threads;
+      EXPECT_EQ(std::memcmp(e1.aggregate.data(), et.aggregate.data(),
+                            e1.aggregate.size() * sizeof(double)),
+                0);
+    }
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const Metrics direct = SimulateMetrics(batch.plant(i), g, batch.metric_settings(i).tol);
+      EXPECT_TRUE(SameBits(e1.per_scenario[i], direct)) << "scenario " << i;
+    }
+  }
+}
+
+// The optional paths (leader frame, sign switching, filter limits, v_ref cap, feed-forward) in
+// the general kernel, against the scalar simulator.
+TEST_P(BatchWidths, OptionalPathsEqualTheScalarSimulator) {
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{"ring.frame=\"leader\"", "reference.feedforward=true"},
+        std::vector<std::string>{"controller.switching=\"sign\"", "filter.magnitude_limit=20",
+                                 "filter.rate_limit=15"},
+        std::vector<std::string>{"reference.feedforward=true"}}) {
+    const Config c = MixedPaperTune(o);
+    const Batch batch(c);
+    Gains g = c.gains;
+    g.vref_max = 12.0;
+    const Evaluation e = Run(batch, c, g, 2);
+    long mismatches = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const Metrics direct = SimulateMetrics(batch.plant(i), g, batch.metric_settings(i).tol);
+      mismatches += SameBits(e.per_scenario[i], direct) ? 0 : 1;
+    }
+    EXPECT_EQ(mismatches, 0) << o[0];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, BatchWidths,
+                         ::testing::Values(SimdWidth::kScalar, SimdWidth::kAvx2,
+                                           SimdWidth::kAvx512),
+                         [](const ::testing::TestParamInfo<SimdWidth>& info) {
+                           return std::string(SimdWidthName(info.param));
+                         });
+
+// 256 mixed scenarios: every supported width against the scalar width, bit for bit, at 1 and 2
+// threads (the groups of 4 or 8 hold different mixes of leader kinds than one lane alone).
+TEST(BatchWidthsCompared, TwoHundredFiftySixMixedScenariosSameBitsAtEveryWidth) {
+  const Config c = MixedPaperTune();
+  Batch batch(c);
+  ASSERT_EQ(batch.size(), 256u);
+  bool kinds[3] = {};
+  for (const ScenarioSpec& s : batch.scenarios()) kinds[static_cast<int>(s.leader.kind)] = true;
+  ASSERT_TRUE(kinds[0] && kinds[1] && kinds[2]);
+  batch.set_simd(SimdWidth::kScalar);
+  const Evaluation ref = Evaluate(batch, c.aggregation, c.gains, 1);
+  int compared = 0;
+  for (SimdWidth w : {SimdWidth::kAvx2, SimdWidth::kAvx512, SimdWidth::kAuto}) {
+    if (!SimdWidthSupported(w)) {
+      std::printf("  skipping %s: this CPU has %s\n", SimdWidthName(w),
+                  SupportedSimdWidths().c_str());
+      continue;
+    }
+    batch.set_simd(w);
+    for (int threads : {1, 2}) {
+      const Evaluation e = Evaluate(batch, c.aggregation, c.gains, threads);
+      long mismatches = 0;
+      for (size_t i = 0; i < batch.size(); ++i)
+        mismatches += SameBits(e.per_scenario[i], ref.per_scenario[i]) ? 0 : 1;
+      EXPECT_EQ(mismatches, 0) << SimdWidthName(w) << " @" << threads;
+      EXPECT_EQ(std::memcmp(e.aggregate.data(), ref.aggregate.data(),
+                            ref.aggregate.size() * sizeof(double)),
+                0);
+      ++compared;
+    }
+  }
+  EXPECT_GT(ref.settled, 0);
+  std::printf("  %d width/thread combinations compared with scalar\n", compared);
+}
+
+TEST(SimdWidth, NamesParseAndAutoResolvesToASupportedWidth) {
+  for (SimdWidth w : {SimdWidth::kAuto, SimdWidth::kScalar, SimdWidth::kAvx2, SimdWidth::kAvx512}) {
+    SimdWidth parsed = SimdWidth::kScalar;
+    EXPECT_TRUE(ParseSimdWidth(SimdWidthName(w), &parsed));
+    EXPECT_EQ(parsed, w);
+  }
+  SimdWidth x = SimdWidth::kAvx2;
+  EXPECT_FALSE(ParseSimdWidth("avx", &x));
+  EXPECT_FALSE(ParseSimdWidth("", &x));
+  EXPECT_EQ(x, SimdWidth::kAvx2);
+  EXPECT_TRUE(SimdWidthSupported(SimdWidth::kScalar));
+  EXPECT_TRUE(SimdWidthSupported(ResolveSimdWidth(SimdWidth::kAuto)));
+  EXPECT_NE(ResolveSimdWidth(SimdWidth::kAuto), SimdWidth::kAuto);
+  EXPECT_EQ(SimdLanes(SimdWidth::kScalar), 1);
+  EXPECT_EQ(SimdLanes(SimdWidth::kAvx2), 4);
+  EXPECT_EQ(SimdLanes(SimdWidth::kAvx512), 8);
+}
+
+}  // namespace
+}  // namespace ringtune
