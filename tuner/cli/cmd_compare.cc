@@ -53,6 +53,7 @@ void AddCompareCommand(CLI::App* app, int* status) {
       "configured, then each tuned");
   AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-compare.json)",
                       "Evaluations per family (overrides tuner.budget)");
+  AddSimdOption(cmd);
   cmd->callback([o, status]() { *status = Run(*o); });
 }
 

@@ -212,6 +212,7 @@ int RunScenarios(const ScenariosOptions& o) {
 void AddEvaluateCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<EvaluateOptions>();
   CLI::App* cmd = app->add_subcommand("evaluate", "Score gains over a config's scenario batch");
+  AddSimdOption(cmd);
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (or use --from-report)");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--gains", o->gains,

@@ -93,6 +93,7 @@ int Run(const SanityOptions& o) {
 void AddSanityCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<SanityOptions>();
   CLI::App* cmd = app->add_subcommand("sanity", "A quick tuning run that passes or fails, for CI");
+  AddSimdOption(cmd);
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:ci_sanity)");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--out", o->out, "Also write the Pareto report, with its \"sanity\" block, here");

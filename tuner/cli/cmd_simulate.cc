@@ -140,6 +140,7 @@ int Run(const SimulateOptions& o) {
 void AddSimulateCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app->add_subcommand("simulate", "Simulate a config's base scenario (or --scenario)");
+  AddSimdOption(cmd);
   cmd->add_option("CONFIG", o->config,
                   "Config file, or builtin:NAME (default: builtin:paper_case2_damped)")
       ->each([o](const std::string&) { o->config_given = true; });

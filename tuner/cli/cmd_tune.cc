@@ -231,6 +231,7 @@ void AddTuneCommand(CLI::App* app, int* status) {
   AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-<UTC time>.json)",
                       "Total evaluations (overrides tuner.budget)");
   AddDigitsOption(cmd, &o->digits);
+  AddSimdOption(cmd);
   cmd->add_flag("--resume", o->resume, "Replay FILE.journal and continue an interrupted run");
   cmd->add_flag("--force", o->force,
                 "Start over even if FILE.journal holds an earlier run (it is replaced)");

@@ -37,6 +37,10 @@ inline void AddDigitsOption(CLI::App* cmd, int* digits) {
       ->check(CLI::Range(1, 17));
 }
 
+/// `--simd auto|scalar|avx2|avx512` (tuner/cli/simd_option.cc): sets the width of every scenario
+/// batch; a width the CPU lacks is refused with the widths it has.
+void AddSimdOption(CLI::App* cmd);
+
 void AddSimulateCommand(CLI::App* app, int* status);
 void AddPickCommand(CLI::App* app, int* status);
 void AddConfigCommand(CLI::App* app, int* status);
