@@ -106,6 +106,7 @@ def main():
         print(text)
     print("per-scenario cost at 1 rank: %.3f ms (one RK4 run with metrics, 60 s horizon)"
           % base["per_scenario_ms"])
+    print("evaluate lines byte-identical at ranks %s" % " ".join(str(r) for r in a.ranks))
     shutil.rmtree(tmp, ignore_errors=True)
     if a.json:
         with open(a.json + ".tmp", "w") as f:

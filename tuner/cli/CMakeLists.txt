@@ -2,7 +2,7 @@
 # CLI11. ringtune_cli holds the commands; the ringtune executable (main.cc) and ringtune-mpi
 # (tuner/mpi/) both run them.
 add_library(ringtune_cli STATIC cli.cc cmd_compare.cc cmd_evaluate.cc cmd_plot.cc cmd_sanity.cc
-  cmd_simulate.cc cmd_tune.cc cmd_pick.cc cmd_config.cc pick.cc)
+  cmd_simulate.cc cmd_tune.cc cmd_pick.cc cmd_config.cc pick.cc simd_option.cc)
 target_include_directories(ringtune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ringtune_cli PUBLIC ringtune_report CLI11::CLI11 fmt::fmt)
 target_compile_options(ringtune_cli PRIVATE ${RINGTUNE_WARNINGS})

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <exception>
 
@@ -37,6 +38,35 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
   if (n <= 0) return;
   const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
   if (residual_settings == nullptr) res = nullptr;
+  if (res == nullptr) {
+    // Groups of W scenarios in SIMD lanes, lane j of group g = scenario g * W + j (of the whole
+    // batch, so a slice [first, last) takes the groups it overlaps, clipped to it): the
+    // grouping does not depend on the thread or rank count, and each group writes only its
+    // scenarios' out[].
+    const SimdWidth width = ResolveSimdWidth(simd_ != SimdWidth::kAuto ? simd_ : DefaultSimdWidth());
+    const long w = SimdLanes(width);
+    const long g0 = static_cast<long>(first) / w;
+    const long g1 = (static_cast<long>(last) + w - 1) / w;
+    const long groups = g1 - g0;
+    const int gteam =
+        static_cast<int>(std::min<long>({static_cast<long>(threads), groups, kMaxThreads}));
+#pragma omp parallel for num_threads(std::max(1, gteam)) schedule(dynamic, 1)
+    for (long g = g0; g < g1; ++g) {
+      const Plant* plants[8];
+      const MetricSettings* settings[8];
+      const long begin = std::max(g * w, static_cast<long>(first));
+      const long end = std::min(g * w + w, static_cast<long>(last));
+      const int count = static_cast<int>(end - begin);
+      for (int j = 0; j < count; ++j) {
+        plants[j] = &plants_[static_cast<size_t>(begin + j)];
+        settings[j] = &settings_[static_cast<size_t>(begin + j)];
+      }
+      SimulateMetricsLanes(width, plants, settings, count, gains,
+                           out + (begin - static_cast<long>(first)));
+    }
+    return;
+  }
+  // With residuals: one scenario at a time through Simulate(), which computes the same Metrics.
   // No more threads than scenarios (or than kMaxThreads): extra ones would only cost memory.
   const int team = static_cast<int>(std::min<long>({static_cast<long>(threads), n, kMaxThreads}));
   // The one parallel loop. Each iteration owns its accumulators (the per-thread workspace,
@@ -127,6 +157,14 @@ std::vector<Evaluation> EvaluateEach(const Batch& batch, const AggregationSpec& 
   }
   return out;
 }
+
+namespace {
+std::atomic<int> g_default_simd{static_cast<int>(SimdWidth::kAuto)};
+}  // namespace
+
+void SetDefaultSimdWidth(SimdWidth w) { g_default_simd.store(static_cast<int>(w)); }
+
+SimdWidth DefaultSimdWidth() { return static_cast<SimdWidth>(g_default_simd.load()); }
 
 int DefaultThreads() {
   // The cores, not omp_get_max_threads(): OMP_NUM_THREADS does not choose ringtune's thread
