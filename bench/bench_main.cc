@@ -16,6 +16,11 @@
 //                     scenarios per second. Its CPU column is the whole process's CPU time, so
 //                     the summary can say how many cores the run actually got (on a shared
 //                     machine, 2 threads may get fewer than 2).
+//   BM_Lanes          Batch::Run() on one thread at a SIMD width (scalar, avx2, avx512: the batched
+//                     lane simulator, objectives/batch_metrics.h) over 64 and 256 scenarios of
+//                     paper_tune's mixed batch (its base and S-turn plus Monte Carlo scenarios,
+//                     T = 60 s): ns per scenario-step, metrics included, against BM_Floor. A
+//                     width the CPU lacks is skipped.
 // Every benchmark runs 5 repetitions (unless --benchmark_repetitions is given). The summary then
 // takes the best repetition of each (least time per step, highest rate; the most robust
 // estimate of the cost on a shared machine) and also shows the medians. It reports
@@ -80,6 +85,10 @@ struct Setup {
   FloorParams floor{};
   std::unique_ptr<ringtune::Batch> batch;
   ringtune::Gains batch_gains;
+  // paper_tune's mix at 64 and 256 scenarios.
+  std::unique_ptr<ringtune::Batch> mixed64, mixed256;
+  ringtune::Gains mixed_gains;
+  long mixed_steps = 0;
 };
 
 Setup* g_setup = nullptr;
@@ -175,6 +184,20 @@ void BuildSetup(Setup* s) {
   std::printf("setup: batch of %zu scenarios (straight %d, sturn %d, turn %d; wind and gusts; "
               "T = %g s): %ld settled, %ld diverged\n",
               s->batch->size(), kinds[0], kinds[1], kinds[2], mc.sim.T, settled, diverged);
+
+  // paper_tune's mixed batch at 64 and 256 scenarios (base + S-turn + Monte Carlo).
+  for (int size : {64, 256}) {
+    const ringtune::Config pt = ringtune::LoadConfig(
+        "builtin:paper_tune", {"scenarios.generators.0.count=" + std::to_string(size - 2)});
+    auto b = std::make_unique<ringtune::Batch>(pt);
+    if (static_cast<int>(b->size()) != size) Fail("the paper_tune batch has the wrong size");
+    s->mixed_gains = pt.gains;
+    s->mixed_steps = pt.sim.Steps();
+    (size == 64 ? s->mixed64 : s->mixed256) = std::move(b);
+  }
+  std::printf("setup: paper_tune mixed batches of 64 and 256 scenarios, %ld steps each; SIMD "
+              "widths on this CPU: %s\n",
+              s->mixed_steps, ringtune::SupportedSimdWidths().c_str());
   std::fflush(stdout);
 }
 
@@ -230,6 +253,31 @@ void BM_Batch64(benchmark::State& state) {
   }
   state.counters["scenarios_per_s"] = benchmark::Counter(
       static_cast<double>(s.batch->size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+/// BM_Lanes/width:W/scenarios:N, W = 0 scalar, 1 avx2, 2 avx512.
+const ringtune::SimdWidth kLaneWidths[3] = {ringtune::SimdWidth::kScalar, ringtune::SimdWidth::kAvx2,
+                                            ringtune::SimdWidth::kAvx512};
+
+void BM_Lanes(benchmark::State& state) {
+  const Setup& s = *g_setup;
+  const ringtune::SimdWidth w = kLaneWidths[state.range(0)];
+  if (!ringtune::SimdWidthSupported(w)) {
+    state.SkipWithError((std::string("this CPU has no ") + ringtune::SimdWidthName(w)).c_str());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  ringtune::Batch batch = state.range(1) == 64 ? *s.mixed64 : *s.mixed256;
+  batch.set_simd(w);
+  std::vector<ringtune::Metrics> m(batch.size());
+  for (auto _ : state) {
+    batch.Run(s.mixed_gains, 1, &m);
+    benchmark::DoNotOptimize(m.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["time_per_step"] =
+      NsPerStep(static_cast<double>(batch.size()) * static_cast<double>(s.mixed_steps));
 }
 
 /// The per-repetition values the summary needs, by benchmark name ("BM_Batch64/threads:2").
@@ -360,6 +408,21 @@ void PrintSummary(const Collected& c, const std::string& load_before,
   } else {
     std::printf("parallel efficiency      n/a (BM_Batch64 at 1 and 2 threads must both run)\n");
   }
+  // The lane simulator per scenario-step, against the floor.
+  const char* names[3] = {"scalar", "avx2", "avx512"};
+  const double targets[3] = {1.15, 0.35, 0.2};
+  for (int w = 0; w < 3; ++w) {
+    for (int n : {64, 256}) {
+      const Stat l = Summarise(
+          c, "BM_Lanes/width:" + std::to_string(w) + "/scenarios:" + std::to_string(n), true);
+      if (!l.ok) continue;
+      const double r = floor.ok ? l.best / floor.best : 0.0;
+      std::printf("lanes %-6s %3d scen.  %9.1f ns/scenario-step [%.1f]  / floor %.3f  target <= "
+                  "%.2f  %s\n",
+                  names[w], n, l.best, l.median, r, targets[w],
+                  floor.ok ? verdict(r <= targets[w]) : "n/a");
+    }
+  }
   std::printf("load average (1, 5, 15 min): before %s, after %s\n", load_before.c_str(),
               load_after.c_str());
   std::printf("====================================================================\n");
@@ -410,6 +473,11 @@ int main(int argc, char** argv) {
       ->Arg(2)
       ->UseRealTime()
       ->MeasureProcessCPUTime()
+      ->Unit(benchmark::kMillisecond);
+
+  benchmark::RegisterBenchmark("BM_Lanes", BM_Lanes)
+      ->ArgNames({"width", "scenarios"})
+      ->ArgsProduct({{0, 1, 2}, {64, 256}})
       ->Unit(benchmark::kMillisecond);
 
   const std::string load_before = LoadAverage();

@@ -8,7 +8,10 @@
 // atomic increment) and forward to malloc/free, so the other tests are unaffected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -16,6 +19,7 @@
 
 #include "ringtune/core/model.h"
 #include "ringtune/core/simulate.h"
+#include "ringtune/objectives/batch_metrics.h"
 #include "ringtune/objectives/metrics.h"
 #include "tests/alloc_counter.h"
 #include "tests/core_paper_cases.h"
@@ -97,6 +101,49 @@ TEST(ObjectivesAlloc, DivergedRunPenalty) {
   const long allocations = Allocations() - before;
   EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(m.diverged);
+}
+
+// The batched lane simulator at every width the CPU has: all six cases in one call (groups of
+// 1, 4 or 8 lanes, mixed leaders, calm and windy, and a lane that diverges), no allocation, and
+// each lane's Metrics equal to SimulateMetrics()'s.
+TEST(ObjectivesAlloc, SimulateMetricsLanesAtEveryWidth) {
+  std::vector<test::PaperCase> cases = Cases();
+  cases.push_back(test::PaperCase2Damped());
+  cases.back().plant.sim.max_distance = 55.0;  // diverges (see DivergedRunPenalty)
+  for (test::PaperCase& c : cases) c.gains = cases[0].gains;  // one Gains per group
+  std::vector<const Plant*> plants;
+  std::vector<MetricSettings> settings;
+  for (const test::PaperCase& c : cases) settings.push_back(MakeMetricSettings(c.plant, 0.0));
+  std::vector<const MetricSettings*> sp;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    plants.push_back(&cases[i].plant);
+    sp.push_back(&settings[i]);
+  }
+  std::vector<Metrics> expected;
+  for (const test::PaperCase& c : cases) expected.push_back(SimulateMetrics(c.plant, c.gains, 0.0));
+  for (SimdWidth w : {SimdWidth::kScalar, SimdWidth::kAvx2, SimdWidth::kAvx512}) {
+    if (!SimdWidthSupported(w)) {
+      std::printf("  skipping %s: this CPU has %s\n", SimdWidthName(w), SupportedSimdWidths().c_str());
+      continue;
+    }
+    SCOPED_TRACE(SimdWidthName(w));
+    const int lanes = SimdLanes(w);
+    std::vector<Metrics> out(cases.size());
+    const long before = Allocations();
+    for (size_t first = 0; first < cases.size(); first += static_cast<size_t>(lanes)) {
+      const int count = static_cast<int>(std::min(cases.size() - first, static_cast<size_t>(lanes)));
+      SimulateMetricsLanes(w, plants.data() + first, sp.data() + first, count, cases[0].gains,
+                           out.data() + first);
+    }
+    const long allocations = Allocations() - before;
+    EXPECT_EQ(allocations, 0);
+    for (size_t i = 0; i < cases.size(); ++i) {
+      EXPECT_EQ(std::memcmp(&out[i].settling_time, &expected[i].settling_time, sizeof(double)), 0) << i;
+      EXPECT_EQ(std::memcmp(&out[i].control_effort, &expected[i].control_effort, sizeof(double)), 0) << i;
+      EXPECT_EQ(out[i].diverged, expected[i].diverged) << i;
+    }
+    EXPECT_TRUE(out.back().diverged);
+  }
 }
 
 }  // namespace

@@ -147,17 +147,25 @@ constexpr double kTanhSmall = 0.625;  // below: the rational form
 
 template <class V>
 inline V Tanh(V x) {
+  using T = Traits<V>;
   const V ax = Abs(x);
-  // Small |x|.
-  const V z = x * x;
-  const V p = (kTanhP0 * z + kTanhP1) * z + kTanhP2;
-  const V q = ((z + kTanhQ0) * z + kTanhQ1) * z + kTanhQ2;
-  const V small = x + x * ((z * p) / q);
-  // Large |x| (Exp(2|x|) = inf gives exactly 1; NaN stays NaN).
-  const V e = Exp<V>(ax + ax);
-  const V big_abs = 1.0 - 2.0 / (e + 1.0);
-  const V big = Select<V>(x < 0.0, -big_abs, big_abs);
-  const V res = Select<V>(ax < kTanhSmall, small, big);
+  const MaskOf<V> is_small = ax < kTanhSmall;  // false for NaN
+  // Each form is computed only if some lane needs it: a lane's value never depends on which
+  // forms its neighbours needed, so this saves work without changing a bit.
+  V small = T::Splat(0.0), big = T::Splat(0.0);
+  if (T::Any(is_small)) {
+    const V z = x * x;
+    const V p = (kTanhP0 * z + kTanhP1) * z + kTanhP2;
+    const V q = ((z + kTanhQ0) * z + kTanhQ1) * z + kTanhQ2;
+    small = x + x * ((z * p) / q);
+  }
+  if (!T::All(is_small)) {
+    // Exp(2|x|) = inf gives exactly 1; NaN stays NaN.
+    const V e = Exp<V>(ax + ax);
+    const V big_abs = 1.0 - 2.0 / (e + 1.0);
+    big = Select<V>(x < 0.0, -big_abs, big_abs);
+  }
+  const V res = Select<V>(is_small, small, big);
   return Select<V>(x == 0.0, x, res);  // keeps the sign of a zero
 }
 
