@@ -47,6 +47,8 @@ LeaderModel::LeaderModel(const LeaderParams& params) : params_(params) {
     if (n > std::fabs(a) + 2.0 && std::fabs(bessel_[n]) < 1e-18) break;
     terms_ = n + 1;
   }
+  const double w = 2.0 * M_PI / params_.period;
+  for (int n = 1; n < terms_; ++n) series_[n] = 2.0 * bessel_[n] / (n * w);
 }
 
 bool LeaderModel::Rotates() const {
@@ -116,9 +118,9 @@ LeaderState LeaderModel::Eval(double t) const {
       double cn = c1, sn = s1;  // n = 1
       for (int n = 1; n < terms_; ++n) {
         if (n % 2 == 0) {
-          c_int += 2.0 * bessel_[n] * sn / (n * w);
+          c_int += series_[n] * sn;
         } else {
-          s_int += 2.0 * bessel_[n] * (1.0 - cn) / (n * w);
+          s_int += series_[n] * (1.0 - cn);
         }
         const double cn1 = cn * c1 - sn * s1;
         const double sn1 = sn * c1 + cn * s1;

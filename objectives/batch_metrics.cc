@@ -73,10 +73,7 @@ void FillLane(const Plant& p, const MetricSettings& ms, const Gains& gains, Lane
   l->sturn_w = 2.0 * M_PI / lp.period;  // LeaderModel::Eval()'s w
   l->terms = lp.kind == LeaderKind::kSturn ? lm.terms() : 0;
   l->bessel0 = lm.bessel()[0];
-  for (int n = 0; n < kLaneMaxTerms; ++n) {
-    l->bessel2[n] = 2.0 * lm.bessel()[n];
-    l->nw[n] = n * l->sturn_w;
-  }
+  for (int n = 0; n < kLaneMaxTerms; ++n) l->series[n] = lm.series()[n];
   l->feedforward = UsesFeedForward(p);
   l->radius = p.ring.radius;
   const State x0 = InitialState(p, gains);

@@ -31,10 +31,11 @@ bool SameBits(const Metrics& a, const Metrics& b) {
   return std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
 }
 
-/// 256 scenarios of paper_tune's mix (base, its S-turn, 254 Monte Carlo ones: straight, S-turn
+/// `n` scenarios of paper_tune's mix (base, its S-turn, n - 2 Monte Carlo ones: straight, S-turn
 /// and turning leaders, offsets, wind and gusts), at a shorter horizon plus `extra` overrides.
-Config MixedPaperTune(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> o = {"scenarios.generators.0.count=254", "sim.T=20"};
+Config MixedPaperTune(const std::vector<std::string>& extra = {}, int n = 256) {
+  std::vector<std::string> o = {"scenarios.generators.0.count=" + std::to_string(n - 2),
+                                "sim.T=20"};
   o.insert(o.end(), extra.begin(), extra.end());
   return LoadConfig("builtin:paper_tune", o);
 }
@@ -84,7 +85,7 @@ TEST_P(BatchWidths, OptionalPathsEqualTheScalarSimulator) {
         std::vector<std::string>{"controller.switching=\"sign\"", "filter.magnitude_limit=20",
                                  "filter.rate_limit=15"},
         std::vector<std::string>{"reference.feedforward=true"}}) {
-    const Config c = MixedPaperTune(o);
+    const Config c = MixedPaperTune(o, 40);  // 40: groups of every mix, and quick under ASan
     const Batch batch(c);
     Gains g = c.gains;
     g.vref_max = 12.0;

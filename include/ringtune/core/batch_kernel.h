@@ -35,7 +35,7 @@ struct LaneConst {
   V pos[3], speed, chi0, cg0, sg0, cc0, sc0, R0[9], v0[3], turn_rate, vh, amplitude, sturn_w,
       sturn_aw, bessel0;
   int max_terms = 0;
-  V bessel2[kLaneMaxTerms], nw[kLaneMaxTerms];
+  V series[kLaneMaxTerms];
   M term_on[kLaneMaxTerms];
   V center[3], radius, rr, ubar[3];
   V w_const[3], gust_amp[3], gust_w[3], gust_phase[3];
@@ -130,8 +130,7 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
   c->sturn_aw = c->amplitude * c->sturn_w;
   c->bessel0 = FromLanes<V>(lanes, count, &LaneScenario::bessel0);
   for (int n = 0; n < c->max_terms; ++n) {
-    c->bessel2[n] = FromLanesAt<V>(lanes, count, &LaneScenario::bessel2, n);
-    c->nw[n] = FromLanesAt<V>(lanes, count, &LaneScenario::nw, n);
+    c->series[n] = FromLanesAt<V>(lanes, count, &LaneScenario::series, n);
     const int nn = n;
     c->term_on[n] =
         MaskFrom<V>(lanes, count, [nn](const LaneScenario& l) { return l.kind == 1 && nn < l.terms; });
@@ -210,9 +209,9 @@ inline void EvalLeader(const LaneConst<V>& c, V t, LeaderLanes<V>* L) {
     V cn = c1, sn = s1;
     for (int n = 1; n < c.max_terms; ++n) {
       if (n % 2 == 0) {
-        c_int = Select<V>(c.term_on[n], c_int + c.bessel2[n] * sn / c.nw[n], c_int);
+        c_int = Select<V>(c.term_on[n], c_int + c.series[n] * sn, c_int);
       } else {
-        s_int = Select<V>(c.term_on[n], s_int + c.bessel2[n] * (1.0 - cn) / c.nw[n], s_int);
+        s_int = Select<V>(c.term_on[n], s_int + c.series[n] * (1.0 - cn), s_int);
       }
       const V cn1 = cn * c1 - sn * s1;
       const V sn1 = sn * c1 + cn * s1;

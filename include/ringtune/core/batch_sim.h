@@ -34,8 +34,7 @@ struct LaneScenario {
   double sturn_w = 0.0;            // S-turn 2 pi / P
   int terms = 0;                   // S-turn Bessel terms
   double bessel0 = 0.0;            // J_0(A)
-  double bessel2[kLaneMaxTerms];   // 2 J_n(A)
-  double nw[kLaneMaxTerms];        // n * w
+  double series[kLaneMaxTerms];    // LeaderModel::series(): 2 J_n(A) / (n w)
   bool feedforward = false;        // UsesFeedForward(plant)
   // Ring and limits.
   double center[3] = {0, 0, 0};

@@ -78,6 +78,7 @@ class LeaderModel {
   double cos_chi0() const { return cos_chi0_; }
   double sin_chi0() const { return sin_chi0_; }
   const std::array<double, kMaxTerms>& bessel() const { return bessel_; }
+  const std::array<double, kMaxTerms>& series() const { return series_; }
   int terms() const { return terms_; }
 
  private:
@@ -88,8 +89,10 @@ class LeaderModel {
   Vec3 velocity0_ = Vec3::Zero();
   double cos_gamma0_ = 1.0, sin_gamma0_ = 0.0;
   double cos_chi0_ = 1.0, sin_chi0_ = 0.0;
-  // sturn: J_n(A) for n = 0..terms_-1.
+  // sturn: J_n(A) for n = 0..terms_-1, and the position series' coefficients 2 J_n(A) / (n w)
+  // for n >= 1 (one product per term at each Eval(), no division).
   std::array<double, kMaxTerms> bessel_{};
+  std::array<double, kMaxTerms> series_{};
   int terms_ = 0;
 };
 
