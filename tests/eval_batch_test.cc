@@ -1,9 +1,10 @@
-// Batch evaluation: bit-identical at every thread count, aggregates equal to a hand reduction,
-// per-scenario metrics equal to a plain single-scenario simulation, divergence penalties.
+// Batch evaluation: bit-identical at every thread count and SIMD width the CPU has (the others
+// are skipped with a message), per-scenario metrics equal to a plain single-scenario simulation, divergence penalties.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -44,6 +45,21 @@ void ExpectSameEvaluation(const Evaluation& a, const Evaluation& b) {
   EXPECT_EQ(a.diverged, b.diverged);
 }
 
+/// The SIMD widths this CPU has (the others are skipped with a message): the determinism tests
+/// below run at each.
+std::vector<SimdWidth> Widths() {
+  std::vector<SimdWidth> out;
+  for (SimdWidth w : {SimdWidth::kScalar, SimdWidth::kAvx2, SimdWidth::kAvx512}) {
+    if (SimdWidthSupported(w)) {
+      out.push_back(w);
+    } else {
+      std::printf("  skipping width %s: this CPU has %s\n", SimdWidthName(w),
+                  SupportedSimdWidths().c_str());
+    }
+  }
+  return out;
+}
+
 TEST(Batch, TheTestBatchIsMixed) {
   const Config c = LoadConfig(kBatchConfig);
   const Batch batch(c);
@@ -69,46 +85,54 @@ TEST(Batch, TheTestBatchIsMixed) {
 
 TEST(Batch, BitIdenticalAtOneTwoAndThreeThreads) {
   const Config c = LoadConfig(kBatchConfig);
-  const Batch batch(c);
-  for (const Gains& g : {c.gains, Gains{}, Gains{4.0, 0.5, 1.2, 1.0, 2.0, 15.0}}) {
-    const Evaluation one = Evaluate(batch, c.aggregation, g, 1);
-    const Evaluation two = Evaluate(batch, c.aggregation, g, 2);
-    const Evaluation three = Evaluate(batch, c.aggregation, g, 3);
-    const Evaluation again = Evaluate(batch, c.aggregation, g, 2);
-    ExpectSameEvaluation(one, two);
-    ExpectSameEvaluation(one, three);
-    ExpectSameEvaluation(one, again);
+  for (SimdWidth w : Widths()) {
+    SCOPED_TRACE(SimdWidthName(w));
+    Batch batch(c);
+    batch.set_simd(w);
+    for (const Gains& g : {c.gains, Gains{}, Gains{4.0, 0.5, 1.2, 1.0, 2.0, 15.0}}) {
+      const Evaluation one = Evaluate(batch, c.aggregation, g, 1);
+      const Evaluation two = Evaluate(batch, c.aggregation, g, 2);
+      const Evaluation three = Evaluate(batch, c.aggregation, g, 3);
+      const Evaluation again = Evaluate(batch, c.aggregation, g, 2);
+      ExpectSameEvaluation(one, two);
+      ExpectSameEvaluation(one, three);
+      ExpectSameEvaluation(one, again);
+    }
+    // A batch built again from the same config gives the same bits (at the default width).
+    const Batch other(LoadConfig(kBatchConfig));
+    ExpectSameEvaluation(Evaluate(batch, c.aggregation, c.gains, 2),
+                         Evaluate(other, c.aggregation, c.gains, 1));
   }
-  // A batch built again from the same config gives the same bits.
-  const Batch other(LoadConfig(kBatchConfig));
-  ExpectSameEvaluation(Evaluate(batch, c.aggregation, c.gains, 2),
-                       Evaluate(other, c.aggregation, c.gains, 1));
 }
 
 TEST(Batch, EvaluateEachEqualsEvaluateAtEveryThreadCount) {
   const Config c = LoadConfig(kBatchConfig);
-  const Batch batch(c);
-  const std::vector<Gains> list = {c.gains, Gains{}, Gains{4.0, 0.5, 1.2, 1.0, 2.0, 15.0},
-                                   Gains{0.7, 7.5, 0.09, 0.3, 2.5, kInf},
-                                   Gains{1e-9, 1e-9, 1.0, 1e4, 0.0, kInf}};  // diverges
-  std::vector<Evaluation> one_by_one;
-  for (const Gains& g : list) one_by_one.push_back(Evaluate(batch, c.aggregation, g, 1));
-  EXPECT_GT(one_by_one.back().diverged, 0);
-  for (int threads : {1, 2, 3, 8}) {
-    const std::vector<Evaluation> each = EvaluateEach(batch, c.aggregation, list, threads);
-    ASSERT_EQ(each.size(), list.size());
-    for (size_t i = 0; i < list.size(); ++i) {
-      SCOPED_TRACE("threads " + std::to_string(threads) + ", gains " + std::to_string(i));
-      ExpectSameEvaluation(each[i], one_by_one[i]);
-      EXPECT_EQ(std::memcmp(&each[i].gains, &list[i], sizeof(Gains)), 0);
-      EXPECT_EQ(each[i].scenarios, static_cast<long>(batch.size()));
+  for (SimdWidth w : Widths()) {
+    SCOPED_TRACE(SimdWidthName(w));
+    Batch batch(c);
+    batch.set_simd(w);
+    const std::vector<Gains> list = {c.gains, Gains{}, Gains{4.0, 0.5, 1.2, 1.0, 2.0, 15.0},
+                                     Gains{0.7, 7.5, 0.09, 0.3, 2.5, kInf},
+                                     Gains{1e-9, 1e-9, 1.0, 1e4, 0.0, kInf}};  // diverges
+    std::vector<Evaluation> one_by_one;
+    for (const Gains& g : list) one_by_one.push_back(Evaluate(batch, c.aggregation, g, 1));
+    EXPECT_GT(one_by_one.back().diverged, 0);
+    for (int threads : {1, 2, 3, 8}) {
+      const std::vector<Evaluation> each = EvaluateEach(batch, c.aggregation, list, threads);
+      ASSERT_EQ(each.size(), list.size());
+      for (size_t i = 0; i < list.size(); ++i) {
+        SCOPED_TRACE("threads " + std::to_string(threads) + ", gains " + std::to_string(i));
+        ExpectSameEvaluation(each[i], one_by_one[i]);
+        EXPECT_EQ(std::memcmp(&each[i].gains, &list[i], sizeof(Gains)), 0);
+        EXPECT_EQ(each[i].scenarios, static_cast<long>(batch.size()));
+      }
     }
+    // One vector runs its scenarios on the threads, with the same bits.
+    const std::vector<Evaluation> single = EvaluateEach(batch, c.aggregation, {list[2]}, 3);
+    ASSERT_EQ(single.size(), 1u);
+    ExpectSameEvaluation(single[0], one_by_one[2]);
+    EXPECT_TRUE(EvaluateEach(batch, c.aggregation, {}, 2).empty());
   }
-  // One vector runs its scenarios on the threads, with the same bits.
-  const std::vector<Evaluation> single = EvaluateEach(batch, c.aggregation, {list[2]}, 3);
-  ASSERT_EQ(single.size(), 1u);
-  ExpectSameEvaluation(single[0], one_by_one[2]);
-  EXPECT_TRUE(EvaluateEach(batch, c.aggregation, {}, 2).empty());
 }
 
 // The documented reductions, written out: index-order mean, max, and the mean of the worst
