@@ -1,5 +1,6 @@
 // Batch evaluation: bit-identical at every thread count and SIMD width the CPU has (the others
-// are skipped with a message), per-scenario metrics equal to a plain single-scenario simulation, divergence penalties.
+// are skipped with a message), aggregates equal to a hand reduction, per-scenario metrics equal
+// to a plain single-scenario simulation, divergence penalties.
 #include <gtest/gtest.h>
 
 #include <algorithm>
