@@ -19,6 +19,7 @@ import argparse
 import json
 import math
 import subprocess
+import tempfile
 import sys
 import time
 
@@ -70,12 +71,12 @@ def run(rtol, atol, dense=False):
 
 
 def bench_lanes(binary):
-    out = subprocess.run([binary, "--benchmark_filter=BM_Floor|BM_Lanes", "--benchmark_repetitions=3",
-                          "--benchmark_format=json", "--benchmark_out=/dev/stdout",
-                          "--benchmark_out_format=json"],
-                         check=True, capture_output=True, text=True).stdout
-    start = out.index("{")
-    doc = json.loads(out[start:out.rindex("}") + 1])
+    # The harness's console output is its own; the JSON goes to a file of ours.
+    with tempfile.NamedTemporaryFile(suffix=".json") as f:
+        subprocess.run([binary, "--benchmark_filter=BM_Floor|BM_Lanes", "--benchmark_repetitions=3",
+                        "--benchmark_out=" + f.name, "--benchmark_out_format=json"],
+                       check=True, capture_output=True, text=True)
+        doc = json.load(open(f.name))
     best = {}
     for b in doc["benchmarks"]:
         if b.get("run_type") != "iteration" or "time_per_step" not in b:
