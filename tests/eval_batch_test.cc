@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "metrics_bits.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/config/config.h"
 #include "ringtune/eval/scenarios.h"
@@ -22,19 +23,8 @@ namespace {
 // gusts; non-default gains; aggregations mean / max / cvar:0.25 / cvar:0.33 / cvar:1.
 const std::string kBatchConfig = std::string(RINGTUNE_TEST_DATA) + "/evaluate_batch.json";
 
-/// Every double and flag of a Metrics, for bitwise comparison.
-std::vector<double> Fields(const Metrics& m) {
-  return {m.settling_time,       m.true_settling_time,    m.overshoot,
-          m.overshoot_axial,     m.overshoot_radial,      m.saturation_duration,
-          m.f2_oscillation_energy, m.final_ring_error,    m.control_effort,
-          m.peak_xi,             m.t_end,                 m.settled ? 1.0 : 0.0,
-          m.diverged ? 1.0 : 0.0, static_cast<double>(static_cast<int>(m.termination))};
-}
-
-bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
+using ringtune_test::Fields;
+using ringtune_test::SameBits;
 
 void ExpectSameEvaluation(const Evaluation& a, const Evaluation& b) {
   ASSERT_EQ(a.per_scenario.size(), b.per_scenario.size());

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ringtune/config/config.h"
+#include "metrics_bits.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/objectives/batch_metrics.h"
@@ -18,18 +19,8 @@ namespace {
 
 const std::string kBatchConfig = std::string(RINGTUNE_TEST_DATA) + "/evaluate_batch.json";
 
-std::vector<double> Fields(const Metrics& m) {
-  return {m.settling_time,         m.true_settling_time, m.overshoot,
-          m.overshoot_axial,       m.overshoot_radial,   m.saturation_duration,
-          m.f2_oscillation_energy, m.final_ring_error,   m.control_effort,
-          m.peak_xi,               m.t_end,              m.settled ? 1.0 : 0.0,
-          m.diverged ? 1.0 : 0.0,  static_cast<double>(static_cast<int>(m.termination))};
-}
-
-bool SameBits(const Metrics& a, const Metrics& b) {
-  const std::vector<double> x = Fields(a), y = Fields(b);
-  return std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
-}
+using ringtune_test::Fields;
+using ringtune_test::SameBits;
 
 /// `n` scenarios of paper_tune's mix (base, its S-turn, n - 2 Monte Carlo ones: straight, S-turn
 /// and turning leaders, offsets, wind and gusts), at a shorter horizon plus `extra` overrides.

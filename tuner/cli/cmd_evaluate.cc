@@ -115,14 +115,6 @@ void PutLine(const std::string& text) {
   }
 }
 
-/// Evaluate(), over ringtune-mpi's ranks when there are some.
-Evaluation EvaluateHere(const Batch& batch, const AggregationSpec& aggregation, const Gains& g,
-                        int threads) {
-  Distributor* d = CliDistributor();
-  return d != nullptr ? d->Evaluate(batch, aggregation, g, threads, nullptr)
-                      : Evaluate(batch, aggregation, g, threads);
-}
-
 int RunStdin(const Config& config, const Batch& batch, int threads) {
   std::string line;
   bool too_long = false;
@@ -158,7 +150,7 @@ int RunStdin(const Config& config, const Batch& batch, int threads) {
     try {
       if (too_long) throw ConfigError(where + ": longer than the limit of 64 MiB");
       const Gains g = GainsFromJsonText(line, config.gains, where);
-      result.update(EvaluationLineJson(EvaluateHere(batch, config.aggregation, g, threads)));
+      result.update(EvaluationLineJson(EvaluateOn(CliDistributor(), batch, config.aggregation, g, threads)));
     } catch (const ConfigError& e) {
       result["error"] = e.what();
     }
@@ -211,7 +203,7 @@ int Run(const EvaluateOptions& o) {
   OnWriter([&] {
     if (!o.json.empty()) CheckWritable(o.json, inputs, "--json");
   });
-  const Evaluation e = EvaluateHere(batch, config.aggregation, gains, threads);
+  const Evaluation e = EvaluateOn(CliDistributor(), batch, config.aggregation, gains, threads);
   if (!IsWriter()) return kExitOk;
   Distributor* d = CliDistributor();
   std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", config.name,

@@ -177,9 +177,8 @@ int Run(const TuneCommandOptions& o) {
     }
     records = FromWriter(records);
     if (!IsWriter()) {
-      const nlohmann::json header = JournalHeader(config);
       journal = std::make_unique<Journal>(
-          out + ".journal", ParseJournalText(header.dump() + "\n" + records, header, out + ".journal"));
+          out + ".journal", ParseJournalRecords(records, JournalHeader(config), out + ".journal"));
     }
   }
 

@@ -81,13 +81,6 @@ Config FamilyConfig(const Config& base, bool gradient) {
 
 namespace {
 
-/// Evaluate(), over the distributor's ranks when there is one.
-Evaluation EvaluateOn(Distributor* d, const Batch& batch, const AggregationSpec& aggregation,
-                      const Gains& g, int threads) {
-  return d != nullptr ? d->Evaluate(batch, aggregation, g, threads, nullptr)
-                      : Evaluate(batch, aggregation, g, threads);
-}
-
 ConfiguredPoint Configured(const Config& config, const Batch& batch, const Gains& g, int threads,
                            Distributor* d) {
   const Evaluation e = EvaluateOn(d, batch, config.aggregation, g, threads);
@@ -210,9 +203,8 @@ CompareSummary Compare(
         const Config& fc = family_configs[k];
         const size_t eol = texts[k].find('\n');
         const nlohmann::json meta = nlohmann::json::parse(texts[k].substr(0, eol));
-        const nlohmann::json header = JournalHeader(fc);
-        Journal replay(f->name, ParseJournalText(header.dump() + "\n" + texts[k].substr(eol + 1),
-                                                 header, f->name));
+        Journal replay(f->name,
+                       ParseJournalRecords(texts[k].substr(eol + 1), JournalHeader(fc), f->name));
         TuneOptions o = options_of(k);
         o.journal = &replay;
         o.distributor = nullptr;

@@ -218,6 +218,11 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
 Journal::Journal(const std::string& name, std::vector<Evaluation> replay)
     : path_(name), replay_(std::move(replay)) {}
 
+std::vector<Evaluation> ParseJournalRecords(const std::string& records, const nlohmann::json& header,
+                                            const std::string& name) {
+  return ParseJournalText(header.dump() + "\n" + records, header, name);
+}
+
 nlohmann::json JournalRecordJson(const Evaluation& r) {
   nlohmann::json j = {{"id", r.id},
                       {"gains", GainsJson(r.gains)},

@@ -101,10 +101,8 @@ TuningProblem::TuningProblem(const Config& config, const Batch& batch, int threa
           config,
           [&batch, &config, threads, distributor](const Gains& g, bool want_residuals) {
             const ResidualSettings rs = ResidualSettingsOf(config.tuner.ceres);
-            const ResidualSettings* r = want_residuals ? &rs : nullptr;
-            return distributor != nullptr
-                       ? distributor->Evaluate(batch, config.aggregation, g, threads, r)
-                       : ringtune::Evaluate(batch, config.aggregation, g, threads, r);
+            return EvaluateOn(distributor, batch, config.aggregation, g, threads,
+                              want_residuals ? &rs : nullptr);
           },
           static_cast<long>(batch.size()) *
               batch.ResidualsPerScenario(ResidualSettingsOf(config.tuner.ceres)),

@@ -56,6 +56,14 @@ class Distributor {
       std::vector<char>* ran) = 0;
 };
 
+/// ringtune::Evaluate(), over `d`'s ranks when `d` is not null: the one place that chooses.
+inline Evaluation EvaluateOn(Distributor* d, const Batch& batch, const AggregationSpec& aggregation,
+                             const Gains& gains, int threads,
+                             const ResidualSettings* residual_settings = nullptr) {
+  return d != nullptr ? d->Evaluate(batch, aggregation, gains, threads, residual_settings)
+                      : Evaluate(batch, aggregation, gains, threads, residual_settings);
+}
+
 /// The scenario range [first, last) of rank r of `ranks` over n scenarios: contiguous, in
 /// index order, sizes differing by at most one.
 inline void SliceOf(size_t n, int r, int ranks, size_t* first, size_t* last) {

@@ -22,6 +22,11 @@ namespace ringtune {
 std::vector<Evaluation> ParseJournalText(const std::string& text, const nlohmann::json& header,
                                          const std::string& path, size_t* good_bytes = nullptr);
 
+/// ParseJournalText() of record lines without their header line (an in-memory journal's
+/// text(), or records sent by another rank), checked as if `header` stood first.
+std::vector<Evaluation> ParseJournalRecords(const std::string& records, const nlohmann::json& header,
+                                            const std::string& name);
+
 /// One JSON line per finished evaluation, flushed (and fsync'ed) as it is written. A truncated
 /// last line (a kill mid-write) is dropped on replay.
 /// The journal line of a finished evaluation: {"id", "gains", "aggregate", "settled",
