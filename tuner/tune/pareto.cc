@@ -268,6 +268,81 @@ double Hypervolume(const std::vector<std::vector<double>>& points,
   }
 }
 
+double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
+                              const std::vector<double>& p, const std::vector<double>& ref) {
+  const std::size_t d = ref.size();
+  if (p.size() != d) {
+    throw std::invalid_argument("HypervolumeImprovement: point of size " +
+                                std::to_string(p.size()) + " with a reference point of size " +
+                                std::to_string(d));
+  }
+  bool used = true;
+  for (std::size_t i = 0; i < d; ++i) used = used && p[i] < ref[i];
+  if (!used) return 0.0;
+  // The used points projected onto [p, ref]; a point that weakly dominates p leaves nothing.
+  std::vector<std::vector<double>> projected;
+  for (const std::vector<double>& q : points) {
+    if (q.size() != d) {
+      throw std::invalid_argument("HypervolumeImprovement: point of size " +
+                                  std::to_string(q.size()) + " with a reference point of size " +
+                                  std::to_string(d));
+    }
+    bool q_used = true, covers = true;
+    std::vector<double> m(d);
+    for (std::size_t i = 0; i < d; ++i) {
+      q_used = q_used && q[i] < ref[i];
+      covers = covers && q[i] <= p[i];
+      m[i] = std::max(p[i], q[i]);
+    }
+    if (!q_used) continue;
+    if (covers) return 0.0;
+    projected.push_back(std::move(m));
+  }
+  // Keep the non-dominated projections (a dominated one adds nothing to the volume). In the
+  // order of their sums (then lexicographic), a dominator comes before what it dominates, so
+  // a projection is dominated iff one already kept weakly dominates it.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t a = 0; a < projected.size(); ++a) {
+    double s = 0.0;
+    for (double v : projected[a]) s += v;
+    order.emplace_back(s, a);
+  }
+  std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
+    if (x.first != y.first) return x.first < y.first;
+    return projected[x.second] < projected[y.second];
+  });
+  std::vector<std::vector<double>> kept;
+  for (const auto& [s, a] : order) {
+    bool dominated = false;
+    for (const std::vector<double>& k : kept) {
+      bool le = true;
+      for (std::size_t i = 0; i < d && le; ++i) le = k[i] <= projected[a][i];
+      if (le) {
+        dominated = true;
+        break;
+      }
+    }
+    if (!dominated) kept.push_back(projected[a]);
+  }
+  double box = 1.0;
+  for (std::size_t i = 0; i < d; ++i) box *= ref[i] - p[i];
+  return std::max(0.0, box - Hypervolume(kept, ref));
+}
+
+std::vector<double> ExclusiveContributions(const std::vector<std::vector<double>>& points,
+                                           const std::vector<double>& ref) {
+  std::vector<double> out(points.size(), 0.0);
+  std::vector<std::vector<double>> others;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    others.clear();
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (j != k) others.push_back(points[j]);
+    }
+    out[k] = HypervolumeImprovement(others, points[k], ref);
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Normalisation
 

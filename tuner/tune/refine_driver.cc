@@ -13,18 +13,32 @@
 // is young, fine ones at the end (measured on paper_tune against a fixed 0.02: as good or
 // better at budgets 200 and 400 on seeds 1 to 3, see the README). With fewer than three points in the box, the parents
 // are all feasible front points, nearest the ideal point first, and the step is 0.05 * range
-// * z alone. A batch is 8 candidates whatever the thread count, so the result is the same at
+// * z alone.
+//
+// The surrogate screen. Each slot draws screen_draws such children (8 by default) and keeps
+// one: the one whose objectives, as predicted by a cubic RBF (RbfSurrogate) fitted to the 300
+// evaluations nearest the front, add the most hypervolume to the front, the batch's earlier
+// picks included as if their predictions were true (so that a batch spreads out); if none
+// is predicted to add any, the one nearest to being non-dominated. The model is fitted to
+// log(normalised objective + 0.01), over the search coordinates scaled to [0, 1], once per
+// batch. Measured on paper_tune (seeds 1 to 3, budgets 200 / 400 / 800), the worst seed's
+// hypervolume went from 0.714 / 0.774 / 0.838 unscreened to 0.782 / 0.822 / 0.846, see the
+// README.
+//
+// A batch is 8 candidates whatever the thread count, so the result is the same at
 // every thread count. Every draw comes from UniformDraw(seed ^ tag, .,.):
 // the candidates depend on tuner.seed, the stream and the archive, and on nothing else.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <utility>
 #include <vector>
 
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/tune/drivers.h"
+#include "ringtune/tune/surrogate.h"
 
 namespace ringtune {
 
@@ -67,14 +81,7 @@ std::vector<size_t> RankedParents(const TuningProblem& p) {
     return all;
   }
   const std::vector<double> ref(pts.front().size(), kHypervolumeReference);
-  const double all = Hypervolume(pts, ref);
-  std::vector<double> contribution(pts.size());
-  std::vector<std::vector<double>> others;
-  for (size_t k = 0; k < pts.size(); ++k) {
-    others.assign(pts.begin(), pts.end());
-    others.erase(others.begin() + static_cast<long>(k));
-    contribution[k] = all - Hypervolume(others, ref);
-  }
+  const std::vector<double> contribution = ExclusiveContributions(pts, ref);
   std::vector<size_t> order(pts.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -84,9 +91,116 @@ std::vector<size_t> RankedParents(const TuningProblem& p) {
   return ranked;
 }
 
+/// Candidates drawn per slot of a batch; the surrogate keeps the most promising one.
+/// Evaluations the surrogate is fitted to: those nearest the front.
+constexpr size_t kSurrogatePoints = 300;
+/// The surrogate models log(min(f, kClip) + kFloor) of each normalised objective f.
+constexpr double kFloor = 0.01;
+constexpr double kClip = 20.0;
+/// Training points closer than this (in the scaled coordinates) to a better one are left out.
+constexpr double kMinSpacing = 1e-4;
+
+double ToModel(double f) { return std::log(std::clamp(f, 0.0, kClip) + kFloor); }
+double FromModel(double z) { return std::exp(z) - kFloor; }
+
+/// The surrogate screen: a cubic RBF over the search coordinates scaled to [0, 1], fitted to
+/// the kSurrogatePoints evaluations nearest the front (by how far, in the model's log space,
+/// the front's nearest point leads them on their worst objective).
+class Screen {
+ public:
+  explicit Screen(const TuningProblem& p) : p_(p) {
+    const SearchSpace& space = p.space();
+    const auto& entries = p.archive().entries();
+    std::vector<std::vector<double>> front;
+    for (const ArchiveEntry& e : entries) {
+      std::vector<double> z = p.Normalized(e.f);
+      for (double& v : z) v = ToModel(v);
+      front.push_back(std::move(z));
+    }
+    std::vector<std::pair<double, size_t>> behind;
+    const auto& history = p.history();
+    for (size_t k = 0; k < history.size(); ++k) {
+      const Evaluation& e = history[k];
+      if (e.objectives.empty()) continue;
+      std::vector<double> z = p.Normalized(e.objectives);
+      bool finite = true;
+      for (double& v : z) {
+        finite = finite && std::isfinite(v);
+        v = ToModel(v);
+      }
+      if (!finite) continue;
+      double lag = std::numeric_limits<double>::infinity();
+      for (const std::vector<double>& a : front) {
+        double worst = -std::numeric_limits<double>::infinity();
+        for (size_t i = 0; i < z.size(); ++i) worst = std::max(worst, z[i] - a[i]);
+        lag = std::min(lag, worst);
+      }
+      behind.emplace_back(lag, k);
+    }
+    std::stable_sort(behind.begin(), behind.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::vector<double>> x, y;
+    for (const auto& [lag, k] : behind) {
+      if (x.size() == kSurrogatePoints) break;
+      // A point next to one already taken (an optimiser's last steps) would make the
+      // system singular and tells the model nothing new.
+      std::vector<double> s = Scaled(space.Encode(history[k].gains));
+      bool near = false;
+      for (const std::vector<double>& t : x) {
+        double d2 = 0.0;
+        for (size_t j = 0; j < s.size(); ++j) d2 += (s[j] - t[j]) * (s[j] - t[j]);
+        near = near || d2 < kMinSpacing * kMinSpacing;
+      }
+      if (near) continue;
+      x.push_back(std::move(s));
+      std::vector<double> z = p.Normalized(history[k].objectives);
+      for (double& v : z) v = ToModel(v);
+      y.push_back(std::move(z));
+    }
+    fitted_ = model_.Fit(x, y);
+  }
+
+  bool fitted() const { return fitted_; }
+
+  /// The predicted normalised objectives at search coordinates y.
+  std::vector<double> Predict(const std::vector<double>& y) const {
+    std::vector<double> f = model_.Predict(Scaled(y));
+    for (double& v : f) v = FromModel(v);
+    return f;
+  }
+
+ private:
+  std::vector<double> Scaled(const std::vector<double>& y) const {
+    const SearchSpace& space = p_.space();
+    std::vector<double> s(y.size());
+    for (size_t j = 0; j < y.size(); ++j) {
+      const double range = space.upper()[j] - space.lower()[j];
+      s[j] = range > 0.0 ? (y[j] - space.lower()[j]) / range : 0.0;
+    }
+    return s;
+  }
+
+  const TuningProblem& p_;
+  RbfSurrogate model_;
+  bool fitted_ = false;
+};
+
+/// How far predicted point f is from being dominated by any of `front`: the smallest, over the
+/// front, of its largest lead on one objective (> 0: no front point dominates it).
+double Margin(const std::vector<std::vector<double>>& front, const std::vector<double>& f) {
+  double margin = std::numeric_limits<double>::infinity();
+  for (const std::vector<double>& a : front) {
+    double lead = -std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < f.size(); ++i) lead = std::max(lead, a[i] - f[i]);
+    margin = std::min(margin, lead);
+  }
+  return margin;
+}
+
 }  // namespace
 
-DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream) {
+DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
+                       int screen_draws) {
   const TunerSpec& t = problem->config().tuner;
   const SearchSpace& space = problem->space();
   const int d = space.dim();
@@ -114,9 +228,8 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream)
     for (size_t r : ranked) ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
     const long size = std::min(batch, count - made);
     const size_t k_parents = std::min<size_t>(ranked.size(), static_cast<size_t>(size));
-    std::vector<Gains> candidates;
-    for (long i = 0; i < size; ++i, ++draw) {
-      const size_t parent = static_cast<size_t>(i) % k_parents;
+    // One draw of slot i's candidate, in the search coordinates.
+    auto draw_candidate = [&](size_t parent) {
       const std::vector<double>& yp = ys[parent];
       std::vector<double> step(d, 0.0);
       if (differential) {
@@ -142,7 +255,43 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream)
         y[j] = std::clamp(yp[j] + step[j] + sigma * range * z, space.lower()[j],
                           space.upper()[j]);
       }
-      candidates.push_back(space.Decode(y.data()));
+      ++draw;
+      return y;
+    };
+    // The screen: of screen_draws draws per slot, the one whose predicted objectives add the
+    // most hypervolume to the front (with the batch's earlier picks believed), else the one
+    // nearest to not being dominated.
+    const Screen screen(*problem);
+    std::vector<std::vector<double>> believed;
+    const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
+    if (screen.fitted()) {
+      for (const ArchiveEntry& e : entries) {
+        if (e.feasible) believed.push_back(problem->Normalized(e.f));
+      }
+    }
+    std::vector<Gains> candidates;
+    for (long i = 0; i < size; ++i) {
+      const size_t parent = static_cast<size_t>(i) % k_parents;
+      std::vector<double> best = draw_candidate(parent);
+      if (screen.fitted() && screen_draws > 1) {
+        std::vector<double> best_f = screen.Predict(best);
+        double best_gain = HypervolumeImprovement(believed, best_f, ref);
+        double best_margin = Margin(believed, best_f);
+        for (int m = 1; m < screen_draws; ++m) {
+          std::vector<double> y = draw_candidate(parent);
+          std::vector<double> f = screen.Predict(y);
+          const double gain = HypervolumeImprovement(believed, f, ref);
+          const double margin = Margin(believed, f);
+          if (gain > best_gain || (gain == best_gain && best_gain == 0.0 && margin > best_margin)) {
+            best = std::move(y);
+            best_f = std::move(f);
+            best_gain = gain;
+            best_margin = margin;
+          }
+        }
+        if (best_gain > 0.0) believed.push_back(best_f);
+      }
+      candidates.push_back(space.Decode(best.data()));
     }
     const long before = problem->evaluations();
     if (!EvaluateCandidates(problem, candidates, &summary, &out)) break;

@@ -79,10 +79,16 @@ bool EvaluateCandidates(TuningProblem* problem, const std::vector<Gains>& candid
 /// same seed (0: the initial design; the top-up uses others).
 DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream = 0);
 
+/// Candidates the refinement draws per slot of a batch, of which its surrogate screen keeps one.
+constexpr int kRefineScreenDraws = 8;
+
 /// Front refinement: `count` new evaluations bred from the front points inside the
 /// hypervolume's reference box, in parallel batches (see refine_driver.cc). Stream `stream`
-/// selects an independent sequence of draws of the same seed.
-DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream = 0);
+/// selects an independent sequence of draws of the same seed. Each candidate is the one of
+/// `screen_draws` draws that a cubic RBF surrogate of the objectives (RbfSurrogate) predicts
+/// adds the most hypervolume; 1 turns the screen off.
+DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream = 0,
+                       int screen_draws = kRefineScreenDraws);
 
 /// One Ceres Levenberg-Marquardt run from `start`, at most `budget` evaluations.
 DriverResult RunCeres(TuningProblem* problem, const Gains& start, long budget);

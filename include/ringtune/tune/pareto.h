@@ -119,6 +119,19 @@ constexpr int kMaxHypervolumeDimension = 4;
 /// finite, if a point's size differs from ref's, or if a used point has a -inf coordinate.
 double Hypervolume(const std::vector<std::vector<double>>& points, const std::vector<double>& ref);
 
+/// Hypervolume improvement of adding `p` to `points`: HV(points + {p}) - HV(points), with the
+/// same reference point and the same rules for unused points. Computed as the volume of
+/// [p, ref] minus the hypervolume of the points projected onto it (max(p, q) componentwise),
+/// of which only the non-dominated ones are kept, so that it costs a small hypervolume rather
+/// than one of the whole set. 0 when p is unused or dominated (weakly) by a point.
+double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
+                              const std::vector<double>& p, const std::vector<double>& ref);
+
+/// Exclusive contribution of every point: HypervolumeImprovement of point k over the others
+/// (the volume only it dominates). Equal points share their volume, so each contributes 0.
+std::vector<double> ExclusiveContributions(const std::vector<std::vector<double>>& points,
+                                           const std::vector<double>& ref);
+
 /// Ideal and nadir points of a normalisation: Normalize() maps ideal to 0 and nadir to 1.
 struct Normalization {
   std::vector<double> ideal;  ///< per-objective best value
