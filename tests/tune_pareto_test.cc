@@ -792,3 +792,88 @@ TEST(ParetoKneeTest, KneeOfNormalisedArchive) {
 
 }  // namespace
 }  // namespace ringtune
+
+// ---------------------------------------------------------------------------------------------
+// Hypervolume improvement and exclusive contributions
+
+namespace ringtune {
+namespace {
+
+TEST(ParetoImprovementTest, ByHandAndZeroWhereNothingIsAdded) {
+  // Front {(1,3), (3,1)} in ref (4,4): 6 - 1 = 5. Adding (2,2) adds the unit square [2,3]^2.
+  EXPECT_DOUBLE_EQ(HypervolumeImprovement({{1, 3}, {3, 1}}, {2, 2}, {4, 4}), 1.0);
+  // Into an empty set: the whole box [p, ref].
+  EXPECT_DOUBLE_EQ(HypervolumeImprovement({}, {1, 2, 3}, {4, 4, 4}), 3.0 * 2.0 * 1.0);
+  // Dominated, equal, and outside the box (touching it counts as outside): nothing.
+  EXPECT_EQ(HypervolumeImprovement({{1, 1}}, {2, 2}, {4, 4}), 0.0);
+  EXPECT_EQ(HypervolumeImprovement({{1, 1}}, {1, 1}, {4, 4}), 0.0);
+  EXPECT_EQ(HypervolumeImprovement({{1, 3}}, {4, 0}, {4, 4}), 0.0);
+  EXPECT_EQ(HypervolumeImprovement({{1, 3}}, {kNaN, 0}, {4, 4}), 0.0);
+  // Unused front points (outside the box) do not hide anything.
+  EXPECT_DOUBLE_EQ(HypervolumeImprovement({{0, 5}, {5, 0}}, {1, 1}, {4, 4}), 9.0);
+  EXPECT_THROW(HypervolumeImprovement({{1, 1}}, {1, 1, 1}, {4, 4}), std::invalid_argument);
+  EXPECT_THROW(HypervolumeImprovement({{1, 1, 1}}, {1, 1}, {4, 4}), std::invalid_argument);
+}
+
+TEST(ParetoImprovementTest, EqualsTheDifferenceOfTwoHypervolumesInTwoToFourDimensions) {
+  std::mt19937 rng(77u);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int m = 2; m <= 4; ++m) {
+    const std::vector<double> ref(m, 1.1);
+    for (int trial = 0; trial < 60; ++trial) {
+      // Points near the simplex sum(f) = 1 (many mutually non-dominated), some dominated,
+      // some outside the box; candidates anywhere.
+      std::vector<std::vector<double>> pts;
+      const int n = 1 + trial % 40;
+      for (int k = 0; k < n; ++k) {
+        std::vector<double> p(m);
+        double s = 0.0;
+        for (double& v : p) s += (v = u(rng));
+        for (double& v : p) v = v / s * (0.8 + 0.6 * u(rng));
+        if (k % 7 == 3) p[0] = 1.3;
+        pts.push_back(p);
+      }
+      std::vector<double> c(m);
+      for (double& v : c) v = 1.2 * u(rng);
+      std::vector<std::vector<double>> with = pts;
+      with.push_back(c);
+      const double expected = Hypervolume(with, ref) - Hypervolume(pts, ref);
+      const double got = HypervolumeImprovement(pts, c, ref);
+      EXPECT_NEAR(got, expected, 1e-12) << "m = " << m << ", trial " << trial;
+      EXPECT_GE(got, 0.0);
+    }
+  }
+}
+
+TEST(ParetoImprovementTest, ExclusiveContributionsAreTheHypervolumeEachPointAloneAdds) {
+  std::mt19937 rng(5u);
+  std::uniform_real_distribution<double> u(0.05, 1.0);
+  for (int m = 2; m <= 4; ++m) {
+    const std::vector<double> ref(m, 1.1);
+    std::vector<std::vector<double>> pts;
+    for (int k = 0; k < 50; ++k) {
+      std::vector<double> p(m);
+      double s = 0.0;
+      for (double& v : p) s += (v = u(rng));
+      for (double& v : p) v /= s;
+      pts.push_back(p);
+    }
+    pts.push_back(pts[3]);  // an equal pair: each contributes 0
+    pts.push_back({});
+    for (int i = 0; i < m; ++i) pts.back().push_back(pts[4][i] + 0.01);  // dominated by pts[4]
+    const std::vector<double> c = ExclusiveContributions(pts, ref);
+    ASSERT_EQ(c.size(), pts.size());
+    const double all = Hypervolume(pts, ref);
+    for (size_t k = 0; k < pts.size(); ++k) {
+      std::vector<std::vector<double>> others = pts;
+      others.erase(others.begin() + static_cast<long>(k));
+      EXPECT_NEAR(c[k], all - Hypervolume(others, ref), 1e-12) << "m = " << m << ", k = " << k;
+    }
+    EXPECT_EQ(c[3], 0.0);
+    EXPECT_EQ(c[pts.size() - 2], 0.0);
+    EXPECT_EQ(c.back(), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace ringtune

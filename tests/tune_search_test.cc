@@ -417,5 +417,24 @@ TEST(TuneSearch, RefinementBreedsBetterPointsThanMoreDesign) {
   EXPECT_EQ(a, b) << "the same seed breeds the same points";
 }
 
+
+TEST(TuneSearch, TheSurrogateScreenBreedsBetterPointsThanUnscreenedDraws) {
+  // The same 40-point design, then 40 bred evaluations, each the best predicted of 8 draws or
+  // the first draw alone (the screen off): the screen must grow the hypervolume more.
+  auto run = [](int draws) {
+    const Config config = TwoObjectiveConfig(80, 7);
+    TuningProblem problem(config, TwoObjectives, 2, 2, nullptr);
+    RunDesign(&problem, 40);
+    RunRefine(&problem, 40, 0, draws);
+    EXPECT_EQ(problem.evaluations(), 80);
+    return problem.Hypervolume();
+  };
+  const double screened = run(kRefineScreenDraws);
+  const double unscreened = run(1);
+  std::printf("[measured] hypervolume after 40 design points + 40 bred: screened %.4f, "
+              "unscreened %.4f\n", screened, unscreened);
+  EXPECT_GT(screened, unscreened);
+}
+
 }  // namespace
 }  // namespace ringtune
