@@ -116,34 +116,46 @@ nlohmann::json WithoutMachineFields(nlohmann::json j) {
 }
 
 // All four families (the most a comparison takes) at 1 and 2 threads: the same report, bit
-// for bit, apart from the thread count and the wall times; and plot draws all four fronts.
-TEST(CliCompare, FourFamiliesAreDeterministicAndPlotted) {
-  const std::string dir = ScratchDir("cmp4");
-  const std::string args =
-      "compare builtin:ci_sanity --budget 5 --set sim.T=15 "
-      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 "
-      "--set 'compare.families=[\"damped_ff\",\"gradient\",\"gradient_ff\",\"damped\"]'";
-  std::string out[2];
-  for (int threads : {1, 2}) {
-    const auto r = RunRingtune(args + " --threads " + std::to_string(threads) + " --out " + dir +
-                               "/c" + std::to_string(threads) + ".json");
-    ASSERT_EQ(r.status, 0) << r.err;
-    out[threads - 1] = r.out.substr(0, r.out.rfind("report "));  // the path differs
-  }
+// for bit, apart from the thread count and the wall times; and plot draws all four fronts. At
+// every SIMD width the CPU has (a width it lacks is skipped with a message), 2 threads at that
+// width against 1 thread at the default width (auto); the plot is drawn once, at scalar.
+class CliCompareWidths : public ringtune_test::SimdWidthTest {};
+
+const std::string kCompare4 =
+    "compare builtin:ci_sanity --budget 5 --set sim.T=15 "
+    "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 "
+    "--set 'compare.families=[\"damped_ff\",\"gradient\",\"gradient_ff\",\"damped\"]'";
+
+/// The compare run of kCompare4 + extra, writing `path`: its stdout before the report's path.
+std::string Compare4(const std::string& extra, const std::string& path) {
+  const auto r = RunRingtune(kCompare4 + extra + " --out " + path);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return r.out.substr(0, r.out.rfind("report "));  // the path differs
+}
+
+TEST_P(CliCompareWidths, FourFamiliesAreDeterministicAndPlotted) {
+  static const std::string dir = ScratchDir("cmp4");
+  static const std::string out1 = Compare4(" --threads 1", dir + "/c1.json");
+  const std::string c2 = dir + "/c2-" + Width() + ".json";
+  const std::string out2 = Compare4(" --threads 2" + SimdFlag(), c2);
   const auto a = nlohmann::json::parse(ReadAll(dir + "/c1.json"));
-  const auto b = nlohmann::json::parse(ReadAll(dir + "/c2.json"));
+  const auto b = nlohmann::json::parse(ReadAll(c2));
   ASSERT_EQ(a.at("families").size(), 4u);
   ASSERT_GT(a.at("config").at("scenarios").at("generators").size(), 0u);  // a real batch
   EXPECT_EQ(a.at("families")[0].at("name"), "damped_ff");
   EXPECT_EQ(a.at("families")[2].at("name"), "gradient_ff");
   for (const auto& p : a.at("families")[2].at("pareto")) EXPECT_EQ(p.at("gains").at("mu2"), 0.0);
-  EXPECT_TRUE(WithoutMachineFields(a) == WithoutMachineFields(b));
-  EXPECT_EQ(out[0], out[1]);
-  EXPECT_NE(out[0].find("\noverall: "), std::string::npos) << out[0];
+  EXPECT_TRUE(WithoutMachineFields(a) == WithoutMachineFields(b)) << "--simd " << Width();
+  EXPECT_EQ(out1, out2) << "--simd " << Width();
+  EXPECT_NE(out1.find("\noverall: "), std::string::npos) << out1;
+  if (Width() != "scalar") return;
   const auto plot = RunRingtune("plot " + dir + "/c1.json --out " + dir + "/figs");
   ASSERT_EQ(plot.status, 0) << plot.err;
   EXPECT_GT(ReadAll(dir + "/figs/compare_fronts.png").size(), 10000u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Widths, CliCompareWidths, ::testing::Values("scalar", "avx2", "avx512"),
+                         ringtune_test::SimdWidthParamName);
 
 // The default families keep the resolved config (and so the report) as it was before
 // compare.families and reference.feedforward existed: neither key is written.

@@ -122,15 +122,23 @@ TEST(CliTune, ReportHasTheSchemaAndANonDominatedFront) {
   EXPECT_EQ(evals, r.at("evaluations").get<long>());
 }
 
-TEST(CliTune, ThreadCountDoesNotChangeTheReport) {
+// At every SIMD width the CPU has (a width it lacks is skipped with a message): 2 threads at
+// that width give the report of 1 thread at the default width.
+class CliTuneWidths : public ringtune_test::SimdWidthTest {};
+
+TEST_P(CliTuneWidths, ThreadCountDoesNotChangeTheReport) {
   const std::string out = ScratchDir("tune-t2") + "/r.json";
-  const auto r = RunRingtune(std::string("tune ") + kSmall + " --budget 60 --threads 2 --out " + out);
+  const auto r = RunRingtune(std::string("tune ") + kSmall + " --budget 60 --threads 2" +
+                             SimdFlag() + " --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json two = ReadJson(out);
   EXPECT_EQ(two.at("threads").get<long>(), 2);
   ASSERT_FALSE(SmallReport().empty());
-  EXPECT_EQ(Stripped(SmallReport()), Stripped(two));
+  EXPECT_EQ(Stripped(SmallReport()), Stripped(two)) << "--simd " << Width();
 }
+
+INSTANTIATE_TEST_SUITE_P(Widths, CliTuneWidths, ::testing::Values("scalar", "avx2", "avx512"),
+                         ringtune_test::SimdWidthParamName);
 
 TEST(CliTune, ResumeAfterSigkillGivesTheUninterruptedReport) {
   // Big enough to take a few seconds (about 10 ms per evaluation); killed after 1.5 s.

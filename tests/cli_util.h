@@ -5,8 +5,11 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 namespace ringtune_test {
 
@@ -67,6 +70,43 @@ inline int ValidateJson(const std::string& args) {
                           " >/dev/null";
   const int raw = std::system(cmd.c_str());
   return (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+}
+
+}  // namespace ringtune_test
+
+namespace ringtune_test {
+
+/// Whether the ringtune binary can run `--simd width` on this CPU (probed once per width: only
+/// a width the CPU lacks is refused at parse time, with "this CPU has no"; the probe's run
+/// itself then stops for the missing --gains).
+inline bool BinarySupportsSimd(const std::string& width) {
+  static std::map<std::string, bool> cache;
+  const auto it = cache.find(width);
+  if (it != cache.end()) return it->second;
+  const CommandResult r = RunRingtune("evaluate builtin:paper_case2_damped --simd " + width);
+  const bool ok = r.err.find("this CPU has no") == std::string::npos;
+  cache[width] = ok;
+  return ok;
+}
+
+/// A test parameterised over --simd widths: SetUp() skips, with a message, a width the CPU
+/// lacks. GetParam() is the width's name. Instantiate with
+///   INSTANTIATE_TEST_SUITE_P(Widths, Fixture, ::testing::Values("scalar", "avx2", "avx512"),
+///                            ringtune_test::SimdWidthParamName);
+class SimdWidthTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override {
+    if (!BinarySupportsSimd(GetParam()))
+      GTEST_SKIP() << "this CPU has no " << GetParam() << ": --simd " << GetParam()
+                   << " is not tested here";
+  }
+  std::string Width() const { return GetParam(); }
+  /// " --simd WIDTH", to append to a command line.
+  std::string SimdFlag() const { return std::string(" --simd ") + GetParam(); }
+};
+
+inline std::string SimdWidthParamName(const ::testing::TestParamInfo<const char*>& info) {
+  return info.param;
 }
 
 }  // namespace ringtune_test

@@ -52,17 +52,44 @@ nlohmann::json EvaluateJson(const std::string& args) {
   return nlohmann::json::parse(ReadAll(path));
 }
 
-TEST(CliEvaluate, JsonIsByteIdenticalAtOneAndTwoThreads) {
-  const std::string dir = ScratchDir("evthreads");
-  for (const char* t : {"1", "2"}) {
-    const auto r = RunRingtune("evaluate " + kConfig + " --gains mu1=6,k2=3 --threads " + t +
-                               " --json " + dir + "/" + t + ".json");
-    ASSERT_EQ(r.status, 0) << r.err;
-  }
-  const std::string a = ReadAll(dir + "/1.json"), b = ReadAll(dir + "/2.json");
-  EXPECT_GT(a.size(), 1000u);
-  EXPECT_TRUE(a == b) << "the JSON differs between 1 and 2 threads";
+/// The JSON of `evaluate kConfig --gains mu1=6,k2=3 --threads T [--simd W]` (W empty: the
+/// default width, auto).
+std::string ThreadsJson(const std::string& threads, const std::string& width) {
+  const std::string path = ScratchDir("evthreads") + "/" + threads + ".json";
+  const auto r = RunRingtune("evaluate " + kConfig + " --gains mu1=6,k2=3 --threads " + threads +
+                             (width.empty() ? "" : " --simd " + width) + " --json " + path);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return ReadAll(path);
 }
+
+/// Thread-count determinism at every SIMD width the CPU has (a width it lacks is skipped with a
+/// message): the JSON at 1 and 2 threads is the same bytes, and the same bytes as the default
+/// width's (auto, 1 thread).
+class CliEvaluateWidths : public ::testing::TestWithParam<SimdWidth> {
+ protected:
+  void SetUp() override {
+    if (!SimdWidthSupported(GetParam())) {
+      GTEST_SKIP() << "this CPU has no " << SimdWidthName(GetParam())
+                   << " (supported: " << SupportedSimdWidths() << ")";
+    }
+  }
+};
+
+TEST_P(CliEvaluateWidths, JsonIsByteIdenticalAtOneAndTwoThreads) {
+  static const std::string reference = ThreadsJson("1", "");
+  const std::string w = SimdWidthName(GetParam());
+  const std::string a = ThreadsJson("1", w), b = ThreadsJson("2", w);
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "the JSON differs between 1 and 2 threads at --simd " << w;
+  EXPECT_TRUE(a == reference) << "the JSON at --simd " << w << " differs from the default width's";
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, CliEvaluateWidths,
+                         ::testing::Values(SimdWidth::kScalar, SimdWidth::kAvx2,
+                                           SimdWidth::kAvx512),
+                         [](const ::testing::TestParamInfo<SimdWidth>& info) {
+                           return std::string(SimdWidthName(info.param));
+                         });
 
 TEST(CliEvaluate, JsonHoldsAggregateAndPerScenarioMetrics) {
   const nlohmann::json j = EvaluateJson("--gains mu1=6 --threads 2");

@@ -167,6 +167,25 @@ TEST_P(MpiIdentity, SanityReportIsRingtunesButForItsClock) {
 INSTANTIATE_TEST_SUITE_P(Ranks, MpiIdentity, ::testing::Values(1, 2, 3),
                          [](const auto& info) { return "R" + std::to_string(info.param); });
 
+// Rank-count determinism at every SIMD width the CPU has (a width it lacks is skipped with a
+// message): ringtune-mpi at 2 ranks and --simd W gives the report of ringtune at the default
+// width, but for the allowed lines.
+class MpiWidths : public ringtune_test::SimdWidthTest {};
+
+TEST_P(MpiWidths, EvaluateReportIsRingtunesAtEveryWidth) {
+  const std::string dir = ScratchDir("mpi-widths");
+  const std::string args = "evaluate " + kSmall + " --gains mu1=1,k=0.3";
+  const auto single = RunRingtune(args + " --json " + dir + "/one.json");
+  ASSERT_EQ(single.status, 0) << single.err;
+  const auto mpi = RunMpi(2, args + SimdFlag() + " --json " + dir + "/mpi.json");
+  ASSERT_EQ(mpi.status, 0) << mpi.err;
+  ExpectSameReport(dir + "/one.json", dir + "/mpi.json", 2);
+  EXPECT_EQ(single.out, mpi.out) << "--simd " << Width();
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, MpiWidths, ::testing::Values("scalar", "avx2", "avx512"),
+                         ringtune_test::SimdWidthParamName);
+
 TEST(MpiRanksPerRun, GroupSizesChangeNothing) {
   const std::string dir = ScratchDir("mpi-rpr");
   const std::string compare = "compare " + kSmall + " --budget 40 --out " + dir;
