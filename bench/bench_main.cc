@@ -7,6 +7,9 @@
 // What it measures, all in one run:
 //   BM_Floor          a minimal hand-written scalar RK4 of the paper's case 2 (bench/floor.cc:
 //                     plain doubles, one function, no metrics): ns per RK4 step, the floor.
+//   BM_FloorMixed     a minimal hand-written scalar RK4 of paper_tune's mixed batch (bench/floor.cc:
+//                     the 256 scenarios of BM_Lanes, every leader kind, wind and gusts, no
+//                     metrics): ns per scenario-step, the floor of the lanes' work.
 //   BM_RingtuneStep   Simulate(plant, gains, MetricsAccumulator) on paper_case2_damped, single
 //                     thread: ns per RK4 step, metrics included.
 //   BM_ScenarioEval   SimulateMetrics() of the same scenario (6000 steps + metrics + Finish) per
@@ -29,7 +32,8 @@
 // with PASS/MISS per target, and the load average before and after the measurement.
 //
 // Before measuring, the setup checks that the floor computes ringtune's trajectory: p_f(T) must
-// agree with Simulate() to 1e-9 relative, or the program aborts.
+// agree with Simulate() to 1e-9 relative, or the program aborts; and the mixed floor's p_f(T)
+// on every completed scenario of the 256 to 1e-6 (it prints the largest difference).
 //
 // Single-thread figures use CPU time (less sensitive to other processes on a shared machine);
 // the batch uses real time, as a parallel speed-up must. Debian's libbenchmark prints "Library
@@ -59,6 +63,8 @@
 
 namespace {
 
+using ringtune_bench::FloorMixedParams;
+using ringtune_bench::FloorMixedSimulate;
 using ringtune_bench::FloorParams;
 using ringtune_bench::FloorSimulate;
 
@@ -89,6 +95,8 @@ struct Setup {
   std::unique_ptr<ringtune::Batch> mixed64, mixed256;
   ringtune::Gains mixed_gains;
   long mixed_steps = 0;
+  // The mixed floor's scenarios: the 256 of mixed256.
+  std::vector<FloorMixedParams> floor_mixed;
 };
 
 Setup* g_setup = nullptr;
@@ -121,6 +129,56 @@ FloorParams FloorFromPlant(const ringtune::Plant& p, const ringtune::Gains& g) {
   }
   f.leader_speed = l.speed;
   f.radius = p.ring.radius;
+  f.mu1 = g.mu1, f.mu2 = g.mu2, f.k = g.k, f.k2 = g.k2, f.k3 = g.k3;
+  f.beta = p.controller.beta;
+  f.wn = p.filter.wn, f.zeta = p.filter.zeta;
+  f.dt = p.sim.dt;
+  f.steps = p.sim.Steps();
+  return f;
+}
+
+/// The mixed floor's parameters of one plant of paper_tune's batch; fails unless the plant is
+/// within the model the mixed floor implements.
+FloorMixedParams MixedFloorFromPlant(const ringtune::Plant& p, const ringtune::Gains& g) {
+  const ringtune::LeaderModel& lm = p.leader;
+  const ringtune::LeaderParams& l = lm.params();
+  if (p.ring.frame != ringtune::RingFrame::kInertial) Fail("the mixed floor needs frame: inertial");
+  if (p.controller.switching != ringtune::Switching::kTanh) Fail("the mixed floor needs tanh");
+  if (std::isfinite(p.filter.magnitude_limit) || std::isfinite(p.filter.rate_limit))
+    Fail("the mixed floor has no command-filter limits");
+  if (std::isfinite(g.vref_max)) Fail("the mixed floor has no v_ref cap");
+  if (ringtune::UsesFeedForward(p)) Fail("the mixed floor has no feed-forward");
+  if (lm.terms() > FloorMixedParams::kMaxTerms) Fail("too many Bessel terms");
+  FloorMixedParams f{};
+  f.kind = l.kind == ringtune::LeaderKind::kStraight ? 0 : (l.kind == ringtune::LeaderKind::kSturn ? 1 : 2);
+  for (int i = 0; i < 3; ++i) {
+    f.leader_p0[i] = l.position[i];
+    f.lv0[i] = lm.velocity0()[i];
+    f.center[i] = p.ring.center[i];
+    f.ubar[i] = p.controller.ubar[i];
+    f.w_const[i] = p.disturbance.constant[i];
+    f.gust_amp[i] = p.disturbance.gust_amplitude[i];
+    f.gust_freq[i] = p.disturbance.gust_frequency[i];
+    f.gust_phase[i] = p.disturbance.gust_phase[i];
+  }
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) f.R0[3 * r + c] = lm.rotation0()(r, c);
+  f.speed = l.speed;
+  f.chi0 = l.chi0;
+  f.cg0 = lm.cos_gamma0(), f.sg0 = lm.sin_gamma0();
+  f.cc0 = lm.cos_chi0(), f.sc0 = lm.sin_chi0();
+  f.turn_rate = l.turn_rate;
+  f.amplitude = l.amplitude;
+  f.sturn_w = 2.0 * M_PI / l.period;
+  f.terms = lm.terms();
+  f.bessel0 = lm.bessel()[0];
+  for (int n = 0; n < lm.terms(); ++n) f.series[n] = lm.series()[n];
+  f.radius = p.ring.radius;
+  const ringtune::State x0 = ringtune::InitialState(p, g);
+  for (int i = 0; i < 3; ++i) {
+    f.x0[i] = x0.p[i], f.x0[3 + i] = x0.v[i], f.x0[6 + i] = x0.xi[i];
+    f.x0[9 + i] = x0.x1[i], f.x0[12 + i] = x0.x2[i];
+  }
   f.mu1 = g.mu1, f.mu2 = g.mu2, f.k = g.k, f.k2 = g.k2, f.k3 = g.k3;
   f.beta = p.controller.beta;
   f.wn = p.filter.wn, f.zeta = p.filter.zeta;
@@ -195,6 +253,33 @@ void BuildSetup(Setup* s) {
     s->mixed_steps = pt.sim.Steps();
     (size == 64 ? s->mixed64 : s->mixed256) = std::move(b);
   }
+  // The mixed floor must compute ringtune's trajectories: p_f(T) of every completed scenario of
+  // the 256 against Simulate() (libm's sin, cos and tanh against ringtune's own: the last bits
+  // differ, and the closed loop carries the difference to T).
+  double worst = 0.0;
+  int compared = 0, kinds_m[3] = {0, 0, 0};
+  for (size_t i = 0; i < s->mixed256->size(); ++i) {
+    const ringtune::Plant& plant = s->mixed256->plant(i);
+    s->floor_mixed.push_back(MixedFloorFromPlant(plant, s->mixed_gains));
+    ++kinds_m[s->floor_mixed.back().kind];
+    ringtune::Vec3 end = ringtune::Vec3::Zero();
+    const ringtune::SimStatus st =
+        ringtune::Simulate(plant, s->mixed_gains, [&](const ringtune::Sample& x) { end = x.x.p; });
+    if (st.diverged()) continue;
+    double pf[3];
+    FloorMixedSimulate(s->floor_mixed.back(), pf);
+    const double rel = (ringtune::Vec3(pf[0], pf[1], pf[2]) - end).norm() / end.norm();
+    worst = std::max(worst, rel);
+    ++compared;
+  }
+  std::printf("setup: mixed floor on the 256 (straight %d, sturn %d, turn %d): p_f(T) against "
+              "ringtune's on %d completed scenarios, largest relative difference %.3g (limit 1e-6)\n",
+              kinds_m[0], kinds_m[1], kinds_m[2], compared, worst);
+  if (!(worst <= 1e-6) || compared == 0) {
+    std::fprintf(stderr, "ringtune_bench: the mixed floor does not compute ringtune's model "
+                         "(relative difference %.3g); aborting\n", worst);
+    std::abort();
+  }
   std::printf("setup: paper_tune mixed batches of 64 and 256 scenarios, %ld steps each; SIMD "
               "widths on this CPU: %s\n",
               s->mixed_steps, ringtune::SupportedSimdWidths().c_str());
@@ -217,6 +302,20 @@ void BM_Floor(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.counters["time_per_step"] = NsPerStep(static_cast<double>(s.steps));
+}
+
+void BM_FloorMixed(benchmark::State& state) {
+  const Setup& s = *g_setup;
+  double p[3];
+  for (auto _ : state) {
+    for (const FloorMixedParams& f : s.floor_mixed) {
+      FloorMixedSimulate(f, p);
+      benchmark::DoNotOptimize(p);
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["time_per_step"] =
+      NsPerStep(static_cast<double>(s.floor_mixed.size()) * static_cast<double>(s.mixed_steps));
 }
 
 void BM_RingtuneStep(benchmark::State& state) {
@@ -362,6 +461,7 @@ std::string LoadAverage() {
 void PrintSummary(const Collected& c, const std::string& load_before,
                   const std::string& load_after) {
   const Stat floor = Summarise(c, "BM_Floor", true);
+  const Stat floor_mixed = Summarise(c, "BM_FloorMixed", true);
   const Stat step = Summarise(c, "BM_RingtuneStep", true);
   const Stat evals = Summarise(c, "BM_ScenarioEval", false);
   const Stat b1 = Summarise(c, "BM_Batch64/threads:1", false);
@@ -372,6 +472,9 @@ void PrintSummary(const Collected& c, const std::string& load_before,
   std::printf("best of %zu repetitions (median in brackets), all measured in this run\n",
               std::max({floor.n, step.n, evals.n, b1.n, b2.n}));
   if (floor.ok) std::printf("floor (scalar RK4)       %9.1f ns/step  [%.1f]\n", floor.best, floor.median);
+  if (floor_mixed.ok)
+    std::printf("mixed floor (256 mixed)  %9.1f ns/scenario-step  [%.1f]\n", floor_mixed.best,
+                floor_mixed.median);
   if (step.ok) std::printf("ringtune (with metrics)  %9.1f ns/step  [%.1f]\n", step.best, step.median);
   if (floor.ok && step.ok) {
     const double ratio = step.best / floor.best;
@@ -418,9 +521,11 @@ void PrintSummary(const Collected& c, const std::string& load_before,
       if (!l.ok) continue;
       const double r = floor.ok ? l.best / floor.best : 0.0;
       std::printf("lanes %-6s %3d scen.  %9.1f ns/scenario-step [%.1f]  / floor %.3f  target <= "
-                  "%.2f  %s\n",
+                  "%.2f  %s",
                   names[w], n, l.best, l.median, r, targets[w],
                   floor.ok ? verdict(r <= targets[w]) : "n/a");
+      if (floor_mixed.ok) std::printf("  / mixed floor %.3f", l.best / floor_mixed.best);
+      std::printf("\n");
     }
   }
   std::printf("load average (1, 5, 15 min): before %s, after %s\n", load_before.c_str(),
@@ -465,6 +570,7 @@ int main(int argc, char** argv) {
   g_setup = &setup;
 
   benchmark::RegisterBenchmark("BM_Floor", BM_Floor)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_FloorMixed", BM_FloorMixed)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_RingtuneStep", BM_RingtuneStep)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_ScenarioEval", BM_ScenarioEval)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_Batch64", BM_Batch64)
