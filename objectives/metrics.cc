@@ -13,18 +13,6 @@ constexpr double kLargestFinite = std::numeric_limits<double>::max();
 /// x if finite, else the largest finite double (a penalty must never be NaN or inf).
 double FiniteOrLargest(double x) { return std::isfinite(x) ? x : kLargestFinite; }
 
-/// -sign(c0) * c, the signed excursion past 0 on the side opposite to c0; 0 for c0 == 0.
-double Excursion(double c0, double c) {
-  if (c0 > 0.0) return -c;
-  if (c0 < 0.0) return c;
-  return 0.0;
-}
-
-bool AllFinite(const MetricSample& s) {
-  return std::isfinite(s.axial) && std::isfinite(s.radial) && std::isfinite(s.f2) &&
-         std::isfinite(s.ring_error) && s.ud.allFinite() && s.u.allFinite() && s.xi.allFinite();
-}
-
 bool AllFinite(const Metrics& m) {
   return std::isfinite(m.settling_time) && std::isfinite(m.true_settling_time) &&
          std::isfinite(m.overshoot) && std::isfinite(m.overshoot_axial) &&
@@ -37,20 +25,6 @@ const char* const kMetricUnits[kNumMetrics] = {"s",     "m", "m",       "m",  "s
                                                "m^4 s", "m", "m^2/s^3", "m/s"};
 
 }  // namespace
-
-MetricSample ToMetricSample(const Sample& s, const RingParams& ring) {
-  const Vec3& q = s.out.ring.q;
-  MetricSample m;
-  m.k = s.k;
-  m.axial = q.x();
-  m.radial = std::sqrt(q.y() * q.y() + q.z() * q.z()) - ring.radius;
-  m.f2 = s.out.ring.f2;
-  m.ring_error = s.ring_error;
-  m.ud = s.out.ud;
-  m.u = s.out.u;
-  m.xi = s.x.xi;
-  return m;
-}
 
 MetricSettings MakeMetricSettings(const Plant& plant, double settle_tol) {
   MetricSettings s;
@@ -86,52 +60,6 @@ void MetricsAccumulator::Reset() {
   f2_sum_ = 0.0;
   effort_sum_ = 0.0;
   peak_xi_ = 0.0;
-}
-
-void MetricsAccumulator::Add(const MetricSample& s) {
-  const long k = count_;
-  const long n = settings_.steps;
-  assert(s.k == k && "samples must arrive as k = 0, 1, ..., N");
-  if (s.k != k || k > n) stream_ok_ = false;
-  if (!AllFinite(s)) all_finite_ = false;
-
-  // settling_time: a NaN error counts as outside the band (and flags the run anyway).
-  if (!(s.ring_error <= settings_.tol)) last_outside_ = k;
-  final_error_ = s.ring_error;
-
-  // overshoot, per channel, relative to the side the channel started on.
-  if (k == 0) {
-    axial0_ = s.axial;
-    radial0_ = s.radial;
-  }
-  axial_excursion_ = std::max(axial_excursion_, Excursion(axial0_, s.axial));
-  radial_excursion_ = std::max(radial_excursion_, Excursion(radial0_, s.radial));
-
-  // f2 oscillation: find c, the first sign change or exact zero, then sum f2^2 over c..N-1.
-  if (!oscillating_) {
-    const bool zero = s.f2 == 0.0;
-    const bool crossed =
-        k > 0 && ((prev_f2_ < 0.0 && s.f2 > 0.0) || (prev_f2_ > 0.0 && s.f2 < 0.0));
-    oscillating_ = zero || crossed;
-  }
-  prev_f2_ = s.f2;
-
-  if (k < n) {
-    if (oscillating_) f2_sum_ += s.f2 * s.f2;
-    bool saturated = false;
-    for (int i = 0; i < 3; ++i) saturated = saturated || std::abs(s.ud[i]) > settings_.ubar[i];
-    if (saturated) ++saturated_;
-    effort_sum_ += s.u[0] * s.u[0] + s.u[1] * s.u[1] + s.u[2] * s.u[2];
-  }
-
-  for (int i = 0; i < 3; ++i) peak_xi_ = std::max(peak_xi_, std::abs(s.xi[i]));
-  ++count_;
-}
-
-void MetricsAccumulator::operator()(const Sample& s) {
-  assert(has_ring_ && "MetricsAccumulator used as an observer needs RingParams");
-  if (!has_ring_) stream_ok_ = false;
-  Add(ToMetricSample(s, ring_));
 }
 
 Metrics MetricsAccumulator::Penalty(const MetricSettings& settings, Termination termination,

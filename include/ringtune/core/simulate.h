@@ -87,9 +87,87 @@ struct StateBoundsFastCheck {
 
 namespace internal {
 
+/// Derivatives() as the loop needs it, with the run's fixed choices as template parameters:
+///   kFast      the paper's loop structure: inertial ring frame, tanh switching, no filter
+///              limits, no v_ref cap (RingParams, ControllerParams, FilterParams and Gains are
+///              then not asked per stage);
+///   kStraight  a straight leader: R is the constant LeaderModel::rotation0(), so R c^L is the
+///              constant `Rc` (the same products, computed once);
+///   kObserve   fill *out (only the stage at t_k is observed).
+/// Element for element the operations of Derivatives<kFeedForward>(), in the same order, so the
+/// result is the same bits.
+template <bool kFeedForward, bool kFast, bool kStraight, bool kObserve>
+inline void LoopDerivatives(const Plant& plant, const Gains& g, const Exogenous& ex,
+                            const Vec3& Rc, double rr, const State& x, State* dx, Outputs* out) {
+  if constexpr (!kFast) {
+    (void)Rc;
+    (void)rr;
+    Outputs local;
+    Derivatives<kFeedForward>(plant, g, ex, x, dx, kObserve ? out : &local);
+    return;
+  } else {
+    const LeaderState& l = ex.leader;
+    const ControllerParams& c = plant.controller;
+    const FilterParams& fp = plant.filter;
+    // EvalRing(), inertial frame.
+    RingResidual ring;
+    const Vec3 pd = x.p - l.p;
+    if constexpr (kStraight) {
+      ring.q = pd - Rc;
+    } else {
+      ring.q = pd - MulRc(l.R, plant.ring.center);
+    }
+    ring.f1 = ring.q.x() * ring.q.x();
+    ring.f2 = ring.q.y() * ring.q.y() + ring.q.z() * ring.q.z() - rr;
+    // ReferenceVelocity(), inertial frame, no cap.
+    const double qx = ring.q.x(), qy = ring.q.y(), qz = ring.q.z();
+    const double ax = ring.f1 / (g.mu1 + g.mu2 * qx * qx);
+    const double ayz = ring.f2 / (g.mu1 + g.mu2 * (qy * qy + qz * qz));
+    Vec3 vref(-qx * ax, -qy * ayz, -qz * ayz);
+    if constexpr (kFeedForward) vref += RingFeedForward(plant.ring, l.R, l.omega, pd);
+    const Vec3 s = (x.v - l.v) - vref + x.xi;
+    // Command filter, no limits.
+    const double two_zw = 2.0 * fp.zeta * fp.wn;
+    const double gain = fp.wn / (2.0 * fp.zeta);
+    Vec3 dx2;
+    for (int i = 0; i < 3; ++i) dx2[i] = two_zw * (gain * (vref[i] - x.x1[i]) - x.x2[i]);
+    // Controller (20), tanh switching, with saturation (16) and anti-windup (15).
+    const double k = g.k, k2 = g.k2, k3 = g.k3;
+    const double beta = c.beta;
+    Vec3 sw;
+    for (int i = 0; i < 3; ++i) sw[i] = lane::Tanh(beta * s[i]);
+    Vec3 ud, u, dxi;
+    for (int i = 0; i < 3; ++i) {
+      ud[i] = l.a[i] + x.x2[i] + k * x.xi[i] - k2 * s[i] - k3 * sw[i];
+      u[i] = Sat(ud[i], c.ubar[i]);
+      dxi[i] = -k * x.xi[i] + (ud[i] - u[i]);
+    }
+    if constexpr (kObserve) {
+      out->ring = ring;
+      out->vref = vref;
+      out->s = s;
+      out->ud = ud;
+      out->u = u;
+    }
+    dx->p = x.v;
+    dx->v = u + ex.w;
+    dx->xi = dxi;
+    dx->x1 = x.x2;
+    dx->x2 = dx2;
+  }
+}
+
+/// Whether the plant has the structure of LoopDerivatives()'s kFast.
+inline bool FastLoop(const Plant& plant, const Gains& gains) {
+  return plant.ring.frame == RingFrame::kInertial &&
+         plant.controller.switching == Switching::kTanh &&
+         plant.filter.magnitude_limit == kInf && plant.filter.rate_limit == kInf &&
+         !(gains.vref_max < std::numeric_limits<double>::infinity());
+}
+
 /// Simulate()'s loop, with the feed-forward decided by the caller (kFeedForward ==
-/// UsesFeedForward(plant)).
-template <bool kFeedForward, class Observer>
+/// UsesFeedForward(plant)), kFast == FastLoop() and kStraight == a straight leader.
+template <bool kFeedForward, bool kFast, bool kStraight, class Observer>
 SimStatus SimulateLoop(const Plant& plant, const Gains& gains, Observer& observer) {
   const double dt = plant.sim.dt;
   const double half = 0.5 * dt;
@@ -97,18 +175,29 @@ SimStatus SimulateLoop(const Plant& plant, const Gains& gains, Observer& observe
   State x = InitialState(plant, gains);
   // The exogenous inputs at t_k (ex[cur]), t_k + dt/2 and t_{k+1} (ex[1 - cur]): the buffers
   // swap roles each step instead of being copied. Exactly EvalExogenous(), with the
-  // disturbance's HasGust() decided once.
+  // disturbance's HasGust() decided once. A straight leader's state is constant but for
+  // p = p_l(0) + v t (LeaderModel::Eval()'s formula): only p is computed per stage.
   const bool gust = plant.disturbance.HasGust();
+  const Vec3& lp0 = plant.leader.params().position;
+  const Vec3& lv0 = plant.leader.velocity0();
   auto eval_exogenous = [&](double t, Exogenous* e) {
-    e->leader = plant.leader.Eval(t);
+    if constexpr (kStraight) {
+      e->leader.p = lp0 + lv0 * t;
+    } else {
+      e->leader = plant.leader.Eval(t);
+    }
     e->w = gust ? plant.disturbance.Eval(t) : plant.disturbance.constant;
   };
   Exogenous ex[2], exh;
+  if constexpr (kStraight) ex[0].leader = ex[1].leader = exh.leader = plant.leader.Eval(0.0);
   int cur = 0;
   eval_exogenous(0.0, &ex[0]);
+  Vec3 Rc = Vec3::Zero();
+  if constexpr (kStraight) Rc = MulRc(plant.leader.rotation0(), plant.ring.center);
+  const double rr = plant.ring.radius * plant.ring.radius;
   const StateBoundsFastCheck fast_check(plant.sim);
   State k1, k2, k3, k4;
-  Outputs out, scratch;
+  Outputs out;
   SimStatus status;
   // A non-finite or out-of-bounds initial state is never observed.
   const Termination initial = CheckState(plant.sim, ex[0].leader, x);
@@ -122,7 +211,8 @@ SimStatus SimulateLoop(const Plant& plant, const Gains& gains, Observer& observe
     const Exogenous& ex0 = ex[cur];
     Exogenous& ex1 = ex[1 - cur];
     const double t = static_cast<double>(k) * dt;
-    Derivatives<kFeedForward>(plant, gains, ex0, x, &k1, &out);
+    LoopDerivatives<kFeedForward, kFast, kStraight, true>(plant, gains, ex0, Rc, rr, x, &k1,
+                                                          &out);
     observer(Sample{k, t, ex0.leader, x, out, RingError(plant.ring, out.ring.q)});
     status.steps = k;
     status.t_end = t;
@@ -130,9 +220,12 @@ SimStatus SimulateLoop(const Plant& plant, const Gains& gains, Observer& observe
 
     eval_exogenous(t + half, &exh);
     eval_exogenous(static_cast<double>(k + 1) * dt, &ex1);
-    Derivatives<kFeedForward>(plant, gains, exh, Axpy(x, half, k1), &k2, &scratch);
-    Derivatives<kFeedForward>(plant, gains, exh, Axpy(x, half, k2), &k3, &scratch);
-    Derivatives<kFeedForward>(plant, gains, ex1, Axpy(x, dt, k3), &k4, &scratch);
+    LoopDerivatives<kFeedForward, kFast, kStraight, false>(plant, gains, exh, Rc, rr,
+                                                           Axpy(x, half, k1), &k2, nullptr);
+    LoopDerivatives<kFeedForward, kFast, kStraight, false>(plant, gains, exh, Rc, rr,
+                                                           Axpy(x, half, k2), &k3, nullptr);
+    LoopDerivatives<kFeedForward, kFast, kStraight, false>(plant, gains, ex1, Rc, rr,
+                                                           Axpy(x, dt, k3), &k4, nullptr);
     x.p += h6 * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
     x.v += h6 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
     x.xi += h6 * (k1.xi + 2.0 * k2.xi + 2.0 * k3.xi + k4.xi);
@@ -155,10 +248,22 @@ SimStatus SimulateLoop(const Plant& plant, const Gains& gains, Observer& observe
 
 /// Runs the closed loop from InitialState() to T (or divergence). The reference's
 /// feed-forward (UsesFeedForward) is decided here, once: each choice has its own loop.
+/// The structure (frame, switching, filter limits, cap, a straight leader) is decided here
+/// too, for the loop's specialisations; the result is the same bits whichever runs.
 template <class Observer>
 SimStatus Simulate(const Plant& plant, const Gains& gains, Observer&& observer) {
-  if (UsesFeedForward(plant)) return internal::SimulateLoop<true>(plant, gains, observer);
-  return internal::SimulateLoop<false>(plant, gains, observer);
+  using internal::SimulateLoop;
+  const bool fast = internal::FastLoop(plant, gains);
+  if (UsesFeedForward(plant)) {
+    if (fast) return SimulateLoop<true, true, false>(plant, gains, observer);
+    return SimulateLoop<true, false, false>(plant, gains, observer);
+  }
+  if (plant.leader.params().kind == LeaderKind::kStraight) {
+    if (fast) return SimulateLoop<false, true, true>(plant, gains, observer);
+    return SimulateLoop<false, false, false>(plant, gains, observer);
+  }
+  if (fast) return SimulateLoop<false, true, false>(plant, gains, observer);
+  return SimulateLoop<false, false, false>(plant, gains, observer);
 }
 
 }  // namespace ringtune
