@@ -12,6 +12,8 @@
 //                     metrics): ns per scenario-step, the floor of the lanes' work.
 //   BM_RingtuneStep   Simulate(plant, gains, MetricsAccumulator) on paper_case2_damped, single
 //                     thread: ns per RK4 step, metrics included.
+//   BM_RingtuneMixed  Simulate(plant, gains, MetricsAccumulator), one scenario at a time, over the
+//                     256 of BM_FloorMixed: ns per scenario-step, metrics included.
 //   BM_ScenarioEval   SimulateMetrics() of the same scenario (6000 steps + metrics + Finish) per
 //                     iteration: scenario evaluations per second.
 //   BM_Batch64        Batch::Run() over a 64-scenario Monte Carlo batch (straight, sturn and turn
@@ -331,6 +333,21 @@ void BM_RingtuneStep(benchmark::State& state) {
   state.counters["time_per_step"] = NsPerStep(static_cast<double>(s.steps));
 }
 
+void BM_RingtuneMixed(benchmark::State& state) {
+  const Setup& s = *g_setup;
+  const ringtune::Batch& b = *s.mixed256;
+  for (auto _ : state) {
+    for (size_t i = 0; i < b.size(); ++i) {
+      ringtune::MetricsAccumulator acc(b.metric_settings(i), b.plant(i).ring);
+      const ringtune::SimStatus st = ringtune::Simulate(b.plant(i), s.mixed_gains, acc);
+      ringtune::Metrics m = acc.Finish(st);
+      benchmark::DoNotOptimize(m);
+    }
+  }
+  state.counters["time_per_step"] =
+      NsPerStep(static_cast<double>(b.size()) * static_cast<double>(s.mixed_steps));
+}
+
 void BM_ScenarioEval(benchmark::State& state) {
   const Setup& s = *g_setup;
   for (auto _ : state) {
@@ -463,6 +480,7 @@ void PrintSummary(const Collected& c, const std::string& load_before,
   const Stat floor = Summarise(c, "BM_Floor", true);
   const Stat floor_mixed = Summarise(c, "BM_FloorMixed", true);
   const Stat step = Summarise(c, "BM_RingtuneStep", true);
+  const Stat step_mixed = Summarise(c, "BM_RingtuneMixed", true);
   const Stat evals = Summarise(c, "BM_ScenarioEval", false);
   const Stat b1 = Summarise(c, "BM_Batch64/threads:1", false);
   const Stat b2 = Summarise(c, "BM_Batch64/threads:2", false);
@@ -482,6 +500,12 @@ void PrintSummary(const Collected& c, const std::string& load_before,
                 step.median / floor.median, verdict(ratio <= 1.5));
   } else {
     std::printf("ratio ringtune / floor   n/a (BM_Floor and BM_RingtuneStep must both run)\n");
+  }
+  if (step_mixed.ok) {
+    std::printf("ringtune, 256 mixed      %9.1f ns/scenario-step  [%.1f]", step_mixed.best,
+                step_mixed.median);
+    if (floor_mixed.ok) std::printf("  / mixed floor %.3f", step_mixed.best / floor_mixed.best);
+    std::printf("\n");
   }
   if (evals.ok)
     std::printf("scenario evaluations     %9.1f /s       [%.1f]  (6000 steps + metrics each)\n",
@@ -572,6 +596,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_Floor", BM_Floor)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_FloorMixed", BM_FloorMixed)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_RingtuneStep", BM_RingtuneStep)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_RingtuneMixed", BM_RingtuneMixed)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ScenarioEval", BM_ScenarioEval)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_Batch64", BM_Batch64)
       ->ArgName("threads")
