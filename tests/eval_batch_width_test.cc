@@ -3,6 +3,7 @@
 // and at every thread count. A width the CPU lacks is skipped with a message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -90,6 +91,41 @@ TEST_P(BatchWidths, OptionalPathsEqualTheScalarSimulator) {
   }
 }
 
+// Batch::Run() groups alike scenarios (Batch::lane_order()); here groups of consecutive
+// scenarios of the mixed batch, every mix of leader kinds, feed-forward and gusts in one group,
+// go straight to SimulateMetricsLanes(): each lane is still SimulateMetrics()'s bits.
+TEST_P(BatchWidths, MixedGroupsEqualTheScalarSimulator) {
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{}, std::vector<std::string>{"reference.feedforward=true"}}) {
+    const Config c = MixedPaperTune(o, 40);
+    const Batch batch(c);
+    const int w = SimdLanes(GetParam());
+    long mismatches = 0, mixed_groups = 0;
+    for (size_t g = 0; g < batch.size(); g += static_cast<size_t>(w)) {
+      const int count = static_cast<int>(std::min<size_t>(w, batch.size() - g));
+      const Plant* plants[8];
+      const MetricSettings* settings[8];
+      Metrics out[8];
+      bool kinds[3] = {};
+      for (int j = 0; j < count; ++j) {
+        plants[j] = &batch.plant(g + j);
+        settings[j] = &batch.metric_settings(g + j);
+        kinds[static_cast<int>(plants[j]->leader.params().kind)] = true;
+      }
+      mixed_groups += (int(kinds[0]) + int(kinds[1]) + int(kinds[2])) > 1 ? 1 : 0;
+      SimulateMetricsLanes(GetParam(), plants, settings, count, c.gains, out);
+      for (int j = 0; j < count; ++j) {
+        const Metrics direct = SimulateMetrics(*plants[j], c.gains, settings[j]->tol);
+        mismatches += SameBits(out[j], direct) ? 0 : 1;
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << (o.empty() ? "paper_tune" : o[0]);
+    if (w > 1) {
+      EXPECT_GT(mixed_groups, 0);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Widths, BatchWidths,
                          ::testing::Values(SimdWidth::kScalar, SimdWidth::kAvx2,
                                            SimdWidth::kAvx512),
@@ -98,7 +134,8 @@ INSTANTIATE_TEST_SUITE_P(Widths, BatchWidths,
                          });
 
 // 256 mixed scenarios: every supported width against the scalar width, bit for bit, at 1 and 2
-// threads (the groups of 4 or 8 hold different mixes of leader kinds than one lane alone).
+// threads (the groups of 4 or 8, alike scenarios by Batch::lane_order(), hold other lanes than
+// one lane alone, and mixes where one kind ends and the next begins).
 TEST(BatchWidthsCompared, TwoHundredFiftySixMixedScenariosSameBitsAtEveryWidth) {
   const Config c = MixedPaperTune();
   Batch batch(c);

@@ -6,10 +6,27 @@
 #include <atomic>
 #include <cassert>
 #include <exception>
+#include <vector>
 
 #include "ringtune/eval/scenarios.h"
 
 namespace ringtune {
+
+namespace {
+
+/// The key scenarios are grouped by (see Batch::lane_order()): what decides how much of the lane
+/// kernel a group runs. Leader kind first (a straight group computes no trigonometry, a turning
+/// one no Bessel series, an S-turn one no chord), then the feed-forward, gusts, and the S-turn's
+/// number of Bessel terms.
+long GroupKey(const Plant& p) {
+  const long kind = static_cast<long>(p.leader.params().kind);
+  const long ff = UsesFeedForward(p) ? 1 : 0;
+  const long gust = p.disturbance.HasGust() ? 1 : 0;
+  const long terms = p.leader.terms();
+  return ((kind * 2 + ff) * 2 + gust) * 1024 + terms;
+}
+
+}  // namespace
 
 Batch::Batch(const Config& config) : specs_(ResolveScenarios(config)) {
   plants_.reserve(specs_.size());
@@ -18,6 +35,11 @@ Batch::Batch(const Config& config) : specs_(ResolveScenarios(config)) {
     plants_.push_back(MakePlant(config, s));
     settings_.push_back(MakeMetricSettings(plants_.back(), SettleTolerance(config, s.ring_radius)));
   }
+  order_.resize(plants_.size());
+  for (size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  std::stable_sort(order_.begin(), order_.end(), [this](size_t a, size_t b) {
+    return GroupKey(plants_[a]) < GroupKey(plants_[b]);
+  });
 }
 
 void Batch::Run(const Gains& gains, int threads, std::vector<Metrics>* per_scenario,
@@ -39,30 +61,38 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
   const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
   if (residual_settings == nullptr) res = nullptr;
   if (res == nullptr) {
-    // Groups of W scenarios in SIMD lanes, lane j of group g = scenario g * W + j (of the whole
-    // batch, so a slice [first, last) takes the groups it overlaps, clipped to it): the
-    // grouping does not depend on the thread or rank count, and each group writes only its
-    // scenarios' out[].
+    // Groups of W scenarios in SIMD lanes, in lane_order(): the slice's scenarios [first, last)
+    // in that order, lane j of group g = the slice's (g * W + j)-th. The grouping does not
+    // depend on the thread count, and each group writes only its scenarios' out[]. (A lane's
+    // Metrics do not depend on the group either: any grouping gives the same bits.)
     const SimdWidth width = ResolveSimdWidth(simd_ != SimdWidth::kAuto ? simd_ : DefaultSimdWidth());
     const long w = SimdLanes(width);
-    const long g0 = static_cast<long>(first) / w;
-    const long g1 = (static_cast<long>(last) + w - 1) / w;
-    const long groups = g1 - g0;
+    const size_t* order = order_.data();
+    std::vector<size_t> slice;
+    if (first != 0 || last != plants_.size()) {
+      slice.reserve(static_cast<size_t>(n));
+      for (size_t i : order_)
+        if (i >= first && i < last) slice.push_back(i);
+      order = slice.data();
+    }
+    const long groups = (n + w - 1) / w;
     const int gteam =
         static_cast<int>(std::min<long>({static_cast<long>(threads), groups, kMaxThreads}));
 #pragma omp parallel for num_threads(std::max(1, gteam)) schedule(dynamic, 1)
-    for (long g = g0; g < g1; ++g) {
+    for (long g = 0; g < groups; ++g) {
       const Plant* plants[8];
       const MetricSettings* settings[8];
-      const long begin = std::max(g * w, static_cast<long>(first));
-      const long end = std::min(g * w + w, static_cast<long>(last));
+      Metrics m[8];
+      const long begin = g * w;
+      const long end = std::min(begin + w, n);
       const int count = static_cast<int>(end - begin);
       for (int j = 0; j < count; ++j) {
-        plants[j] = &plants_[static_cast<size_t>(begin + j)];
-        settings[j] = &settings_[static_cast<size_t>(begin + j)];
+        const size_t s = order[begin + j];
+        plants[j] = &plants_[s];
+        settings[j] = &settings_[s];
       }
-      SimulateMetricsLanes(width, plants, settings, count, gains,
-                           out + (begin - static_cast<long>(first)));
+      SimulateMetricsLanes(width, plants, settings, count, gains, m);
+      for (int j = 0; j < count; ++j) out[order[begin + j] - first] = m[j];
     }
     return;
   }

@@ -32,14 +32,20 @@ struct LaneConst {
   using M = MaskOf<V>;
   M is_straight, is_turn, is_sturn, feedforward;
   bool any_turn = false, any_sturn = false, all_straight = true, any_ff = false, any_gust = false;
+  // Every lane of the group is of the kind: its blends are the kind's own values (no select).
+  bool all_turn = true, all_sturn = true;
   V pos[3], speed, chi0, cg0, sg0, cc0, sc0, R0[9], v0[3], turn_rate, vh, amplitude, sturn_w,
       sturn_aw, bessel0;
   int max_terms = 0;
   V series[kLaneMaxTerms];
   M term_on[kLaneMaxTerms];
+  // Every S-turn lane of the group has term n: the term's blend is the plain sum there (and the
+  // other lanes' values are discarded by the kind's blend).
+  bool term_all[kLaneMaxTerms];
   V center[3], radius, rr, ubar[3];
   V w_const[3], gust_amp[3], gust_w[3], gust_phase[3];
   M gust[3];
+  bool all_gust[3];  // every lane has the gust on the axis (no select)
   V Rc0[3];  // R0 * c, for an all-straight group in the inertial frame
   V tol;
 };
@@ -98,6 +104,8 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
     c->any_turn = c->any_turn || l.kind == 2;
     c->any_sturn = c->any_sturn || l.kind == 1;
     c->all_straight = c->all_straight && l.kind == 0;
+    c->all_turn = c->all_turn && l.kind == 2;
+    c->all_sturn = c->all_sturn && l.kind == 1;
     c->any_ff = c->any_ff || l.feedforward;
     c->any_gust = c->any_gust || l.gust[0] || l.gust[1] || l.gust[2];
     if (l.kind == 1 && l.terms > c->max_terms) c->max_terms = l.terms;
@@ -115,6 +123,8 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
     const int axis = i;
     c->gust[i] =
         MaskFrom<V>(lanes, count, [axis](const LaneScenario& l) { return l.gust[axis]; });
+    c->all_gust[i] = true;
+    for (int j = 0; j < W; ++j) c->all_gust[i] = c->all_gust[i] && lanes[j < count ? j : 0]->gust[axis];
   }
   for (int i = 0; i < 9; ++i) c->R0[i] = FromLanesAt<V>(lanes, count, &LaneScenario::R0, i);
   c->speed = FromLanes<V>(lanes, count, &LaneScenario::speed);
@@ -134,6 +144,11 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
     const int nn = n;
     c->term_on[n] =
         MaskFrom<V>(lanes, count, [nn](const LaneScenario& l) { return l.kind == 1 && nn < l.terms; });
+    c->term_all[n] = true;
+    for (int j = 0; j < W; ++j) {
+      const LaneScenario& l = *lanes[j < count ? j : 0];
+      if (l.kind == 1 && !(nn < l.terms)) c->term_all[n] = false;
+    }
   }
   c->radius = FromLanes<V>(lanes, count, &LaneScenario::radius);
   c->rr = c->radius * c->radius;
@@ -146,7 +161,7 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
 
 /// LeaderModel::Eval(t) in every lane, each by its own kind.
 template <class V>
-inline void EvalLeader(const LaneConst<V>& c, V t, LeaderLanes<V>* L) {
+__attribute__((always_inline)) inline void EvalLeader(const LaneConst<V>& c, V t, LeaderLanes<V>* L) {
   const V zero = Traits<V>::Splat(0.0);
   // Straight.
   for (int i = 0; i < 9; ++i) L->R[i] = c.R0[i];
@@ -163,15 +178,18 @@ inline void EvalLeader(const LaneConst<V>& c, V t, LeaderLanes<V>* L) {
   if (c.any_sturn) {
     const V th = c.sturn_w * t;
     SinCos<V>(th, &s1, &c1);
-    chi = Select<V>(c.is_sturn, c.chi0 + c.amplitude * s1, chi);
+    const V chi_s = c.chi0 + c.amplitude * s1;
+    chi = c.all_sturn ? chi_s : Select<V>(c.is_sturn, chi_s, chi);
   }
   V sc, cc;
   SinCos<V>(chi, &sc, &cc);
   if (c.any_turn) {
     const MaskOf<V> m = c.is_turn;
+    const bool only = c.all_turn;  // m all true: each blend is its first operand
+    auto blend = [only, m](V a, V b) { return only ? a : Select<V>(m, a, b); };
     const V w = c.turn_rate;
     const V R[9] = {cc * c.cg0, -sc, cc * c.sg0, sc * c.cg0, cc, sc * c.sg0, -c.sg0, zero, c.cg0};
-    for (int i = 0; i < 9; ++i) L->R[i] = Select<V>(m, R[i], L->R[i]);
+    for (int i = 0; i < 9; ++i) L->R[i] = blend(R[i], L->R[i]);
     const V v[3] = {c.speed * R[0], c.speed * R[3], c.speed * R[6]};
     const V vh = c.vh;
     const V aw = Abs<V>(w) * Select<V>(t > 1.0, t, Traits<V>::Splat(1.0));
@@ -183,44 +201,48 @@ inline void EvalLeader(const LaneConst<V>& c, V t, LeaderLanes<V>* L) {
     const V px = Select<V>(degenerate, c.pos[0] + v[0] * t, c.pos[0] + vh * cm * chord);
     const V py = Select<V>(degenerate, c.pos[1] + v[1] * t, c.pos[1] + vh * sm * chord);
     const V pz = c.pos[2] + v[2] * t;
-    L->p[0] = Select<V>(m, px, L->p[0]);
-    L->p[1] = Select<V>(m, py, L->p[1]);
-    L->p[2] = Select<V>(m, pz, L->p[2]);
-    for (int i = 0; i < 3; ++i) L->v[i] = Select<V>(m, v[i], L->v[i]);
-    L->a[0] = Select<V>(m, -vh * w * sc, L->a[0]);
-    L->a[1] = Select<V>(m, vh * w * cc, L->a[1]);
-    L->wz = Select<V>(m, w, L->wz);
+    L->p[0] = blend(px, L->p[0]);
+    L->p[1] = blend(py, L->p[1]);
+    L->p[2] = blend(pz, L->p[2]);
+    for (int i = 0; i < 3; ++i) L->v[i] = blend(v[i], L->v[i]);
+    L->a[0] = blend(-vh * w * sc, L->a[0]);
+    L->a[1] = blend(vh * w * cc, L->a[1]);
+    L->wz = blend(w, L->wz);
   }
   if (c.any_sturn) {
     const MaskOf<V> m = c.is_sturn;
+    const bool only = c.all_sturn;  // m all true: each blend is its first operand
+    auto blend = [only, m](V a, V b) { return only ? a : Select<V>(m, a, b); };
     const V one = Traits<V>::Splat(1.0);
     // RotationFrom(1, 0, cc, sc): the same products, zeros included.
     const V R[9] = {cc * 1.0, -sc, cc * 0.0, sc * 1.0, cc, sc * 0.0, -zero, zero, one};
-    for (int i = 0; i < 9; ++i) L->R[i] = Select<V>(m, R[i], L->R[i]);
+    for (int i = 0; i < 9; ++i) L->R[i] = blend(R[i], L->R[i]);
     const V chidot = c.sturn_aw * c1;
-    L->v[0] = Select<V>(m, c.speed * cc, L->v[0]);
-    L->v[1] = Select<V>(m, c.speed * sc, L->v[1]);
-    L->v[2] = Select<V>(m, zero, L->v[2]);
-    L->a[0] = Select<V>(m, -c.speed * sc * chidot, L->a[0]);
-    L->a[1] = Select<V>(m, c.speed * cc * chidot, L->a[1]);
-    L->wz = Select<V>(m, chidot, L->wz);
+    L->v[0] = blend(c.speed * cc, L->v[0]);
+    L->v[1] = blend(c.speed * sc, L->v[1]);
+    L->v[2] = blend(zero, L->v[2]);
+    L->a[0] = blend(-c.speed * sc * chidot, L->a[0]);
+    L->a[1] = blend(c.speed * cc * chidot, L->a[1]);
+    L->wz = blend(chidot, L->wz);
     V c_int = c.bessel0 * t;
     V s_int = zero;
     V cn = c1, sn = s1;
     for (int n = 1; n < c.max_terms; ++n) {
       if (n % 2 == 0) {
-        c_int = Select<V>(c.term_on[n], c_int + c.series[n] * sn, c_int);
+        const V sum = c_int + c.series[n] * sn;
+        c_int = c.term_all[n] ? sum : Select<V>(c.term_on[n], sum, c_int);
       } else {
-        s_int = Select<V>(c.term_on[n], s_int + c.series[n] * (1.0 - cn), s_int);
+        const V sum = s_int + c.series[n] * (1.0 - cn);
+        s_int = c.term_all[n] ? sum : Select<V>(c.term_on[n], sum, s_int);
       }
       const V cn1 = cn * c1 - sn * s1;
       const V sn1 = sn * c1 + cn * s1;
       cn = cn1;
       sn = sn1;
     }
-    L->p[0] = Select<V>(m, c.pos[0] + c.speed * (c.cc0 * c_int - c.sc0 * s_int), L->p[0]);
-    L->p[1] = Select<V>(m, c.pos[1] + c.speed * (c.sc0 * c_int + c.cc0 * s_int), L->p[1]);
-    L->p[2] = Select<V>(m, c.pos[2] + c.speed * 0.0, L->p[2]);
+    L->p[0] = blend(c.pos[0] + c.speed * (c.cc0 * c_int - c.sc0 * s_int), L->p[0]);
+    L->p[1] = blend(c.pos[1] + c.speed * (c.sc0 * c_int + c.cc0 * s_int), L->p[1]);
+    L->p[2] = blend(c.pos[2] + c.speed * 0.0, L->p[2]);
   }
 }
 
@@ -230,8 +252,8 @@ inline void EvalWind(const LaneConst<V>& c, V t, V w[3]) {
   for (int i = 0; i < 3; ++i) {
     w[i] = c.w_const[i];
     if (c.any_gust) {
-      w[i] = Select<V>(c.gust[i], c.w_const[i] + c.gust_amp[i] * Sin<V>(c.gust_w[i] * t + c.gust_phase[i]),
-                       w[i]);
+      const V gusty = c.w_const[i] + c.gust_amp[i] * Sin<V>(c.gust_w[i] * t + c.gust_phase[i]);
+      w[i] = c.all_gust[i] ? gusty : Select<V>(c.gust[i], gusty, w[i]);
     }
   }
 }
@@ -246,7 +268,7 @@ inline V SatL(V x, V limit) {
 /// are read from `s`; otherwise they are the paper's (inertial, tanh, no limits). kObserve:
 /// also fill the sample for the observer.
 template <class V, bool kGeneral, bool kObserve>
-inline void LaneDerivatives(const GroupShared& s, const LaneConst<V>& c, const LeaderLanes<V>& l,
+__attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s, const LaneConst<V>& c, const LeaderLanes<V>& l,
                             const V w[3], const V* x, V* dx, SampleLanes<V>* out) {
   const V zero = Traits<V>::Splat(0.0);
   const bool leader_frame = kGeneral && s.leader_frame;
@@ -436,7 +458,7 @@ void SimulateLanesT(const GroupShared& s, const LaneConst<V>& c, const LaneScena
 template <class V, class Observer>
 void SimulateLanes(const GroupShared& s, const LaneScenario* const* lanes, int count,
                    LaneCheckFn check, Observer& obs, LaneResult* result) {
-  LaneConst<V> c;
+  LaneConst<V> c{};  // value-initialised: else GCC 12 warns -Wmaybe-uninitialized (falsely)
   BuildConst<V>(lanes, count, &c);
   const bool general = s.leader_frame || s.sign_switching || s.limits;
   if (general) {

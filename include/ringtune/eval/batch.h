@@ -29,11 +29,17 @@ class Batch {
   const MetricSettings& metric_settings(size_t i) const { return settings_[i]; }
 
   /// The SIMD width Run() uses: kAuto (the default) takes DefaultSimdWidth(). Scenarios run in
-  /// groups of SimdLanes() lanes, lane j of group g holding scenario g * W + j; a group is the
-  /// unit of OpenMP work. The Metrics are the same bits at every width and thread count.
+  /// groups of SimdLanes() lanes, in lane_order(): lane j of group g holds the (g * W + j)-th
+  /// scenario of the run (or slice) in that order; a group is the unit of OpenMP work. The
+  /// Metrics are the same bits at every width, thread count and grouping.
   /// @pre SimdWidthSupported(w).
   void set_simd(SimdWidth w) { simd_ = w; }
   SimdWidth simd() const { return simd_; }
+
+  /// The scenario indices sorted (stably) by what decides a lane group's work: the leader kind,
+  /// the feed-forward, gusts, an S-turn's Bessel terms. Groups of alike scenarios skip the
+  /// parts of the lane kernel none of their lanes needs; results do not depend on it.
+  const std::vector<size_t>& lane_order() const { return order_; }
 
   /// Simulates every scenario with `gains` on `threads` OpenMP threads (>= 1).
   /// @pre per_scenario->size() == size() (so the loop allocates nothing).
@@ -59,6 +65,7 @@ class Batch {
   std::vector<ScenarioSpec> specs_;
   std::vector<Plant> plants_;
   std::vector<MetricSettings> settings_;
+  std::vector<size_t> order_;  // lane_order()
   SimdWidth simd_ = SimdWidth::kAuto;
 };
 
