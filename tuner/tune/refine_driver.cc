@@ -117,7 +117,8 @@ class Screen {
       for (double& v : z) v = ToModel(v);
       front.push_back(std::move(z));
     }
-    std::vector<std::pair<double, size_t>> behind;
+    std::vector<std::pair<double, size_t>> behind;  // (lag, history index)
+    std::vector<std::vector<double>> modelled(p.history().size());  // by history index
     const auto& history = p.history();
     for (size_t k = 0; k < history.size(); ++k) {
       const Evaluation& e = history[k];
@@ -136,6 +137,7 @@ class Screen {
         lag = std::min(lag, worst);
       }
       behind.emplace_back(lag, k);
+      modelled[k] = std::move(z);
     }
     std::stable_sort(behind.begin(), behind.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -153,9 +155,7 @@ class Screen {
       }
       if (near) continue;
       x.push_back(std::move(s));
-      std::vector<double> z = p.Normalized(history[k].objectives);
-      for (double& v : z) v = ToModel(v);
-      y.push_back(std::move(z));
+      y.push_back(std::move(modelled[k]));
     }
     fitted_ = model_.Fit(x, y);
   }

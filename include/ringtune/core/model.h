@@ -163,6 +163,37 @@ inline Vec3 ReferenceAt(const Plant& plant, const Gains& g, const LeaderState& l
   return v;
 }
 
+/// The controller (20) with saturation (16) and anti-windup (15), from the sliding variable s
+/// and its switching term sw, and the state derivative with the command filter's dx2: the
+/// tail that Derivatives() and the simulator's specialised loop (LoopDerivatives) share, so
+/// both run the same operations in the same order. With kObserve, *out is filled too.
+template <bool kObserve>
+inline void ControlAndAssemble(const ControllerParams& c, const Gains& g, const Exogenous& ex,
+                               const State& x, const RingResidual& ring, const Vec3& vref,
+                               const Vec3& s, const Vec3& sw, const Vec3& dx2, State* dx,
+                               Outputs* out) {
+  const LeaderState& l = ex.leader;
+  const double k = g.k, k2 = g.k2, k3 = g.k3;
+  Vec3 ud, u, dxi;
+  for (int i = 0; i < 3; ++i) {
+    ud[i] = l.a[i] + x.x2[i] + k * x.xi[i] - k2 * s[i] - k3 * sw[i];
+    u[i] = Sat(ud[i], c.ubar[i]);
+    dxi[i] = -k * x.xi[i] + (ud[i] - u[i]);
+  }
+  if constexpr (kObserve) {
+    out->ring = ring;
+    out->vref = vref;
+    out->s = s;
+    out->ud = ud;
+    out->u = u;
+  }
+  dx->p = x.v;
+  dx->v = u + ex.w;
+  dx->xi = dxi;
+  dx->x1 = x.x2;
+  dx->x2 = dx2;
+}
+
 /// dx/dt of the closed loop at (t, x), with the outputs at that point. kFeedForward is
 /// UsesFeedForward(plant), decided once per run by Simulate(): with false this is the paper's
 /// loop with no test or term added; with true, v_ref gains RingFeedForward() after the cap,
@@ -200,7 +231,6 @@ inline void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex,
   }
 
   // Controller (20) with saturation (16) and anti-windup (15).
-  const double k = g.k, k2 = g.k2, k3 = g.k3;
   Vec3 sw;
   if (c.switching == Switching::kTanh) {
     const double beta = c.beta;
@@ -208,23 +238,7 @@ inline void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex,
   } else {
     for (int i = 0; i < 3; ++i) sw[i] = Switch(c, s[i]);
   }
-  Vec3 ud, u, dxi;
-  for (int i = 0; i < 3; ++i) {
-    ud[i] = l.a[i] + x.x2[i] + k * x.xi[i] - k2 * s[i] - k3 * sw[i];
-    u[i] = Sat(ud[i], c.ubar[i]);
-    dxi[i] = -k * x.xi[i] + (ud[i] - u[i]);
-  }
-
-  out->ring = ring;
-  out->vref = vref;
-  out->s = s;
-  out->ud = ud;
-  out->u = u;
-  dx->p = x.v;
-  dx->v = u + ex.w;
-  dx->xi = dxi;
-  dx->x1 = x.x2;
-  dx->x2 = dx2;
+  ControlAndAssemble<true>(c, g, ex, x, ring, vref, s, sw, dx2, dx, out);
 }
 
 }  // namespace ringtune

@@ -132,28 +132,10 @@ inline void LoopDerivatives(const Plant& plant, const Gains& g, const Exogenous&
     Vec3 dx2;
     for (int i = 0; i < 3; ++i) dx2[i] = two_zw * (gain * (vref[i] - x.x1[i]) - x.x2[i]);
     // Controller (20), tanh switching, with saturation (16) and anti-windup (15).
-    const double k = g.k, k2 = g.k2, k3 = g.k3;
     const double beta = c.beta;
     Vec3 sw;
     for (int i = 0; i < 3; ++i) sw[i] = lane::Tanh(beta * s[i]);
-    Vec3 ud, u, dxi;
-    for (int i = 0; i < 3; ++i) {
-      ud[i] = l.a[i] + x.x2[i] + k * x.xi[i] - k2 * s[i] - k3 * sw[i];
-      u[i] = Sat(ud[i], c.ubar[i]);
-      dxi[i] = -k * x.xi[i] + (ud[i] - u[i]);
-    }
-    if constexpr (kObserve) {
-      out->ring = ring;
-      out->vref = vref;
-      out->s = s;
-      out->ud = ud;
-      out->u = u;
-    }
-    dx->p = x.v;
-    dx->v = u + ex.w;
-    dx->xi = dxi;
-    dx->x1 = x.x2;
-    dx->x2 = dx2;
+    ControlAndAssemble<kObserve>(c, g, ex, x, ring, vref, s, sw, dx2, dx, out);
   }
 }
 
