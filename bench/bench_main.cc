@@ -387,6 +387,7 @@ void BM_Lanes(benchmark::State& state) {
   ringtune::Batch batch = state.range(1) == 64 ? *s.mixed64 : *s.mixed256;
   batch.set_simd(w);
   std::vector<ringtune::Metrics> m(batch.size());
+  batch.Run(s.mixed_gains, 1, &m);  // builds the width's forcing tables, once (not timed)
   for (auto _ : state) {
     batch.Run(s.mixed_gains, 1, &m);
     benchmark::DoNotOptimize(m.data());

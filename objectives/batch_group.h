@@ -2,18 +2,32 @@
 // objectives; see ringtune/objectives/batch_metrics.h.
 #pragma once
 
+#include <cstddef>
+
 #include "ringtune/core/batch_sim.h"
 
 namespace ringtune {
 namespace internal {
 
 /// lane::SimulateMetricsGroup at width 1, 4 and 8. result has room for the width's lanes.
+/// forcing: the group's table (BuildForcing* of the same width and lanes) or nullptr.
 void SimulateGroupScalar(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                         LaneCheckFn check, LaneResult* result);
+                         LaneCheckFn check, const double* forcing, LaneResult* result);
 void SimulateGroupAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                       LaneCheckFn check, LaneResult* result);
+                       LaneCheckFn check, const double* forcing, LaneResult* result);
 void SimulateGroupAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                         LaneCheckFn check, LaneResult* result);
+                         LaneCheckFn check, const double* forcing, LaneResult* result);
+
+/// lane::ForcingSize and lane::BuildForcing at width 1, 4 and 8.
+size_t ForcingSizeScalar(const GroupShared& s, const LaneScenario* const* lanes, int count);
+size_t ForcingSizeAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count);
+size_t ForcingSizeAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count);
+void BuildForcingScalar(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                        double* out);
+void BuildForcingAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                      double* out);
+void BuildForcingAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                        double* out);
 
 }  // namespace internal
 }  // namespace ringtune

@@ -8,8 +8,17 @@ namespace ringtune {
 namespace internal {
 
 void SimulateGroupAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                       LaneCheckFn check, LaneResult* result) {
-  lane::SimulateMetricsGroup<lane::V4d>(s, lanes, count, check, result);
+                       LaneCheckFn check, const double* forcing, LaneResult* result) {
+  lane::SimulateMetricsGroup<lane::V4d>(s, lanes, count, check, forcing, result);
+}
+
+size_t ForcingSizeAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count) {
+  return lane::ForcingSize<lane::V4d>(s, lanes, count);
+}
+
+void BuildForcingAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                      double* out) {
+  lane::BuildForcing<lane::V4d>(s, lanes, count, out);
 }
 
 }  // namespace internal

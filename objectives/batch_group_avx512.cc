@@ -8,8 +8,17 @@ namespace ringtune {
 namespace internal {
 
 void SimulateGroupAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                         LaneCheckFn check, LaneResult* result) {
-  lane::SimulateMetricsGroup<lane::V8d>(s, lanes, count, check, result);
+                         LaneCheckFn check, const double* forcing, LaneResult* result) {
+  lane::SimulateMetricsGroup<lane::V8d>(s, lanes, count, check, forcing, result);
+}
+
+size_t ForcingSizeAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count) {
+  return lane::ForcingSize<lane::V8d>(s, lanes, count);
+}
+
+void BuildForcingAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                        double* out) {
+  lane::BuildForcing<lane::V8d>(s, lanes, count, out);
 }
 
 }  // namespace internal

@@ -6,8 +6,17 @@ namespace ringtune {
 namespace internal {
 
 void SimulateGroupScalar(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                         LaneCheckFn check, LaneResult* result) {
-  lane::SimulateMetricsGroup<double>(s, lanes, count, check, result);
+                         LaneCheckFn check, const double* forcing, LaneResult* result) {
+  lane::SimulateMetricsGroup<double>(s, lanes, count, check, forcing, result);
+}
+
+size_t ForcingSizeScalar(const GroupShared& s, const LaneScenario* const* lanes, int count) {
+  return lane::ForcingSize<double>(s, lanes, count);
+}
+
+void BuildForcingScalar(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                        double* out) {
+  lane::BuildForcing<double>(s, lanes, count, out);
 }
 
 }  // namespace internal

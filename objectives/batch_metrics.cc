@@ -45,7 +45,8 @@ int CheckLane(const GroupShared& s, const double* x, const double* lp, const dou
   return static_cast<int>(CheckState(sim, l, st));
 }
 
-void FillLane(const Plant& p, const MetricSettings& ms, const Gains& gains, LaneScenario* l) {
+/// The parts of a lane the forcing (leader, wind) and the ring depend on; not the gains.
+void FillLaneForcing(const Plant& p, LaneScenario* l) {
   const LeaderModel& lm = p.leader;
   const LeaderParams& lp = lm.params();
   l->kind = lp.kind == LeaderKind::kStraight ? 0 : (lp.kind == LeaderKind::kSturn ? 1 : 2);
@@ -76,6 +77,10 @@ void FillLane(const Plant& p, const MetricSettings& ms, const Gains& gains, Lane
   for (int n = 0; n < kLaneMaxTerms; ++n) l->series[n] = lm.series()[n];
   l->feedforward = UsesFeedForward(p);
   l->radius = p.ring.radius;
+}
+
+void FillLane(const Plant& p, const MetricSettings& ms, const Gains& gains, LaneScenario* l) {
+  FillLaneForcing(p, l);
   const State x0 = InitialState(p, gains);
   for (int i = 0; i < 3; ++i) {
     l->x0[i] = x0.p[i];
@@ -127,20 +132,58 @@ bool SameShared(const Plant& a, const Plant& b) {
          same(a.sim.max_speed, b.sim.max_speed) && same(a.sim.max_internal, b.sim.max_internal);
 }
 
-void RunGroup(SimdWidth w, const GroupShared& s, const LaneScenario* const* lanes, int count,
-              LaneResult* result) {
+/// The forcing table's size of one group (at the scalar width: of its lanes one after another).
+size_t GroupForcingSize(SimdWidth w, const GroupShared& s, const LaneScenario* const* lanes,
+                        int count) {
   switch (w) {
 #if defined(RINGTUNE_X86_LANES)
     case SimdWidth::kAvx2:
-      internal::SimulateGroupAvx2(s, lanes, count, &CheckLane, result);
+      return internal::ForcingSizeAvx2(s, lanes, count);
+    case SimdWidth::kAvx512:
+      return internal::ForcingSizeAvx512(s, lanes, count);
+#endif
+    default: {
+      size_t n = 0;
+      for (int j = 0; j < count; ++j) n += internal::ForcingSizeScalar(s, lanes + j, 1);
+      return n;
+    }
+  }
+}
+
+void RunGroup(SimdWidth w, const GroupShared& s, const LaneScenario* const* lanes, int count,
+              const double* forcing, LaneResult* result) {
+  switch (w) {
+#if defined(RINGTUNE_X86_LANES)
+    case SimdWidth::kAvx2:
+      internal::SimulateGroupAvx2(s, lanes, count, &CheckLane, forcing, result);
       return;
     case SimdWidth::kAvx512:
-      internal::SimulateGroupAvx512(s, lanes, count, &CheckLane, result);
+      internal::SimulateGroupAvx512(s, lanes, count, &CheckLane, forcing, result);
       return;
 #endif
     default:
-      for (int j = 0; j < count; ++j) internal::SimulateGroupScalar(s, lanes + j, 1, &CheckLane, result + j);
+      for (int j = 0; j < count; ++j) {
+        internal::SimulateGroupScalar(s, lanes + j, 1, &CheckLane, forcing, result + j);
+        if (forcing != nullptr) forcing += internal::ForcingSizeScalar(s, lanes + j, 1);
+      }
       return;
+  }
+}
+
+/// Whether every plant agrees with plants[0] on the shared part (else lanes run one by one).
+bool Uniform(const Plant* const* plants, int count) {
+  for (int j = 1; j < count; ++j)
+    if (!SameShared(*plants[0], *plants[j])) return false;
+  return true;
+}
+
+/// The lanes and the shared part the forcing depends on (the gains do not enter it).
+void ForcingLanes(const Plant* const* plants, int count, LaneScenario* lanes,
+                  const LaneScenario** ptr, GroupShared* shared) {
+  FillShared(*plants[0], Gains{}, shared);
+  for (int j = 0; j < count; ++j) {
+    FillLaneForcing(*plants[j], &lanes[j]);
+    ptr[j] = &lanes[j];
   }
 }
 
@@ -208,9 +251,42 @@ std::string SupportedSimdWidths() {
   return s;
 }
 
+size_t ForcingTableSize(SimdWidth width, const Plant* const* plants, int count) {
+  if (count < 1 || !Uniform(plants, count)) return 0;
+  LaneScenario lanes[8];
+  const LaneScenario* ptr[8];
+  GroupShared shared;
+  ForcingLanes(plants, count, lanes, ptr, &shared);
+  return GroupForcingSize(ResolveSimdWidth(width), shared, ptr, count);
+}
+
+void BuildForcingTable(SimdWidth width, const Plant* const* plants, int count, double* out) {
+  if (count < 1 || !Uniform(plants, count)) return;
+  LaneScenario lanes[8];
+  const LaneScenario* ptr[8];
+  GroupShared shared;
+  ForcingLanes(plants, count, lanes, ptr, &shared);
+  switch (ResolveSimdWidth(width)) {
+#if defined(RINGTUNE_X86_LANES)
+    case SimdWidth::kAvx2:
+      internal::BuildForcingAvx2(shared, ptr, count, out);
+      return;
+    case SimdWidth::kAvx512:
+      internal::BuildForcingAvx512(shared, ptr, count, out);
+      return;
+#endif
+    default:
+      for (int j = 0; j < count; ++j) {
+        internal::BuildForcingScalar(shared, ptr + j, 1, out);
+        out += internal::ForcingSizeScalar(shared, ptr + j, 1);
+      }
+      return;
+  }
+}
+
 void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
                           const MetricSettings* const* settings, int count, const Gains& gains,
-                          Metrics* out) {
+                          Metrics* out, const double* forcing) {
   const SimdWidth w = ResolveSimdWidth(width);
   LaneScenario lanes[8];
   const LaneScenario* ptr[8];
@@ -224,14 +300,14 @@ void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
     uniform = uniform && SameShared(*plants[0], *plants[j]);
   }
   if (uniform) {
-    RunGroup(w, shared, ptr, count, result);
+    RunGroup(w, shared, ptr, count, forcing, result);
   } else {
     // One lane at a time, each with its own shared part (the same per-lane arithmetic).
     for (int j = 0; j < count; ++j) {
       GroupShared sj;
       FillShared(*plants[j], gains, &sj);
       LaneResult one[8];
-      RunGroup(w, sj, ptr + j, 1, one);
+      RunGroup(w, sj, ptr + j, 1, nullptr, one);
       result[j] = one[0];
     }
   }

@@ -222,8 +222,10 @@ std::vector<std::string> JournalLines(const std::string& path) {
 
 TEST(MpiJournal, SigintGivesAPartialReportAndAResumeWithOtherRanksFinishesIt) {
   const std::string dir = ScratchDir("mpi-sigint");
-  const std::string args = "tune " + kSmall + " --budget 400 --out " + dir + "/r.json";
-  // mpirun turns SIGINT into SIGTERM for the ranks; they agree to stop at one evaluation.
+  const std::string args = "tune " + kSmall + " --budget 1500 --out " + dir + "/r.json";
+  // mpirun turns SIGINT into SIGTERM for the ranks; they agree to stop at one evaluation. The
+  // budget is large enough (about 3.6 s at one rank here) for the signal to land mid-run: 400
+  // evaluations finished before it once the forcing tables made them fast.
   const std::string cmd = "(" + MpiCommand(2, args) + " >" + dir + "/out 2>" + dir +
                           "/err & p=$!; " + WaitForJournal(dir + "/r.json.journal", 12) +
                           "kill -INT $p; wait $p)";
@@ -232,7 +234,7 @@ TEST(MpiJournal, SigintGivesAPartialReportAndAResumeWithOtherRanksFinishesIt) {
   ASSERT_TRUE(partial.at("partial").get<bool>()) << "the run ended before the signal";
   const long done = partial.at("evaluations").get<long>();
   EXPECT_GT(done, 0);
-  EXPECT_LT(done, 400);
+  EXPECT_LT(done, 1500);
   EXPECT_EQ(static_cast<long>(JournalLines(dir + "/r.json.journal").size()), done + 1);
   EXPECT_NE(ReadAll(dir + "/out").find("PARTIAL"), std::string::npos);
 
@@ -241,7 +243,7 @@ TEST(MpiJournal, SigintGivesAPartialReportAndAResumeWithOtherRanksFinishesIt) {
   EXPECT_NE(resumed.err.find("resuming " + std::to_string(done) + " journaled evaluations"),
             std::string::npos)
       << resumed.err;
-  ASSERT_EQ(RunRingtune("tune " + kSmall + " --budget 400 --out " + dir + "/one.json").status, 0);
+  ASSERT_EQ(RunRingtune("tune " + kSmall + " --budget 1500 --out " + dir + "/one.json").status, 0);
   ExpectSameReport(dir + "/one.json", dir + "/r.json", 3);
 }
 

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cassert>
 #include <exception>
+#include <limits>
+#include <mutex>
 #include <vector>
 
 #include "ringtune/eval/scenarios.h"
@@ -28,7 +30,70 @@ long GroupKey(const Plant& p) {
 
 }  // namespace
 
-Batch::Batch(const Config& config) : specs_(ResolveScenarios(config)) {
+struct Batch::ForcingEntry {
+  SimdWidth width;
+  size_t first, last;
+  std::vector<double> data;
+  std::vector<size_t> offset;  // per group; kNone: computed in the loop
+  static constexpr size_t kNone = std::numeric_limits<size_t>::max();
+};
+
+struct Batch::ForcingCache {
+  std::mutex mu;
+  std::vector<std::unique_ptr<ForcingEntry>> entries;
+  size_t bytes = 0;
+};
+
+size_t Batch::forcing_bytes() const {
+  std::lock_guard<std::mutex> lock(forcing_->mu);
+  return forcing_->bytes;
+}
+
+const Batch::ForcingEntry& Batch::Forcing(SimdWidth width, size_t first, size_t last,
+                                          const size_t* order, long n, long lanes) const {
+  ForcingCache& cache = *forcing_;
+  std::lock_guard<std::mutex> lock(cache.mu);
+  for (const std::unique_ptr<ForcingEntry>& e : cache.entries) {
+    if (e->width == width && e->first == first && e->last == last) return *e;
+  }
+  auto e = std::make_unique<ForcingEntry>();
+  e->width = width;
+  e->first = first;
+  e->last = last;
+  const long groups = (n + lanes - 1) / lanes;
+  e->offset.assign(static_cast<size_t>(groups), ForcingEntry::kNone);
+  // Groups in order while the slice's tables stay within the cap; the rest compute.
+  std::vector<size_t> size(static_cast<size_t>(groups), 0);
+  size_t total = 0;
+  for (long g = 0; g < groups; ++g) {
+    const Plant* plants[8];
+    const long begin = g * lanes;
+    const int count = static_cast<int>(std::min(begin + lanes, n) - begin);
+    for (int j = 0; j < count; ++j) plants[j] = &plants_[order[begin + j]];
+    const size_t sz = ForcingTableSize(width, plants, count);
+    if ((total + sz) * sizeof(double) > kForcingCapBytes) continue;
+    size[static_cast<size_t>(g)] = sz;
+    total += sz;
+  }
+  e->data.resize(total);
+  size_t at = 0;
+  for (long g = 0; g < groups; ++g) {
+    if (size[static_cast<size_t>(g)] == 0) continue;
+    const Plant* plants[8];
+    const long begin = g * lanes;
+    const int count = static_cast<int>(std::min(begin + lanes, n) - begin);
+    for (int j = 0; j < count; ++j) plants[j] = &plants_[order[begin + j]];
+    BuildForcingTable(width, plants, count, e->data.data() + at);
+    e->offset[static_cast<size_t>(g)] = at;
+    at += size[static_cast<size_t>(g)];
+  }
+  cache.bytes += total * sizeof(double);
+  cache.entries.push_back(std::move(e));
+  return *cache.entries.back();
+}
+
+Batch::Batch(const Config& config)
+    : specs_(ResolveScenarios(config)), forcing_(std::make_shared<ForcingCache>()) {
   plants_.reserve(specs_.size());
   settings_.reserve(specs_.size());
   for (const ScenarioSpec& s : specs_) {
@@ -76,6 +141,7 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
       order = slice.data();
     }
     const long groups = (n + w - 1) / w;
+    const ForcingEntry& forcing = Forcing(width, first, last, order, n, w);
     const int gteam =
         static_cast<int>(std::min<long>({static_cast<long>(threads), groups, kMaxThreads}));
 #pragma omp parallel for num_threads(std::max(1, gteam)) schedule(dynamic, 1)
@@ -91,7 +157,9 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
         plants[j] = &plants_[s];
         settings[j] = &settings_[s];
       }
-      SimulateMetricsLanes(width, plants, settings, count, gains, m);
+      const size_t at = forcing.offset[static_cast<size_t>(g)];
+      SimulateMetricsLanes(width, plants, settings, count, gains, m,
+                           at == ForcingEntry::kNone ? nullptr : forcing.data.data() + at);
       for (int j = 0; j < count; ++j) out[order[begin + j] - first] = m[j];
     }
     return;

@@ -15,12 +15,21 @@
 // stopped lane is reset to its initial state so that it keeps computing ordinary numbers while
 // the group runs on; the group stops when every lane has stopped.
 //
+// The leader and the wind do not depend on the gains. So a Batch tabulates them once per group
+// (BuildForcing(), the same EvalLeader()/EvalWind() calls at the same stage times) and every run
+// of the group reads them (ForcingLanes) instead of recomputing them: the same values, so the
+// same bits, without the trigonometry and the Bessel series in the loop. Only in the inertial
+// frame (the leader frame needs the whole rotation).
+//
 // Internal linkage throughout (see lane_math.h): include only from the per-target translation
 // units (objectives/batch_group_*.cc).
 #pragma once
 
 #include "ringtune/core/batch_sim.h"
 #include "ringtune/core/lane_math.h"
+
+#include <cstring>
+#include <type_traits>
 
 namespace ringtune {
 namespace lane {
@@ -54,6 +63,19 @@ template <class V>
 struct LeaderLanes {
   V p[3], v[3], a[3], R[9], wz;
 };
+
+/// The exogenous inputs at one stage time, as LaneDerivatives() reads them in the inertial
+/// frame: the leader's p, v, a (a_z is +0 for every kind), wz, R c (the ring centre rotated as
+/// EvalRing() does it) and the wind. From a forcing table, or computed for a straight group.
+template <class V>
+struct ForcingLanes {
+  V p[3], v[3], a[3], rc[3], wz, w[3];
+};
+
+/// Doubles per lane and stage time in a group's forcing table: the leader and the wind (15), or
+/// for a group of straight leaders the wind only (3, or 0 without gusts: nothing to tabulate).
+constexpr int kForcingFull = 15;
+constexpr int kForcingWind = 3;
 
 template <class V>
 struct StateLanes {
@@ -267,23 +289,29 @@ inline V SatL(V x, V limit) {
 /// Derivatives() in every lane. kGeneral: the frame, the switching law and the filter limits
 /// are read from `s`; otherwise they are the paper's (inertial, tanh, no limits). kObserve:
 /// also fill the sample for the observer.
-template <class V, bool kGeneral, bool kObserve>
-__attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s, const LaneConst<V>& c, const LeaderLanes<V>& l,
+template <class V, bool kGeneral, bool kObserve, class LL>
+__attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s, const LaneConst<V>& c, const LL& l,
                             const V w[3], const V* x, V* dx, SampleLanes<V>* out) {
   const V zero = Traits<V>::Splat(0.0);
-  const bool leader_frame = kGeneral && s.leader_frame;
+  // LL is LeaderLanes (computed in the loop) or ForcingLanes (tabulated, inertial frame only).
+  constexpr bool kForcing = std::is_same<LL, ForcingLanes<V>>::value;
+  const bool leader_frame = !kForcing && kGeneral && s.leader_frame;
   // EvalRing.
   const V pd[3] = {x[0] - l.p[0], x[1] - l.p[1], x[2] - l.p[2]};
   V q[3];
-  if (leader_frame) {
-    for (int i = 0; i < 3; ++i)
-      q[i] = (l.R[i] * pd[0] + l.R[3 + i] * pd[1] + l.R[6 + i] * pd[2]) - c.center[i];
-  } else if (c.all_straight) {
-    for (int i = 0; i < 3; ++i) q[i] = pd[i] - c.Rc0[i];
+  if constexpr (kForcing) {
+    for (int i = 0; i < 3; ++i) q[i] = pd[i] - l.rc[i];
   } else {
-    for (int i = 0; i < 3; ++i)
-      q[i] = pd[i] - (l.R[3 * i] * c.center[0] + l.R[3 * i + 1] * c.center[1] +
-                      l.R[3 * i + 2] * c.center[2]);
+    if (leader_frame) {
+      for (int i = 0; i < 3; ++i)
+        q[i] = (l.R[i] * pd[0] + l.R[3 + i] * pd[1] + l.R[6 + i] * pd[2]) - c.center[i];
+    } else if (c.all_straight) {
+      for (int i = 0; i < 3; ++i) q[i] = pd[i] - c.Rc0[i];
+    } else {
+      for (int i = 0; i < 3; ++i)
+        q[i] = pd[i] - (l.R[3 * i] * c.center[0] + l.R[3 * i + 1] * c.center[1] +
+                        l.R[3 * i + 2] * c.center[2]);
+    }
   }
   const V f1 = q[0] * q[0];
   const V f2 = q[1] * q[1] + q[2] * q[2] - c.rr;
@@ -291,9 +319,11 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
   const V ax = f1 / (s.mu1 + s.mu2 * q[0] * q[0]);
   const V ayz = f2 / (s.mu1 + s.mu2 * (q[1] * q[1] + q[2] * q[2]));
   V vref[3] = {-q[0] * ax, -q[1] * ayz, -q[2] * ayz};
-  if (leader_frame) {
-    const V v0 = vref[0], v1 = vref[1], v2 = vref[2];
-    for (int i = 0; i < 3; ++i) vref[i] = l.R[3 * i] * v0 + l.R[3 * i + 1] * v1 + l.R[3 * i + 2] * v2;
+  if constexpr (!kForcing) {
+    if (leader_frame) {
+      const V v0 = vref[0], v1 = vref[1], v2 = vref[2];
+      for (int i = 0; i < 3; ++i) vref[i] = l.R[3 * i] * v0 + l.R[3 * i + 1] * v1 + l.R[3 * i + 2] * v2;
+    }
   }
   if (s.cap) {
     const V n2 = vref[0] * vref[0] + vref[1] * vref[1] + vref[2] * vref[2];
@@ -304,11 +334,15 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
   if (c.any_ff) {
     // RingFeedForward: cross(omega, b), omega = (0, 0, wz), zeros included.
     V b[3];
-    if (leader_frame) {
-      b[0] = pd[0], b[1] = pd[1], b[2] = pd[2];
+    if constexpr (kForcing) {
+      for (int i = 0; i < 3; ++i) b[i] = l.rc[i];
     } else {
-      for (int i = 0; i < 3; ++i)
-        b[i] = l.R[3 * i] * c.center[0] + l.R[3 * i + 1] * c.center[1] + l.R[3 * i + 2] * c.center[2];
+      if (leader_frame) {
+        b[0] = pd[0], b[1] = pd[1], b[2] = pd[2];
+      } else {
+        for (int i = 0; i < 3; ++i)
+          b[i] = l.R[3 * i] * c.center[0] + l.R[3 * i + 1] * c.center[1] + l.R[3 * i + 2] * c.center[2];
+      }
     }
     const V ff[3] = {zero * b[2] - l.wz * b[1], l.wz * b[0] - zero * b[2], zero * b[1] - zero * b[0]};
     for (int i = 0; i < 3; ++i) vref[i] = Select<V>(c.feedforward, vref[i] + ff[i], vref[i]);
@@ -363,12 +397,157 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
   }
 }
 
+/// Doubles per lane and stage time of a group's forcing table: kForcingFull, kForcingWind, or
+/// 0 where nothing is tabulated (the leader frame, or straight leaders in calm air).
+template <class V>
+int ForcingFields(const GroupShared& s, const LaneConst<V>& c) {
+  if (s.leader_frame) return 0;
+  if (c.all_straight) return c.any_gust ? kForcingWind : 0;
+  return kForcingFull;
+}
+
+/// A group's forcing table: stage 2k at t = k dt, stage 2k + 1 at k dt + dt/2, k = 0..steps
+/// (the stage times of the loop below, computed as it computes them); stage `st`, field f, lane
+/// j at out[(st * fields + f) * W + j]. The fields: p, v, a_x, a_y, R c, wz, wind (kForcingFull),
+/// or the wind (kForcingWind).
+template <class V>
+void BuildForcingT(const GroupShared& s, const LaneConst<V>& c, int fields, double* out) {
+  using T = Traits<V>;
+  constexpr int W = T::kWidth;
+  const double dt = s.dt;
+  const double half = 0.5 * dt;
+  const long n = s.steps;
+  auto put = [&](long stage, V t) {
+    double* r = out + static_cast<size_t>(stage) * static_cast<size_t>(fields * W);
+    V vals[kForcingFull];
+    int m = 0;
+    if (fields == kForcingFull) {
+      LeaderLanes<V> L;
+      EvalLeader<V>(c, t, &L);
+      for (int i = 0; i < 3; ++i) vals[m++] = L.p[i];
+      for (int i = 0; i < 3; ++i) vals[m++] = L.v[i];
+      vals[m++] = L.a[0];
+      vals[m++] = L.a[1];
+      for (int i = 0; i < 3; ++i) {
+        vals[m++] = c.all_straight ? c.Rc0[i]
+                                   : L.R[3 * i] * c.center[0] + L.R[3 * i + 1] * c.center[1] +
+                                         L.R[3 * i + 2] * c.center[2];
+      }
+      vals[m++] = L.wz;
+    }
+    V w[3];
+    EvalWind<V>(c, t, w);
+    for (int i = 0; i < 3; ++i) vals[m++] = w[i];
+    for (int f = 0; f < fields; ++f) std::memcpy(r + f * W, &vals[f], sizeof(V));
+  };
+  for (long k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    put(2 * k, T::Splat(t));
+    if (k < n) put(2 * k + 1, T::Splat(t + half));
+  }
+}
+
+/// The loop's leader and wind, computed at each stage time (any frame).
+template <class V>
+class ComputedForcing {
+ public:
+  using Leader = LeaderLanes<V>;
+  explicit ComputedForcing(const LaneConst<V>& c) : c_(c) {
+    EvalLeader<V>(c_, Traits<V>::Splat(0.0), &ex_[0]);
+    EvalWind<V>(c_, Traits<V>::Splat(0.0), wind_[0]);
+  }
+  /// The half step and the next step of step k (t = k dt).
+  __attribute__((always_inline)) void Step(long k, double t, double half, double dt) {
+    const V th = Traits<V>::Splat(t + half);
+    const V t1 = Traits<V>::Splat(static_cast<double>(k + 1) * dt);
+    EvalLeader<V>(c_, th, &exh_);
+    EvalWind<V>(c_, th, windh_);
+    EvalLeader<V>(c_, t1, &ex_[1 - cur_]);
+    EvalWind<V>(c_, t1, wind_[1 - cur_]);
+  }
+  const Leader& now() const { return ex_[cur_]; }
+  const V* wind_now() const { return wind_[cur_]; }
+  const Leader& half() const { return exh_; }
+  const V* wind_half() const { return windh_; }
+  const Leader& next() const { return ex_[1 - cur_]; }
+  const V* wind_next() const { return wind_[1 - cur_]; }
+  void Advance() { cur_ = 1 - cur_; }
+
+ private:
+  const LaneConst<V>& c_;
+  Leader ex_[2], exh_;
+  V wind_[2][3], windh_[3];
+  int cur_ = 0;
+};
+
+/// The loop's leader and wind read from the group's forcing table (BuildForcingT): the same
+/// values. kFull: the whole leader is tabulated; else the leaders are straight (computed here
+/// as EvalLeader() does) and only the wind is tabulated.
+template <class V, bool kFull>
+class TabulatedForcing {
+ public:
+  using Leader = ForcingLanes<V>;
+  TabulatedForcing(const LaneConst<V>& c, const double* table) : c_(c), table_(table) {
+    Load(0, Traits<V>::Splat(0.0), &f_[0]);
+  }
+  __attribute__((always_inline)) void Step(long k, double t, double half, double dt) {
+    Load(2 * k + 1, Traits<V>::Splat(t + half), &fh_);
+    Load(2 * k + 2, Traits<V>::Splat(static_cast<double>(k + 1) * dt), &f_[1 - cur_]);
+  }
+  const Leader& now() const { return f_[cur_]; }
+  const V* wind_now() const { return f_[cur_].w; }
+  const Leader& half() const { return fh_; }
+  const V* wind_half() const { return fh_.w; }
+  const Leader& next() const { return f_[1 - cur_]; }
+  const V* wind_next() const { return f_[1 - cur_].w; }
+  void Advance() { cur_ = 1 - cur_; }
+
+ private:
+  static constexpr int kW = Traits<V>::kWidth;
+  static constexpr int kFields = kFull ? kForcingFull : kForcingWind;
+  __attribute__((always_inline)) void Load(long stage, V t, Leader* F) const {
+    const double* r = table_ + static_cast<size_t>(stage) * static_cast<size_t>(kFields * kW);
+    auto ld = [r](int f) {
+      V v;
+      std::memcpy(&v, r + f * kW, sizeof v);
+      return v;
+    };
+    const V zero = Traits<V>::Splat(0.0);
+    if constexpr (kFull) {
+      for (int i = 0; i < 3; ++i) {
+        F->p[i] = ld(i);
+        F->v[i] = ld(3 + i);
+        F->rc[i] = ld(8 + i);
+        F->w[i] = ld(12 + i);
+      }
+      F->a[0] = ld(6);
+      F->a[1] = ld(7);
+      F->a[2] = zero;  // EvalLeader(): no kind writes a_z
+      F->wz = ld(11);
+    } else {
+      for (int i = 0; i < 3; ++i) {
+        F->p[i] = c_.pos[i] + c_.v0[i] * t;  // EvalLeader()'s straight leader
+        F->v[i] = c_.v0[i];
+        F->a[i] = zero;
+        F->rc[i] = c_.Rc0[i];
+        F->w[i] = ld(i);
+      }
+      F->wz = zero;
+    }
+  }
+  const LaneConst<V>& c_;
+  const double* table_;
+  Leader f_[2], fh_;
+  int cur_ = 0;
+};
+
 /// Simulate() for up to W lanes (count <= W; unused lanes repeat lane 0 and are ignored), with
 /// the observer called at every step boundary. status[j] receives lane j's SimStatus
 /// (termination as int, steps, t_end).
-template <class V, bool kGeneral, class Observer>
+template <class V, bool kGeneral, class Forcing, class Observer>
 void SimulateLanesT(const GroupShared& s, const LaneConst<V>& c, const LaneScenario* const* lanes,
-                    int count, LaneCheckFn check, Observer& obs, LaneResult* result) {
+                    int count, LaneCheckFn check, Forcing& forcing, Observer& obs,
+                    LaneResult* result) {
   using T = Traits<V>;
   constexpr int W = T::kWidth;
   const double dt = s.dt;
@@ -388,33 +567,23 @@ void SimulateLanesT(const GroupShared& s, const LaneConst<V>& c, const LaneScena
     n_active += active[j] ? 1 : 0;
   }
   if (n_active == 0) return;
-  LeaderLanes<V> ex[2], exh;
-  V wind[2][3], windh[3];
-  int cur = 0;
-  EvalLeader<V>(c, T::Splat(0.0), &ex[0]);
-  EvalWind<V>(c, T::Splat(0.0), wind[0]);
   V k1[15], k2[15], k3[15], k4[15], y[15];
   SampleLanes<V> sample;
   const double h6 = dt / 6.0;
   for (long k = 0;; ++k) {
-    const LeaderLanes<V>& l0 = ex[cur];
-    LeaderLanes<V>& l1 = ex[1 - cur];
     const double t = static_cast<double>(k) * dt;
-    LaneDerivatives<V, kGeneral, true>(s, c, l0, wind[cur], x.x, k1, &sample);
+    LaneDerivatives<V, kGeneral, true>(s, c, forcing.now(), forcing.wind_now(), x.x, k1, &sample);
     obs.Observe(k, sample);
     if (k == n) break;
-    const V th = T::Splat(t + half);
-    const V t1 = T::Splat(static_cast<double>(k + 1) * dt);
-    EvalLeader<V>(c, th, &exh);
-    EvalWind<V>(c, th, windh);
-    EvalLeader<V>(c, t1, &l1);
-    EvalWind<V>(c, t1, wind[1 - cur]);
+    forcing.Step(k, t, half, dt);
+    const auto& lh = forcing.half();
+    const auto& l1 = forcing.next();
     for (int i = 0; i < 15; ++i) y[i] = x.x[i] + half * k1[i];
-    LaneDerivatives<V, kGeneral, false>(s, c, exh, windh, y, k2, nullptr);
+    LaneDerivatives<V, kGeneral, false>(s, c, lh, forcing.wind_half(), y, k2, nullptr);
     for (int i = 0; i < 15; ++i) y[i] = x.x[i] + half * k2[i];
-    LaneDerivatives<V, kGeneral, false>(s, c, exh, windh, y, k3, nullptr);
+    LaneDerivatives<V, kGeneral, false>(s, c, lh, forcing.wind_half(), y, k3, nullptr);
     for (int i = 0; i < 15; ++i) y[i] = x.x[i] + dt * k3[i];
-    LaneDerivatives<V, kGeneral, false>(s, c, l1, wind[1 - cur], y, k4, nullptr);
+    LaneDerivatives<V, kGeneral, false>(s, c, l1, forcing.wind_next(), y, k4, nullptr);
     for (int i = 0; i < 15; ++i) x.x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 
     // StateBoundsFastCheck, in every lane at once; CheckState() decides where it fails.
@@ -445,7 +614,7 @@ void SimulateLanesT(const GroupShared& s, const LaneConst<V>& c, const LaneScena
       }
       if (n_active == 0) return;
     }
-    cur = 1 - cur;
+    forcing.Advance();
   }
   for (int j = 0; j < W; ++j) {
     if (!active[j]) continue;
@@ -455,17 +624,54 @@ void SimulateLanesT(const GroupShared& s, const LaneConst<V>& c, const LaneScena
   }
 }
 
+template <class V, bool kGeneral, class Observer>
+void SimulateLanesF(const GroupShared& s, const LaneConst<V>& c, const LaneScenario* const* lanes,
+                    int count, LaneCheckFn check, const double* forcing, Observer& obs,
+                    LaneResult* result) {
+  const int fields = forcing != nullptr ? ForcingFields<V>(s, c) : 0;
+  if (fields == kForcingFull) {
+    TabulatedForcing<V, true> f(c, forcing);
+    SimulateLanesT<V, kGeneral>(s, c, lanes, count, check, f, obs, result);
+  } else if (fields == kForcingWind) {
+    TabulatedForcing<V, false> f(c, forcing);
+    SimulateLanesT<V, kGeneral>(s, c, lanes, count, check, f, obs, result);
+  } else {
+    ComputedForcing<V> f(c);
+    SimulateLanesT<V, kGeneral>(s, c, lanes, count, check, f, obs, result);
+  }
+}
+
+/// `forcing`: the group's table from BuildForcing() (same lanes, same shared part), or nullptr
+/// to compute the leader and the wind in the loop. The same bits either way.
 template <class V, class Observer>
 void SimulateLanes(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                   LaneCheckFn check, Observer& obs, LaneResult* result) {
+                   LaneCheckFn check, const double* forcing, Observer& obs, LaneResult* result) {
   LaneConst<V> c{};  // value-initialised: else GCC 12 warns -Wmaybe-uninitialized (falsely)
   BuildConst<V>(lanes, count, &c);
   const bool general = s.leader_frame || s.sign_switching || s.limits;
   if (general) {
-    SimulateLanesT<V, true>(s, c, lanes, count, check, obs, result);
+    SimulateLanesF<V, true>(s, c, lanes, count, check, forcing, obs, result);
   } else {
-    SimulateLanesT<V, false>(s, c, lanes, count, check, obs, result);
+    SimulateLanesF<V, false>(s, c, lanes, count, check, forcing, obs, result);
   }
+}
+
+/// The size (doubles) of the group's forcing table, 0 if nothing is tabulated for it.
+template <class V>
+size_t ForcingSize(const GroupShared& s, const LaneScenario* const* lanes, int count) {
+  LaneConst<V> c{};
+  BuildConst<V>(lanes, count, &c);
+  return static_cast<size_t>(ForcingFields<V>(s, c)) * Traits<V>::kWidth *
+         static_cast<size_t>(2 * s.steps + 1);
+}
+
+/// Fills the group's forcing table (ForcingSize() doubles).
+template <class V>
+void BuildForcing(const GroupShared& s, const LaneScenario* const* lanes, int count, double* out) {
+  LaneConst<V> c{};
+  BuildConst<V>(lanes, count, &c);
+  const int fields = ForcingFields<V>(s, c);
+  if (fields > 0) BuildForcingT<V>(s, c, fields, out);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 // EvaluateEach() runs many gains vectors the same way, in parallel over the vectors.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,12 +63,33 @@ class Batch {
     return ResidualCount(rs, plants_.front().sim);
   }
 
+  /// Bytes of forcing tables built so far, at every width and slice (see below).
+  size_t forcing_bytes() const;
+
+  /// The most bytes of forcing tables one width and slice tabulates: 512 MiB (about 370
+  /// scenarios of 60 s at dt = 0.01 s; the groups past it compute their forcing in the loop).
+  static constexpr size_t kForcingCapBytes = size_t{512} << 20;
+
  private:
+  // The leader's trajectory and the wind do not depend on the gains. The first Run() (or
+  // RunRange() of a slice) at a width tabulates them for each of its lane groups
+  // (BuildForcingTable()), once, and every later run of the same width and slice reads the
+  // tables instead of recomputing them: the same bits. A table that would take the total past
+  // kForcingCapBytes for its width and slice is not built, and its group computes as before.
+  // Copies share the tables (they depend only on the plants, which are equal in a copy and never
+  // change); a mutex guards the building.
+  struct ForcingEntry;
+  struct ForcingCache;
+  const ForcingEntry& Forcing(SimdWidth width, size_t first, size_t last, const size_t* order,
+                              long n, long lanes) const;
+
+
   std::vector<ScenarioSpec> specs_;
   std::vector<Plant> plants_;
   std::vector<MetricSettings> settings_;
   std::vector<size_t> order_;  // lane_order()
   SimdWidth simd_ = SimdWidth::kAuto;
+  std::shared_ptr<ForcingCache> forcing_;
 };
 
 /// The width of every Batch left at kAuto (the CLI's --simd). Default kAuto: the widest the CPU

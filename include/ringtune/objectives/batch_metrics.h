@@ -10,6 +10,7 @@
 // IEEE operations in the same order, whatever the width and the other lanes of the group.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -42,8 +43,23 @@ std::string SupportedSimdWidths();
 /// SimdLanes(width); settings[j] as for plants[j] (MakeMetricSettings). Plants whose shared
 /// structure (frame, switching, filter, sim settings) differs from plants[0] are run one lane at
 /// a time, with the same result. Allocates nothing. @pre SimdWidthSupported(width).
+///
+/// `forcing`: nullptr, or the group's forcing table, built by BuildForcingTable() for the same
+/// width and plants (ForcingTableSize() doubles, unchanged since): then the leader's trajectory
+/// and the wind are read from it instead of computed at every stage. The Metrics are the same
+/// bits either way.
 void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
                           const MetricSettings* const* settings, int count, const Gains& gains,
-                          Metrics* out);
+                          Metrics* out, const double* forcing = nullptr);
+
+/// The leader and the wind do not depend on the gains, so a caller that runs the same group
+/// many times can tabulate them once: ForcingTableSize() doubles (0 where nothing is tabulated:
+/// the leader frame, straight leaders in calm air, or plants whose shared structure differs),
+/// filled by BuildForcingTable(). One table holds, for every stage time of the RK4 loop (2 steps
+/// + 1), the leader's position, velocity, acceleration, rotated ring centre and yaw rate and the
+/// wind, 15 doubles a lane (or the wind, 3, for straight leaders): about 1.4 MB a scenario for
+/// T = 60 s at dt = 0.01 s. @pre SimdWidthSupported(width).
+size_t ForcingTableSize(SimdWidth width, const Plant* const* plants, int count);
+void BuildForcingTable(SimdWidth width, const Plant* const* plants, int count, double* out);
 
 }  // namespace ringtune

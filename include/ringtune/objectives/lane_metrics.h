@@ -106,12 +106,13 @@ class LaneMetrics {
   M axial_pos_, axial_neg_, radial_pos_, radial_neg_, oscillating_;
 };
 
-/// The batched simulator with the lane metrics: lane j < count's SimStatus and totals.
+/// The batched simulator with the lane metrics: lane j < count's SimStatus and totals. `forcing`:
+/// the group's table (BuildForcing()) or nullptr.
 template <class V>
 void SimulateMetricsGroup(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                          LaneCheckFn check, LaneResult* result) {
+                          LaneCheckFn check, const double* forcing, LaneResult* result) {
   LaneMetrics<V> obs(lanes, count, s.steps);
-  SimulateLanes<V>(s, lanes, count, check, obs, result);
+  SimulateLanes<V>(s, lanes, count, check, forcing, obs, result);
   for (int j = 0; j < count; ++j) obs.Finish(j, &result[j]);
 }
 
