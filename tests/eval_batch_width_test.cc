@@ -126,6 +126,96 @@ TEST_P(BatchWidths, MixedGroupsEqualTheScalarSimulator) {
   }
 }
 
+// The forcing tables (the leader and the wind tabulated once per group, BuildForcingTable()):
+// each lane's Metrics with the group's table are its bits without one and SimulateMetrics()'s,
+// in groups of consecutive (mixed) scenarios, with and without the general kernel's options. In
+// the leader frame nothing is tabulated.
+TEST_P(BatchWidths, ForcingTablesGiveTheComputedBits) {
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{}, std::vector<std::string>{"reference.feedforward=true"},
+        std::vector<std::string>{"controller.switching=\"sign\"", "filter.magnitude_limit=20",
+                                 "filter.rate_limit=15"},
+        std::vector<std::string>{"ring.frame=\"leader\""}}) {
+    const bool leader_frame = !o.empty() && o[0] == "ring.frame=\"leader\"";
+    const Config c = MixedPaperTune(o, 40);
+    const Batch batch(c);
+    const int w = SimdLanes(GetParam());
+    const size_t stages = static_cast<size_t>(2 * batch.plant(0).sim.Steps() + 1);
+    long mismatches = 0, tabulated = 0, full = 0;
+    for (size_t g = 0; g < batch.size(); g += static_cast<size_t>(w)) {
+      const int count = static_cast<int>(std::min<size_t>(w, batch.size() - g));
+      const Plant* plants[8];
+      const MetricSettings* settings[8];
+      Metrics with[8], without[8];
+      bool turning = false;
+      for (int j = 0; j < count; ++j) {
+        plants[j] = &batch.plant(g + j);
+        settings[j] = &batch.metric_settings(g + j);
+        turning = turning || plants[j]->leader.params().kind != LeaderKind::kStraight;
+      }
+      const size_t size = ForcingTableSize(GetParam(), plants, count);
+      if (leader_frame) {
+        EXPECT_EQ(size, 0u);
+        continue;
+      }
+      if (size == 0) continue;
+      ++tabulated;
+      // A group with a turning leader tabulates 15 doubles a lane and stage time (at the scalar
+      // width, only its turning lanes: the group is one lane).
+      if (turning && w > 1) {
+        EXPECT_EQ(size, 15u * static_cast<size_t>(w) * stages);
+        ++full;
+      }
+      std::vector<double> table(size, std::nan(""));
+      BuildForcingTable(GetParam(), plants, count, table.data());
+      for (double v : table) ASSERT_TRUE(std::isfinite(v));
+      SimulateMetricsLanes(GetParam(), plants, settings, count, c.gains, with, table.data());
+      SimulateMetricsLanes(GetParam(), plants, settings, count, c.gains, without);
+      for (int j = 0; j < count; ++j) {
+        const Metrics direct = SimulateMetrics(*plants[j], c.gains, settings[j]->tol);
+        mismatches += SameBits(with[j], without[j]) && SameBits(with[j], direct) ? 0 : 1;
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << (o.empty() ? "paper_tune" : o[0]);
+    if (!leader_frame) {
+      EXPECT_GT(tabulated, 0);
+      if (w > 1) {
+        EXPECT_GT(full, 0);
+      }
+    }
+  }
+}
+
+// A Batch tabulates once per width and slice, its copies share the tables, a slice's results
+// are the whole run's, and the leader frame tabulates nothing.
+TEST_P(BatchWidths, ABatchTabulatesOncePerWidthAndSlice) {
+  const Config c = MixedPaperTune({}, 40);
+  Batch batch(c);
+  batch.set_simd(GetParam());
+  EXPECT_EQ(batch.forcing_bytes(), 0u);
+  const Evaluation e1 = Evaluate(batch, c.aggregation, c.gains, 1);
+  const size_t bytes = batch.forcing_bytes();
+  EXPECT_GT(bytes, 0u);
+  EXPECT_LE(bytes, Batch::kForcingCapBytes);
+  Batch copy = batch;
+  const Evaluation e2 = Evaluate(copy, c.aggregation, c.gains, 2);
+  EXPECT_EQ(batch.forcing_bytes(), bytes) << "a second run, and a copy's, reuse the tables";
+  EXPECT_EQ(copy.forcing_bytes(), bytes);
+  for (size_t i = 0; i < batch.size(); ++i) EXPECT_TRUE(SameBits(e1.per_scenario[i], e2.per_scenario[i])) << i;
+  std::vector<Metrics> slice(17);
+  batch.RunRange(c.gains, 2, 3, 20, slice.data());
+  EXPECT_GT(batch.forcing_bytes(), bytes) << "a slice has its own groups";
+  for (size_t i = 0; i < slice.size(); ++i) EXPECT_TRUE(SameBits(slice[i], e1.per_scenario[3 + i])) << i;
+
+  const Config lf = MixedPaperTune({"ring.frame=\"leader\""}, 40);
+  Batch leader(lf);
+  leader.set_simd(GetParam());
+  const Evaluation el = Evaluate(leader, lf.aggregation, lf.gains, 1);
+  EXPECT_EQ(leader.forcing_bytes(), 0u);
+  EXPECT_TRUE(SameBits(el.per_scenario[0], SimulateMetrics(leader.plant(0), lf.gains,
+                                                           leader.metric_settings(0).tol)));
+}
+
 INSTANTIATE_TEST_SUITE_P(Widths, BatchWidths,
                          ::testing::Values(SimdWidth::kScalar, SimdWidth::kAvx2,
                                            SimdWidth::kAvx512),

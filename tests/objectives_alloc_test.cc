@@ -135,8 +135,28 @@ TEST(ObjectivesAlloc, SimulateMetricsLanesAtEveryWidth) {
       SimulateMetricsLanes(w, plants.data() + first, sp.data() + first, count, cases[0].gains,
                            out.data() + first);
     }
-    const long allocations = Allocations() - before;
+    long allocations = Allocations() - before;
     EXPECT_EQ(allocations, 0);
+    // With the groups' forcing tables (built first, outside the count): still nothing.
+    std::vector<std::vector<double>> tables;
+    for (size_t first = 0; first < cases.size(); first += static_cast<size_t>(lanes)) {
+      const int count = static_cast<int>(std::min(cases.size() - first, static_cast<size_t>(lanes)));
+      tables.emplace_back(ForcingTableSize(w, plants.data() + first, count));
+      BuildForcingTable(w, plants.data() + first, count, tables.back().data());
+    }
+    std::vector<Metrics> tabulated(cases.size());
+    const long before_tables = Allocations();
+    for (size_t first = 0, g = 0; first < cases.size(); first += static_cast<size_t>(lanes), ++g) {
+      const int count = static_cast<int>(std::min(cases.size() - first, static_cast<size_t>(lanes)));
+      SimulateMetricsLanes(w, plants.data() + first, sp.data() + first, count, cases[0].gains,
+                           tabulated.data() + first, tables[g].empty() ? nullptr : tables[g].data());
+    }
+    allocations = Allocations() - before_tables;
+    EXPECT_EQ(allocations, 0);
+    for (size_t i = 0; i < cases.size(); ++i) {
+      EXPECT_EQ(std::memcmp(&tabulated[i].settling_time, &out[i].settling_time, sizeof(double)), 0) << i;
+      EXPECT_EQ(std::memcmp(&tabulated[i].control_effort, &out[i].control_effort, sizeof(double)), 0) << i;
+    }
     for (size_t i = 0; i < cases.size(); ++i) {
       EXPECT_EQ(std::memcmp(&out[i].settling_time, &expected[i].settling_time, sizeof(double)), 0) << i;
       EXPECT_EQ(std::memcmp(&out[i].control_effort, &expected[i].control_effort, sizeof(double)), 0) << i;
