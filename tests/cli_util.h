@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch.h"
+
 namespace ringtune_test {
 
 struct CommandResult {
@@ -24,13 +26,6 @@ inline std::string ReadAll(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-/// A fresh, empty scratch directory under the system temp dir.
-inline std::string ScratchDir(const std::string& tag) {
-  std::string tmpl = "/tmp/ringtune-test-" + tag + "-XXXXXX";
-  char* d = mkdtemp(tmpl.data());
-  return d == nullptr ? std::string("/tmp") : std::string(d);
 }
 
 /// Runs `ringtune ARGS` (ARGS is shell text), capturing stdout and stderr.

@@ -25,15 +25,13 @@
 #include "ringtune/tune/problem.h"
 #include "ringtune/tune/tune.h"
 #include "tune_analytic.h"
+#include "scratch.h"
 
 namespace ringtune {
 namespace {
 
-std::string ScratchDir(const std::string& tag) {
-  std::string tmpl = "/tmp/ringtune-drivers-" + tag + "-XXXXXX";
-  char* d = mkdtemp(tmpl.data());
-  return d == nullptr ? std::string("/tmp") : std::string(d);
-}
+using ringtune_test::ScratchDir;
+
 
 const ArchiveEntry& BestFeasible(const TuningProblem& p) {
   // A 1-objective archive holds the best feasible point first (feasible entries sort first).
