@@ -64,6 +64,38 @@ TEST(CliSimulate, TwoRunsGiveBitIdenticalCsv) {
   EXPECT_TRUE(a == b);
 }
 
+// --simd on simulate: the scalar simulator runs one scenario whatever the width, so the CSV and
+// the JSON are the default width's bytes at every width the CPU has, and two runs at a width
+// agree (the determinism test above, at each width). A width the CPU lacks is skipped.
+class CliSimulateWidths : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CliSimulateWidths, CsvAndJsonAreTheDefaultWidthsBytes) {
+  const std::string dir = ScratchDir(std::string("simd-") + GetParam());
+  const std::string args = "simulate builtin:paper_sturn --set sim.T=20";
+  const auto ref = RunRingtune(args + " --csv " + dir + "/ref.csv --json " + dir + "/ref.json");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  for (const char* f : {"a", "b"}) {
+    const auto r = RunRingtune(args + " --simd " + GetParam() + " --csv " + dir + "/" + f +
+                               ".csv --json " + dir + "/" + f + ".json");
+    if (r.status == 2 && r.err.find("this CPU has no") != std::string::npos) {
+      GTEST_SKIP() << r.err;
+    }
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out, ref.out) << f;
+  }
+  const std::string csv = ReadAll(dir + "/ref.csv");
+  EXPECT_GT(csv.size(), 300000u);  // 4001 rows
+  EXPECT_TRUE(ReadAll(dir + "/a.csv") == csv);
+  EXPECT_TRUE(ReadAll(dir + "/b.csv") == csv);
+  EXPECT_TRUE(ReadAll(dir + "/a.json") == ReadAll(dir + "/ref.json"));
+  EXPECT_TRUE(ReadAll(dir + "/b.json") == ReadAll(dir + "/ref.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, CliSimulateWidths, ::testing::Values("scalar", "avx2", "avx512"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param);
+                         });
+
 // reference.feedforward through the binary: builtin:paper_sturn_ff is paper_sturn with the
 // switch (the same CSV bytes as --set reference.feedforward=true, other bytes than without),
 // and with a straight leader the switch changes no byte of the CSV.
