@@ -62,14 +62,19 @@ const Batch::ForcingEntry& Batch::Forcing(SimdWidth width, size_t first, size_t 
   e->last = last;
   const long groups = (n + lanes - 1) / lanes;
   e->offset.assign(static_cast<size_t>(groups), ForcingEntry::kNone);
+  // Group g's plants into plants[], their count returned (as RunRange() groups them).
+  auto group = [&](long g, const Plant** plants) {
+    const long begin = g * lanes;
+    const int count = static_cast<int>(std::min(begin + lanes, n) - begin);
+    for (int j = 0; j < count; ++j) plants[j] = &plants_[order[begin + j]];
+    return count;
+  };
   // Groups in order while the slice's tables stay within the cap; the rest compute.
   std::vector<size_t> size(static_cast<size_t>(groups), 0);
   size_t total = 0;
   for (long g = 0; g < groups; ++g) {
     const Plant* plants[8];
-    const long begin = g * lanes;
-    const int count = static_cast<int>(std::min(begin + lanes, n) - begin);
-    for (int j = 0; j < count; ++j) plants[j] = &plants_[order[begin + j]];
+    const int count = group(g, plants);
     const size_t sz = ForcingTableSize(width, plants, count);
     if ((total + sz) * sizeof(double) > kForcingCapBytes) continue;
     size[static_cast<size_t>(g)] = sz;
@@ -80,9 +85,7 @@ const Batch::ForcingEntry& Batch::Forcing(SimdWidth width, size_t first, size_t 
   for (long g = 0; g < groups; ++g) {
     if (size[static_cast<size_t>(g)] == 0) continue;
     const Plant* plants[8];
-    const long begin = g * lanes;
-    const int count = static_cast<int>(std::min(begin + lanes, n) - begin);
-    for (int j = 0; j < count; ++j) plants[j] = &plants_[order[begin + j]];
+    const int count = group(g, plants);
     BuildForcingTable(width, plants, count, e->data.data() + at);
     e->offset[static_cast<size_t>(g)] = at;
     at += size[static_cast<size_t>(g)];
