@@ -387,7 +387,9 @@ void BM_Lanes(benchmark::State& state) {
   ringtune::Batch batch = state.range(1) == 64 ? *s.mixed64 : *s.mixed256;
   batch.set_simd(w);
   std::vector<ringtune::Metrics> m(batch.size());
-  batch.Run(s.mixed_gains, 1, &m);  // builds the width's forcing tables, once (not timed)
+  // The first run computes the forcing, the second builds the width's tables (neither timed).
+  batch.Run(s.mixed_gains, 1, &m);
+  batch.Run(s.mixed_gains, 1, &m);
   for (auto _ : state) {
     batch.Run(s.mixed_gains, 1, &m);
     benchmark::DoNotOptimize(m.data());

@@ -186,23 +186,31 @@ TEST_P(BatchWidths, ForcingTablesGiveTheComputedBits) {
   }
 }
 
-// A Batch tabulates once per width and slice, its copies share the tables, a slice's results
-// are the whole run's, and the leader frame tabulates nothing.
+// A Batch computes its forcing on the first run of a width and slice, tabulates on the second,
+// once; its copies share the tables, the three runs give the same bits, a slice's results are
+// the whole run's, and the leader frame tabulates nothing.
 TEST_P(BatchWidths, ABatchTabulatesOncePerWidthAndSlice) {
   const Config c = MixedPaperTune({}, 40);
   Batch batch(c);
   batch.set_simd(GetParam());
   EXPECT_EQ(batch.forcing_bytes(), 0u);
-  const Evaluation e1 = Evaluate(batch, c.aggregation, c.gains, 1);
+  const Evaluation e0 = Evaluate(batch, c.aggregation, c.gains, 1);
+  EXPECT_EQ(batch.forcing_bytes(), 0u) << "a batch run once builds no tables";
+  const Evaluation e1 = Evaluate(batch, c.aggregation, c.gains, 2);
   const size_t bytes = batch.forcing_bytes();
   EXPECT_GT(bytes, 0u);
   EXPECT_LE(bytes, Batch::kForcingCapBytes);
   Batch copy = batch;
   const Evaluation e2 = Evaluate(copy, c.aggregation, c.gains, 2);
-  EXPECT_EQ(batch.forcing_bytes(), bytes) << "a second run, and a copy's, reuse the tables";
+  EXPECT_EQ(batch.forcing_bytes(), bytes) << "a third run, and a copy's, reuse the tables";
   EXPECT_EQ(copy.forcing_bytes(), bytes);
-  for (size_t i = 0; i < batch.size(); ++i) EXPECT_TRUE(SameBits(e1.per_scenario[i], e2.per_scenario[i])) << i;
+  for (size_t i = 0; i < batch.size(); ++i) {
+    EXPECT_TRUE(SameBits(e0.per_scenario[i], e1.per_scenario[i])) << i;
+    EXPECT_TRUE(SameBits(e1.per_scenario[i], e2.per_scenario[i])) << i;
+  }
   std::vector<Metrics> slice(17);
+  batch.RunRange(c.gains, 2, 3, 20, slice.data());
+  EXPECT_EQ(batch.forcing_bytes(), bytes);
   batch.RunRange(c.gains, 2, 3, 20, slice.data());
   EXPECT_GT(batch.forcing_bytes(), bytes) << "a slice has its own groups";
   for (size_t i = 0; i < slice.size(); ++i) EXPECT_TRUE(SameBits(slice[i], e1.per_scenario[3 + i])) << i;
@@ -210,6 +218,7 @@ TEST_P(BatchWidths, ABatchTabulatesOncePerWidthAndSlice) {
   const Config lf = MixedPaperTune({"ring.frame=\"leader\""}, 40);
   Batch leader(lf);
   leader.set_simd(GetParam());
+  Evaluate(leader, lf.aggregation, lf.gains, 1);
   const Evaluation el = Evaluate(leader, lf.aggregation, lf.gains, 1);
   EXPECT_EQ(leader.forcing_bytes(), 0u);
   EXPECT_TRUE(SameBits(el.per_scenario[0], SimulateMetrics(leader.plant(0), lf.gains,

@@ -33,13 +33,21 @@ long GroupKey(const Plant& p) {
 struct Batch::ForcingEntry {
   SimdWidth width;
   size_t first, last;
-  std::vector<double> data;
-  std::vector<size_t> offset;  // per group; kNone: computed in the loop
+  std::unique_ptr<double[]> data;  // not value-initialised: every double is written once
+  std::vector<size_t> offset;      // per group; kNone: computed in the loop
   static constexpr size_t kNone = std::numeric_limits<size_t>::max();
 };
 
 struct Batch::ForcingCache {
+  struct Key {
+    SimdWidth width;
+    size_t first, last;
+    bool operator==(const Key& o) const {
+      return width == o.width && first == o.first && last == o.last;
+    }
+  };
   std::mutex mu;
+  std::vector<Key> seen;  // run once: tabulated at the next run
   std::vector<std::unique_ptr<ForcingEntry>> entries;
   size_t bytes = 0;
 };
@@ -49,12 +57,21 @@ size_t Batch::forcing_bytes() const {
   return forcing_->bytes;
 }
 
-const Batch::ForcingEntry& Batch::Forcing(SimdWidth width, size_t first, size_t last,
+const Batch::ForcingEntry* Batch::Forcing(SimdWidth width, size_t first, size_t last,
                                           const size_t* order, long n, long lanes) const {
   ForcingCache& cache = *forcing_;
   std::lock_guard<std::mutex> lock(cache.mu);
   for (const std::unique_ptr<ForcingEntry>& e : cache.entries) {
-    if (e->width == width && e->first == first && e->last == last) return *e;
+    if (e->width == width && e->first == first && e->last == last) return e.get();
+  }
+  // The first run of a width and slice computes its forcing: a batch run once (`evaluate` of
+  // one gains vector) pays neither the tables' memory nor their first touch, which costs
+  // several runs' worth here (paper_tune at AVX-512: 73 ms once against 2.4 ms a run). The
+  // second run tabulates.
+  const ForcingCache::Key key{width, first, last};
+  if (std::find(cache.seen.begin(), cache.seen.end(), key) == cache.seen.end()) {
+    cache.seen.push_back(key);
+    return nullptr;
   }
   auto e = std::make_unique<ForcingEntry>();
   e->width = width;
@@ -80,19 +97,19 @@ const Batch::ForcingEntry& Batch::Forcing(SimdWidth width, size_t first, size_t 
     size[static_cast<size_t>(g)] = sz;
     total += sz;
   }
-  e->data.resize(total);
+  e->data.reset(total > 0 ? new double[total] : nullptr);
   size_t at = 0;
   for (long g = 0; g < groups; ++g) {
     if (size[static_cast<size_t>(g)] == 0) continue;
     const Plant* plants[8];
     const int count = group(g, plants);
-    BuildForcingTable(width, plants, count, e->data.data() + at);
+    BuildForcingTable(width, plants, count, e->data.get() + at);
     e->offset[static_cast<size_t>(g)] = at;
     at += size[static_cast<size_t>(g)];
   }
   cache.bytes += total * sizeof(double);
   cache.entries.push_back(std::move(e));
-  return *cache.entries.back();
+  return cache.entries.back().get();
 }
 
 Batch::Batch(const Config& config)
@@ -144,7 +161,7 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
       order = slice.data();
     }
     const long groups = (n + w - 1) / w;
-    const ForcingEntry& forcing = Forcing(width, first, last, order, n, w);
+    const ForcingEntry* forcing = Forcing(width, first, last, order, n, w);
     const int gteam =
         static_cast<int>(std::min<long>({static_cast<long>(threads), groups, kMaxThreads}));
 #pragma omp parallel for num_threads(std::max(1, gteam)) schedule(dynamic, 1)
@@ -160,9 +177,9 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
         plants[j] = &plants_[s];
         settings[j] = &settings_[s];
       }
-      const size_t at = forcing.offset[static_cast<size_t>(g)];
+      const size_t at = forcing ? forcing->offset[static_cast<size_t>(g)] : ForcingEntry::kNone;
       SimulateMetricsLanes(width, plants, settings, count, gains, m,
-                           at == ForcingEntry::kNone ? nullptr : forcing.data.data() + at);
+                           at == ForcingEntry::kNone ? nullptr : forcing->data.get() + at);
       for (int j = 0; j < count; ++j) out[order[begin + j] - first] = m[j];
     }
     return;

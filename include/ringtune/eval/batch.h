@@ -71,16 +71,18 @@ class Batch {
   static constexpr size_t kForcingCapBytes = size_t{512} << 20;
 
  private:
-  // The leader's trajectory and the wind do not depend on the gains. The first Run() (or
+  // The leader's trajectory and the wind do not depend on the gains. The second Run() (or
   // RunRange() of a slice) at a width tabulates them for each of its lane groups
-  // (BuildForcingTable()), once, and every later run of the same width and slice reads the
-  // tables instead of recomputing them: the same bits. A table that would take the total past
+  // (BuildForcingTable()), once, and it and every later run of the same width and slice read
+  // the tables instead of recomputing them: the same bits. (The first run computes: a batch run
+  // once does not pay for tables.) A table that would take the total past
   // kForcingCapBytes for its width and slice is not built, and its group computes as before.
   // Copies share the tables (they depend only on the plants, which are equal in a copy and never
   // change); a mutex guards the building.
   struct ForcingEntry;
   struct ForcingCache;
-  const ForcingEntry& Forcing(SimdWidth width, size_t first, size_t last, const size_t* order,
+  /// nullptr: compute the forcing in the loop (the first run of the width and slice).
+  const ForcingEntry* Forcing(SimdWidth width, size_t first, size_t last, const size_t* order,
                               long n, long lanes) const;
 
 
