@@ -141,7 +141,9 @@ INSTANTIATE_TEST_SUITE_P(Widths, CliTuneWidths, ::testing::Values("scalar", "avx
                          ringtune_test::SimdWidthParamName);
 
 TEST(CliTune, ResumeAfterSigkillGivesTheUninterruptedReport) {
-  // Big enough to take a few seconds (about 10 ms per evaluation); killed after 1.5 s.
+  // Killed with SIGKILL once 30 evaluations are journaled (the journal is polled every 20 ms),
+  // however fast the machine: a fixed 1.5 s timeout stopped working when the forcing tables
+  // made these 400 evaluations take less than that.
   const std::string args =
       std::string("tune builtin:paper_tune --set sim.T=60 --set scenarios.generators.0.count=3 "
                   "--set tuner.ceres.max_iterations=2 --budget 400 --threads 1");
@@ -151,8 +153,11 @@ TEST(CliTune, ResumeAfterSigkillGivesTheUninterruptedReport) {
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.err;
   const long full_lines = LineCount(full + ".journal");
 
-  const std::string cmd = "timeout -s KILL 1.5 " + std::string(RINGTUNE_BIN) + " " + args +
-                          " --out " + killed + " >/dev/null 2>&1";
+  const std::string journal = killed + ".journal";
+  const std::string cmd = "(" + std::string(RINGTUNE_BIN) + " " + args + " --out " + killed +
+                          " >/dev/null 2>&1 & p=$!; i=0; while [ \"$(cat " + journal +
+                          " 2>/dev/null | wc -l)\" -lt 31 ] && [ $i -lt 3000 ]; do sleep 0.02; "
+                          "i=$((i+1)); done; kill -KILL $p; wait $p)";
   const int raw = std::system(cmd.c_str());
   (void)raw;
   const long lines = LineCount(killed + ".journal");
