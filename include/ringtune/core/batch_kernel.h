@@ -15,9 +15,9 @@
 // stopped lane is reset to its initial state so that it keeps computing ordinary numbers while
 // the group runs on; the group stops when every lane has stopped.
 //
-// The leader and the wind do not depend on the gains. So a Batch tabulates them once per group
-// (BuildForcing(), the same EvalLeader()/EvalWind() calls at the same stage times) and every run
-// of the group reads them (ForcingLanes) instead of recomputing them: the same values, so the
+// The leader and the wind do not depend on the gains. So a Batch tabulates them once per group,
+// at its second run (BuildForcing(), the same EvalLeader()/EvalWind() calls at the same stage
+// times), and later runs read them (ForcingLanes) instead of recomputing them: the same values, so the
 // same bits, without the trigonometry and the Bessel series in the loop. Only in the inertial
 // frame (the leader frame needs the whole rotation).
 //
@@ -58,6 +58,13 @@ struct LaneConst {
   V Rc0[3];  // R0 * c, for an all-straight group in the inertial frame
   V tol;
 };
+
+/// Row i of R c, the ring centre rotated into the world frame: EvalRing()'s product, in its
+/// order (R row-major, 9 entries).
+template <class V>
+inline V RotatedCentre(const V* R, const V* center, int i) {
+  return R[3 * i] * center[0] + R[3 * i + 1] * center[1] + R[3 * i + 2] * center[2];
+}
 
 template <class V>
 struct LeaderLanes {
@@ -175,8 +182,7 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
   c->radius = FromLanes<V>(lanes, count, &LaneScenario::radius);
   c->rr = c->radius * c->radius;
   for (int i = 0; i < 3; ++i) {
-    c->Rc0[i] = c->R0[3 * i] * c->center[0] + c->R0[3 * i + 1] * c->center[1] +
-                c->R0[3 * i + 2] * c->center[2];
+    c->Rc0[i] = RotatedCentre<V>(c->R0, c->center, i);
   }
   c->tol = FromLanes<V>(lanes, count, &LaneScenario::tol);
 }
@@ -309,8 +315,7 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
       for (int i = 0; i < 3; ++i) q[i] = pd[i] - c.Rc0[i];
     } else {
       for (int i = 0; i < 3; ++i)
-        q[i] = pd[i] - (l.R[3 * i] * c.center[0] + l.R[3 * i + 1] * c.center[1] +
-                        l.R[3 * i + 2] * c.center[2]);
+        q[i] = pd[i] - RotatedCentre<V>(l.R, c.center, i);
     }
   }
   const V f1 = q[0] * q[0];
@@ -341,7 +346,7 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
         b[0] = pd[0], b[1] = pd[1], b[2] = pd[2];
       } else {
         for (int i = 0; i < 3; ++i)
-          b[i] = l.R[3 * i] * c.center[0] + l.R[3 * i + 1] * c.center[1] + l.R[3 * i + 2] * c.center[2];
+          b[i] = RotatedCentre<V>(l.R, c.center, i);
       }
     }
     const V ff[3] = {zero * b[2] - l.wz * b[1], l.wz * b[0] - zero * b[2], zero * b[1] - zero * b[0]};
@@ -429,9 +434,7 @@ void BuildForcingT(const GroupShared& s, const LaneConst<V>& c, int fields, doub
       vals[m++] = L.a[0];
       vals[m++] = L.a[1];
       for (int i = 0; i < 3; ++i) {
-        vals[m++] = c.all_straight ? c.Rc0[i]
-                                   : L.R[3 * i] * c.center[0] + L.R[3 * i + 1] * c.center[1] +
-                                         L.R[3 * i + 2] * c.center[2];
+        vals[m++] = c.all_straight ? c.Rc0[i] : RotatedCentre<V>(L.R, c.center, i);
       }
       vals[m++] = L.wz;
     }
