@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ringtune/config/config.h"
+#include "ringtune/config/json.h"
 
 namespace ringtune {
 namespace {
@@ -156,6 +157,55 @@ TEST(FuzzRegressions, FixedGainsObeyTheGainRules) {
   // Without bounds on vref_max, fixing it (to a cap or to none) is fine.
   EXPECT_NO_THROW(ParseConfig(R"({"tuner": {"fixed": {"vref_max": null}}})", "fuzz"));
   EXPECT_NO_THROW(ParseConfig(R"({"tuner": {"fixed": {"vref_max": 20}}})", "fuzz"));
+}
+
+
+/// The ConfigError message of reading `line` as an `evaluate --stdin` line.
+std::string StdinErrorOf(const std::string& line) {
+  const Gains base{10.0, 2.0, 0.5, 2.0, 1.0, kInf};
+  try {
+    (void)GainsFromJsonText(line, base, "stdin line 1");
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NO_THROW((void)nlohmann::json(what).dump()) << what;
+    return what;
+  }
+  ADD_FAILURE() << "accepted";
+  return "";
+}
+
+// The stdin fuzzer's finding (CI, stop 22): a key that itself began with the line's name,
+// {"stdin line 1:x": [{"k3": 1e4003}]}, made the message look as if it already named the line,
+// so the name was not prefixed. Whether the message names its origin is now a flag.
+TEST(FuzzRegressions, AKeyThatStartsWithTheLineNameStillGetsTheLineName) {
+  EXPECT_EQ(StdinErrorOf(R"({"stdin line 1:x": [{"k3": 1e4003}]})"),
+            "stdin line 1: stdin line 1:x[0].k3: 1e4003 must be a finite number (too large for "
+            "a double)");
+  EXPECT_EQ(StdinErrorOf(R"({"a": [{"k3": 1e4003}]})"),
+            "stdin line 1: a[0].k3: 1e4003 must be a finite number (too large for a double)");
+  EXPECT_EQ(StdinErrorOf("1e999"),
+            "stdin line 1: 1e999 must be a finite number (too large for a double)");
+}
+
+// Long keys on the way to a huge number, a duplicate key or a deep array made messages as long
+// as the keys (the depth one cut bytes, not characters). The path is clipped to 60 bytes at a
+// character boundary.
+TEST(FuzzRegressions, LongPathsAreClippedAtACharacterBoundary) {
+  std::string key;
+  for (int i = 0; i < 300; ++i) key += "\xC3\xA9";  // "é", two bytes each
+  const std::string clipped = Clip(key, 60);
+  ASSERT_EQ(clipped.size(), 59u);  // 28 whole characters (56 bytes), then "..."
+  EXPECT_EQ(StdinErrorOf("{\"" + key + "\": 1e400}"),
+            "stdin line 1: " + clipped + ": 1e400 must be a finite number (too large for a double)");
+  const std::string dup = StdinErrorOf("{\"" + key + "\": {\"x\": 1, \"x\": 2}}");
+  EXPECT_EQ(dup, "stdin line 1: duplicate key \"x\" in " + clipped +
+                     " (a key may appear only once in an object)");
+  const std::string deep = StdinErrorOf("{\"" + key + "\": " + std::string(100, '[') + "}");
+  EXPECT_EQ(deep.rfind("stdin line 1: " + clipped + "[0][0]", 0) == 0 ||
+                deep.rfind("stdin line 1: " + clipped + ": nested deeper than 64 levels", 0) == 0,
+            true)
+      << deep;
+  EXPECT_LT(deep.size(), 200u) << deep;
 }
 
 }  // namespace

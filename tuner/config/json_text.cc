@@ -110,8 +110,7 @@ class JsonScanner {
       case Event::object_start:
       case Event::array_start:
         if (stack_.size() >= kMaxJsonDepth) {
-          std::string where = Path();
-          if (where.size() > 60) where = where.substr(0, 57) + "...";
+          const std::string where = Clip(Path(), 60);
           throw ConfigError(origin_ + ": " + (where.empty() ? "" : where + ": ") +
                             "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
         }
@@ -123,7 +122,7 @@ class JsonScanner {
         f.key = parsed.get<std::string>();
         f.has_key = true;
         if (!f.keys.insert(f.key).second) {
-          const std::string object = Path(false);
+          const std::string object = Clip(Path(false), 60);
           throw ConfigError(origin_ + ": duplicate key " + Show(parsed) + " in " +
                             (object.empty() ? "the top-level object" : object) +
                             " (a key may appear only once in an object)");
@@ -186,22 +185,22 @@ nlohmann::json ParseJson(const std::string& text, const std::string& origin,
     const std::string token =
         open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
     const std::string path = scanner.Path();
-    // The token is clipped: a number can be as long as the text, the message must not be.
-    throw ConfigError((path.empty() ? origin : path) + ": " + Clip(token, 40) +
-                      " must be a finite number (too large for a double)");
+    // The token and the path are clipped: either can be as long as the text, the message
+    // must not be.
+    throw JsonNumberOverflow((path.empty() ? origin : Clip(path, 60)) + ": " + Clip(token, 40) +
+                                 " must be a finite number (too large for a double)",
+                             path.empty());
   }
 }
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& origin) {
   try {
     return ParseJson(text, origin, "");
-  } catch (const JsonSyntaxError&) {
-    throw;
-  } catch (const ConfigError& e) {
-    // Every message starts with the origin (the scanner names only the path of a number).
-    const std::string what = e.what();
-    if (what.rfind(origin + ":", 0) == 0) throw;
-    throw ConfigError(origin + ": " + what);
+  } catch (const JsonNumberOverflow& e) {
+    // The one message that may name only its path. Whether it names the origin is a flag, not
+    // a guess from the text: a key may itself start with the origin (a fuzzer's find).
+    if (e.names_origin()) throw ConfigError(e.what());
+    throw ConfigError(origin + ": " + e.what());
   } catch (const nlohmann::json::parse_error& e) {
     throw JsonSyntaxError(ValidUtf8(origin + ": not valid JSON: " + CleanJsonError(e.what()) +
                                     NonFiniteLiteralHint(text, e.byte)));

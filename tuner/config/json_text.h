@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ringtune/config/errors.h"
+
 namespace ringtune {
 
 /// Replaces every byte that is not part of a well-formed UTF-8 sequence with U+FFFD.
@@ -19,6 +21,18 @@ std::string ReadFile(const std::string& path);
 /// (nlohmann::json::parse_error).
 nlohmann::json ParseJson(const std::string& text, const std::string& origin,
                          const std::string& base);
+/// ParseJson's error for a number too large for a double. Its message starts with the
+/// number's JSON path (clipped), or with the origin when the number is the whole text, so
+/// that a config's message reads "sim.T: 1e400 must be ..."; `names_origin()` tells which.
+class JsonNumberOverflow : public ConfigError {
+ public:
+  JsonNumberOverflow(const std::string& what, bool names_origin)
+      : ConfigError(what), names_origin_(names_origin) {}
+  bool names_origin() const { return names_origin_; }
+
+ private:
+  bool names_origin_;
+};
 /// "dir/name.json" -> "name", "builtin:NAME" -> "NAME".
 std::string StemOf(const std::string& source);
 /// A parse error's text without nlohmann's "[json.exception...] " prefix.
