@@ -200,12 +200,8 @@ TEST(FuzzRegressions, LongPathsAreClippedAtACharacterBoundary) {
   const std::string dup = StdinErrorOf("{\"" + key + "\": {\"x\": 1, \"x\": 2}}");
   EXPECT_EQ(dup, "stdin line 1: duplicate key \"x\" in " + clipped +
                      " (a key may appear only once in an object)");
-  const std::string deep = StdinErrorOf("{\"" + key + "\": " + std::string(100, '[') + "}");
-  EXPECT_EQ(deep.rfind("stdin line 1: " + clipped + "[0][0]", 0) == 0 ||
-                deep.rfind("stdin line 1: " + clipped + ": nested deeper than 64 levels", 0) == 0,
-            true)
-      << deep;
-  EXPECT_LT(deep.size(), 200u) << deep;
+  EXPECT_EQ(StdinErrorOf("{\"" + key + "\": " + std::string(100, '[') + "}"),
+            "stdin line 1: " + clipped + ": nested deeper than 64 levels");
 }
 
 }  // namespace
