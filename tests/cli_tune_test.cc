@@ -19,6 +19,7 @@ namespace {
 using ringtune_test::ReadAll;
 using ringtune_test::RunRingtune;
 using ringtune_test::ScratchDir;
+using ringtune_test::WaitForJournal;
 using ringtune_test::WriteText;
 
 const char* kSmall =
@@ -155,9 +156,8 @@ TEST(CliTune, ResumeAfterSigkillGivesTheUninterruptedReport) {
 
   const std::string journal = killed + ".journal";
   const std::string cmd = "(" + std::string(RINGTUNE_BIN) + " " + args + " --out " + killed +
-                          " >/dev/null 2>&1 & p=$!; i=0; while [ \"$(cat " + journal +
-                          " 2>/dev/null | wc -l)\" -lt 31 ] && [ $i -lt 3000 ]; do sleep 0.02; "
-                          "i=$((i+1)); done; kill -KILL $p; wait $p)";
+                          " >/dev/null 2>&1 & p=$!; " + WaitForJournal(journal, 31) +
+                          "kill -KILL $p; wait $p)";
   const int raw = std::system(cmd.c_str());
   (void)raw;
   const long lines = LineCount(killed + ".journal");

@@ -28,6 +28,13 @@ inline std::string ReadAll(const std::string& path) {
   return ss.str();
 }
 
+/// Shell text that waits (at most 60 s) until `journal` holds `lines` lines: a signal sent
+/// after it lands mid-run however fast the machine is.
+inline std::string WaitForJournal(const std::string& journal, int lines) {
+  return "i=0; while [ \"$(cat " + journal + " 2>/dev/null | wc -l)\" -lt " +
+         std::to_string(lines) + " ] && [ $i -lt 3000 ]; do sleep 0.02; i=$((i+1)); done; ";
+}
+
 /// Runs `ringtune ARGS` (ARGS is shell text), capturing stdout and stderr.
 inline CommandResult RunRingtune(const std::string& args, const std::string& stdin_text = "") {
   static int counter = 0;

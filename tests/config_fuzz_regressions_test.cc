@@ -14,10 +14,11 @@
 namespace ringtune {
 namespace {
 
-/// The ConfigError message of parsing `text` with `sets`; fails the test on any other outcome.
-std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+/// The ConfigError message of `parse()`; fails the test on any other outcome.
+template <class Parse>
+std::string MessageOf(Parse parse) {
   try {
-    ParseConfig(text, "fuzz", sets);
+    parse();
   } catch (const ConfigError& e) {
     const std::string what = e.what();
     // Messages reach JSON output (evaluate --stdin's "error" lines): dump() throws on invalid
@@ -28,8 +29,13 @@ std::string ErrorOf(const std::string& text, const std::vector<std::string>& set
     ADD_FAILURE() << "not a ConfigError: " << e.what();
     return "";
   }
-  ADD_FAILURE() << "loaded";
+  ADD_FAILURE() << "accepted";
   return "";
+}
+
+/// The ConfigError message of parsing `text` with `sets`.
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  return MessageOf([&] { ParseConfig(text, "fuzz", sets); });
 }
 
 // Found by the fuzzer after ~470k executions (a mutated configs/ci_sanity.json): an unknown
@@ -159,19 +165,10 @@ TEST(FuzzRegressions, FixedGainsObeyTheGainRules) {
   EXPECT_NO_THROW(ParseConfig(R"({"tuner": {"fixed": {"vref_max": 20}}})", "fuzz"));
 }
 
-
 /// The ConfigError message of reading `line` as an `evaluate --stdin` line.
 std::string StdinErrorOf(const std::string& line) {
   const Gains base{10.0, 2.0, 0.5, 2.0, 1.0, kInf};
-  try {
-    (void)GainsFromJsonText(line, base, "stdin line 1");
-  } catch (const ConfigError& e) {
-    const std::string what = e.what();
-    EXPECT_NO_THROW((void)nlohmann::json(what).dump()) << what;
-    return what;
-  }
-  ADD_FAILURE() << "accepted";
-  return "";
+  return MessageOf([&] { (void)GainsFromJsonText(line, base, "stdin line 1"); });
 }
 
 // The stdin fuzzer's finding (CI, stop 22): a key that itself began with the line's name,

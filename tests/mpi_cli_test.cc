@@ -19,6 +19,7 @@ using ringtune_test::CommandResult;
 using ringtune_test::ReadAll;
 using ringtune_test::RunRingtune;
 using ringtune_test::ScratchDir;
+using ringtune_test::WaitForJournal;
 
 // Five scenarios of 20 s: the drivers' every stage (design, NLopt, Ceres, refine) in a second.
 const std::string kSmall =
@@ -203,13 +204,6 @@ TEST(MpiRanksPerRun, GroupSizesChangeNothing) {
   }
   // ringtune itself has no such option.
   EXPECT_EQ(RunRingtune(tune + "/x.json --ranks-per-run 2").status, 2);
-}
-
-/// Shell text that waits (at most 60 s) until `journal` holds `lines` lines: a signal sent
-/// after it lands mid-run however fast the machine is.
-std::string WaitForJournal(const std::string& journal, int lines) {
-  return "i=0; while [ \"$(cat " + journal + " 2>/dev/null | wc -l)\" -lt " +
-         std::to_string(lines) + " ] && [ $i -lt 3000 ]; do sleep 0.02; i=$((i+1)); done; ";
 }
 
 /// The journal's lines (the header first).

@@ -81,6 +81,9 @@ std::string ReadFile(const std::string& path) {
 /// The deepest nesting a config may use (it needs 4: scenarios.generators[i].wind.constant).
 /// Deeper documents are refused at parse time: printing or copying them recurses.
 constexpr size_t kMaxJsonDepth = 64;
+/// The most of a JSON path a parse message quotes (Clip: cut at a character boundary): keys
+/// can be as long as the text, a message must not be.
+constexpr size_t kMaxPathBytes = 60;
 
 /// Follows nlohmann's parser callbacks to know the JSON path of the value being parsed, and
 /// rejects what nlohmann would accept silently: a key repeated in one object (nlohmann keeps
@@ -110,7 +113,7 @@ class JsonScanner {
       case Event::object_start:
       case Event::array_start:
         if (stack_.size() >= kMaxJsonDepth) {
-          const std::string where = Clip(Path(), 60);
+          const std::string where = Clip(Path(), kMaxPathBytes);
           throw ConfigError(origin_ + ": " + (where.empty() ? "" : where + ": ") +
                             "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
         }
@@ -122,7 +125,7 @@ class JsonScanner {
         f.key = parsed.get<std::string>();
         f.has_key = true;
         if (!f.keys.insert(f.key).second) {
-          const std::string object = Clip(Path(false), 60);
+          const std::string object = Clip(Path(false), kMaxPathBytes);
           throw ConfigError(origin_ + ": duplicate key " + Show(parsed) + " in " +
                             (object.empty() ? "the top-level object" : object) +
                             " (a key may appear only once in an object)");
@@ -185,9 +188,8 @@ nlohmann::json ParseJson(const std::string& text, const std::string& origin,
     const std::string token =
         open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : what;
     const std::string path = scanner.Path();
-    // The token and the path are clipped: either can be as long as the text, the message
-    // must not be.
-    throw JsonNumberOverflow((path.empty() ? origin : Clip(path, 60)) + ": " + Clip(token, 40) +
+    // The token is clipped too: a number can be as long as the text.
+    throw JsonNumberOverflow((path.empty() ? origin : Clip(path, kMaxPathBytes)) + ": " + Clip(token, 40) +
                                  " must be a finite number (too large for a double)",
                              path.empty());
   }

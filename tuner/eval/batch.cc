@@ -30,24 +30,25 @@ long GroupKey(const Plant& p) {
 
 }  // namespace
 
-struct Batch::ForcingEntry {
+/// What a forcing table is built for: a width and a slice [first, last).
+struct ForcingKey {
   SimdWidth width;
   size_t first, last;
+  bool operator==(const ForcingKey& o) const {
+    return width == o.width && first == o.first && last == o.last;
+  }
+};
+
+struct Batch::ForcingEntry {
+  ForcingKey key;
   std::unique_ptr<double[]> data;  // not value-initialised: every double is written once
   std::vector<size_t> offset;      // per group; kNone: computed in the loop
   static constexpr size_t kNone = std::numeric_limits<size_t>::max();
 };
 
 struct Batch::ForcingCache {
-  struct Key {
-    SimdWidth width;
-    size_t first, last;
-    bool operator==(const Key& o) const {
-      return width == o.width && first == o.first && last == o.last;
-    }
-  };
   std::mutex mu;
-  std::vector<Key> seen;  // run once: tabulated at the next run
+  std::vector<ForcingKey> seen;  // run once: tabulated at the next run
   std::vector<std::unique_ptr<ForcingEntry>> entries;
   size_t bytes = 0;
 };
@@ -61,22 +62,20 @@ const Batch::ForcingEntry* Batch::Forcing(SimdWidth width, size_t first, size_t 
                                           const size_t* order, long n, long lanes) const {
   ForcingCache& cache = *forcing_;
   std::lock_guard<std::mutex> lock(cache.mu);
+  const ForcingKey key{width, first, last};
   for (const std::unique_ptr<ForcingEntry>& e : cache.entries) {
-    if (e->width == width && e->first == first && e->last == last) return e.get();
+    if (e->key == key) return e.get();
   }
   // The first run of a width and slice computes its forcing: a batch run once (`evaluate` of
   // one gains vector) pays neither the tables' memory nor their first touch, which costs
   // several runs' worth here (paper_tune at AVX-512: 73 ms once against 2.4 ms a run). The
   // second run tabulates.
-  const ForcingCache::Key key{width, first, last};
   if (std::find(cache.seen.begin(), cache.seen.end(), key) == cache.seen.end()) {
     cache.seen.push_back(key);
     return nullptr;
   }
   auto e = std::make_unique<ForcingEntry>();
-  e->width = width;
-  e->first = first;
-  e->last = last;
+  e->key = key;
   const long groups = (n + lanes - 1) / lanes;
   e->offset.assign(static_cast<size_t>(groups), ForcingEntry::kNone);
   // Group g's plants into plants[], their count returned (as RunRange() groups them).
