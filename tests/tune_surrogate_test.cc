@@ -93,5 +93,117 @@ TEST(RbfSurrogate, TheSameDataGiveTheSameBits) {
   EXPECT_EQ(a.Predict(p), b.Predict(p));
 }
 
+
+TEST(RbfSurrogate, ScalesStretchTheDistanceAndPredictTakesUnscaledPoints) {
+  // A fit over scales w is the plain fit of the points w_i x_i, asked at w_i p_i.
+  std::mt19937 rng(5u);
+  const auto x = RandomPoints(rng, 40, 3);
+  std::vector<std::vector<double>> y, xw;
+  const std::vector<double> w{0.5, 4.0, 1.0};
+  for (const auto& p : x) {
+    y.push_back({Smooth(p, 1)});
+    xw.push_back({w[0] * p[0], w[1] * p[1], w[2] * p[2]});
+  }
+  RbfSurrogate scaled, plain;
+  ASSERT_TRUE(scaled.Fit(x, y, w));
+  ASSERT_TRUE(plain.Fit(xw, y));
+  const std::vector<double> p{0.2, 0.6, 0.4};
+  EXPECT_NEAR(scaled.Predict(p)[0], plain.Predict({0.1, 2.4, 0.4})[0], 1e-9);
+  RbfSurrogate isotropic;
+  ASSERT_TRUE(isotropic.Fit(x, y));
+  EXPECT_GT(std::fabs(scaled.Predict(p)[0] - isotropic.Predict(p)[0]), 1e-6);
+  RbfSurrogate bad;
+  EXPECT_FALSE(bad.Fit(x, y, {1.0, 0.0, 1.0}));
+  EXPECT_FALSE(bad.Fit(x, y, {1.0, 1.0}));
+  EXPECT_TRUE(bad.empty());
+}
+
+TEST(RbfSurrogate, LeaveOneOutErrorIsThatOfRefittingWithoutEachPoint) {
+  // Rippa's closed form against the definition: refit without point k, predict it.
+  std::mt19937 rng(11u);
+  const auto x = RandomPoints(rng, 30, 2);
+  std::vector<std::vector<double>> y;
+  for (const auto& p : x) y.push_back({Smooth(p, 0), std::exp(p[0]) * p[1]});
+  const std::vector<double> w{1.0, 3.0};
+  double brute = 0.0;
+  for (int j = 0; j < 2; ++j) {
+    double mean = 0.0;
+    for (const auto& v : y) mean += v[j];
+    mean /= static_cast<double>(y.size());
+    double variance = 0.0, squared = 0.0;
+    for (size_t k = 0; k < x.size(); ++k) {
+      variance += (y[k][j] - mean) * (y[k][j] - mean);
+      std::vector<std::vector<double>> xo, yo;
+      for (size_t i = 0; i < x.size(); ++i) {
+        if (i == k) continue;
+        xo.push_back(x[i]);
+        yo.push_back(y[i]);
+      }
+      RbfSurrogate s;
+      ASSERT_TRUE(s.Fit(xo, yo, w));
+      const double e = s.Predict(x[k])[j] - y[k][j];
+      squared += e * e;
+    }
+    brute += squared / variance;
+  }
+  const double rippa = RbfSurrogate::LeaveOneOutError(x, y, w);
+  EXPECT_NEAR(rippa, brute, 1e-8 * brute);
+  EXPECT_GT(rippa, 0.0);
+  EXPECT_EQ(RbfSurrogate::LeaveOneOutError(x, y, w, x.size()), rippa);
+  EXPECT_EQ(RbfSurrogate::LeaveOneOutError(x, y, w, 1000), rippa);
+  // Too few points, or data Fit() refuses: infinity, not a number that could win a search.
+  const std::vector<std::vector<double>> few(x.begin(), x.begin() + 4), few_y(y.begin(), y.begin() + 4);
+  EXPECT_EQ(RbfSurrogate::LeaveOneOutError(few, few_y, w), std::numeric_limits<double>::infinity());
+}
+
+TEST(RbfSurrogate, LeaveOneOutErrorOverTheFirstProbesLeavesOutOnlyThose) {
+  // probes = 10: points 0..9 are left out in turn, each from the fit to all 29 others.
+  std::mt19937 rng(13u);
+  const auto x = RandomPoints(rng, 30, 2);
+  std::vector<std::vector<double>> y;
+  for (const auto& p : x) y.push_back({Smooth(p, 3)});
+  double mean = 0.0;
+  for (size_t k = 0; k < 10; ++k) mean += y[k][0];
+  mean /= 10.0;
+  double variance = 0.0, squared = 0.0;
+  for (size_t k = 0; k < 10; ++k) {
+    variance += (y[k][0] - mean) * (y[k][0] - mean);
+    std::vector<std::vector<double>> xo, yo;
+    for (size_t i = 0; i < x.size(); ++i) {
+      if (i == k) continue;
+      xo.push_back(x[i]);
+      yo.push_back(y[i]);
+    }
+    RbfSurrogate s;
+    ASSERT_TRUE(s.Fit(xo, yo));
+    const double e = s.Predict(x[k])[0] - y[k][0];
+    squared += e * e;
+  }
+  const double probed = RbfSurrogate::LeaveOneOutError(x, y, {}, 10);
+  EXPECT_NEAR(probed, squared / variance, 1e-8 * probed);
+  EXPECT_NE(probed, RbfSurrogate::LeaveOneOutError(x, y, {}));
+}
+
+TEST(LearnRbfScales, ShrinksACoordinateTheFunctionIgnoresAndLowersTheError) {
+  // f depends sharply on x0 and not at all on x1: the learned scale of x1 must fall below
+  // that of x0, and the leave-one-out error must fall from the isotropic one.
+  std::mt19937 rng(21u);
+  const auto x = RandomPoints(rng, 60, 2);
+  std::vector<std::vector<double>> y;
+  for (const auto& p : x) y.push_back({std::sin(6.0 * p[0])});
+  const std::vector<double> one{1.0, 1.0};
+  const std::vector<double> w = LearnRbfScales(x, y, one, {1.0, 0.5, 0.25});
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_LT(w[1], w[0]);
+  EXPECT_LT(RbfSurrogate::LeaveOneOutError(x, y, w), RbfSurrogate::LeaveOneOutError(x, y, one));
+  for (double v : w) {
+    EXPECT_GE(v, kMinRbfScale);
+    EXPECT_LE(v, kMaxRbfScale);
+  }
+  // Deterministic, and a start of the wrong size starts from 1.
+  EXPECT_EQ(LearnRbfScales(x, y, one, {1.0, 0.5, 0.25}), w);
+  EXPECT_EQ(LearnRbfScales(x, y, {}, {1.0, 0.5, 0.25}), w);
+}
+
 }  // namespace
 }  // namespace ringtune

@@ -16,14 +16,18 @@
 // * z alone.
 //
 // The surrogate screen. Each slot draws screen_draws such children (8 by default) and keeps
-// one: the one whose objectives, as predicted by a cubic RBF (RbfSurrogate) fitted to the 300
+// one: the one whose objectives, as predicted by cubic RBFs (RbfSurrogate) fitted to the 300
 // evaluations nearest the front, add the most hypervolume to the front, the batch's earlier
 // picks included as if their predictions were true (so that a batch spreads out); if none
-// is predicted to add any, the one nearest to being non-dominated. The model is fitted to
-// log(normalised objective + 0.01), over the search coordinates scaled to [0, 1], once per
-// batch. Measured on paper_tune (seeds 1 to 3, budgets 200 / 400 / 800), the worst seed's
-// hypervolume went from 0.714 / 0.774 / 0.838 unscreened to 0.782 / 0.822 / 0.846, see the
-// README.
+// is predicted to add any, the one nearest to being non-dominated. Each objective has its own
+// model of log(normalised objective + 0.01), over the search coordinates scaled to [0, 1] and
+// then stretched by that objective's own scale per coordinate, refitted once per batch. The
+// scales are relearned every kRelearnEvery batches, from the last ones, by the leave-one-out
+// error (LearnRbfScales): a gain an objective hardly depends on (mu1 below 1e-4) is shrunk,
+// one it is sharp in is stretched. Measured on paper_tune (seeds 1 to 3, budgets 200 / 400 /
+// 800), the worst seed's hypervolume went from 0.714 / 0.774 / 0.838 unscreened to 0.782 /
+// 0.822 / 0.846 with one isotropic model, and the per-objective scales raised every one of
+// seeds 1 to 6 at 800, see the README.
 //
 // A batch is 8 candidates whatever the thread count, so the result is the same at
 // every thread count. Every draw comes from UniformDraw(seed ^ tag, .,.):
@@ -100,6 +104,14 @@ constexpr double kClip = 20.0;
 /// Training points closer than this (in the scaled coordinates) to a better one are left out.
 constexpr double kMinSpacing = 1e-4;
 
+/// The coordinate search's steps (powers of 2) when the scales are relearned, and how often
+/// (in batches) they are.
+const std::vector<double> kScaleSteps = {1.0, 0.5, 0.25};
+const std::vector<double> kRescaleSteps = {0.5, 0.25};  ///< from the last batch's scales
+constexpr long kRelearnEvery = 2;
+/// The leave-one-out error is taken over the first (nearest the front) training points only.
+constexpr size_t kScaleProbes = 100;
+
 double ToModel(double f) { return std::log(std::clamp(f, 0.0, kClip) + kFloor); }
 double FromModel(double z) { return std::exp(z) - kFloor; }
 
@@ -108,7 +120,10 @@ double FromModel(double z) { return std::exp(z) - kFloor; }
 /// the front's nearest point leads them on their worst objective).
 class Screen {
  public:
-  explicit Screen(const TuningProblem& p) : p_(p) {
+  /// `scales`: each objective's coordinate scales, carried from batch to batch; relearned
+  /// from them when `relearn`.
+  Screen(const TuningProblem& p, std::vector<std::vector<double>>* scales, bool relearn)
+      : p_(p) {
     const SearchSpace& space = p.space();
     const auto& entries = p.archive().entries();
     std::vector<std::vector<double>> front;
@@ -157,14 +172,39 @@ class Screen {
       x.push_back(std::move(s));
       y.push_back(std::move(modelled[k]));
     }
-    fitted_ = model_.Fit(x, y);
+    if (x.empty()) return;
+    const int m = static_cast<int>(y.front().size());
+    if (static_cast<int>(scales->size()) != m) {
+      scales->assign(static_cast<size_t>(m), std::vector<double>(x.front().size(), 1.0));
+    }
+    models_.resize(static_cast<size_t>(m));
+    std::vector<char> ok(static_cast<size_t>(m), 0);
+    // One model per objective, each with its own scales: the objectives are independent, so
+    // they are fitted in parallel, each in a fixed order (the same bits at every thread count).
+#pragma omp parallel for num_threads(std::max(1, std::min(p.threads(), m))) schedule(static)
+    for (int j = 0; j < m; ++j) {
+      const size_t jj = static_cast<size_t>(j);
+      std::vector<std::vector<double>> yj;
+      yj.reserve(y.size());
+      for (const std::vector<double>& v : y) yj.push_back({v[jj]});
+      if (relearn) {
+        // The first time from 1 with every step, after that from the last scales.
+        const bool first = (*scales)[jj] == std::vector<double>(x.front().size(), 1.0);
+        (*scales)[jj] = LearnRbfScales(x, yj, (*scales)[jj], first ? kScaleSteps : kRescaleSteps,
+                                       kScaleProbes);
+      }
+      ok[jj] = models_[jj].Fit(x, yj, (*scales)[jj]) ? 1 : 0;
+    }
+    fitted_ = std::all_of(ok.begin(), ok.end(), [](char v) { return v != 0; });
   }
 
   bool fitted() const { return fitted_; }
 
   /// The predicted normalised objectives at search coordinates y.
   std::vector<double> Predict(const std::vector<double>& y) const {
-    std::vector<double> f = model_.Predict(Scaled(y));
+    const std::vector<double> s = Scaled(y);
+    std::vector<double> f(models_.size());
+    for (size_t j = 0; j < models_.size(); ++j) models_[j].Predict(s.data(), &f[j]);
     for (double& v : f) v = FromModel(v);
     return f;
   }
@@ -181,7 +221,7 @@ class Screen {
   }
 
   const TuningProblem& p_;
-  RbfSurrogate model_;
+  std::vector<RbfSurrogate> models_;  ///< one per objective
   bool fitted_ = false;
 };
 
@@ -219,6 +259,8 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
   auto uniform = [&](std::uint64_t k) { return UniformDraw(seed, draw, k); };
   long made = 0;
   int idle = 0;
+  std::vector<std::vector<double>> scales;
+  long batches = 0;
   while (made < count) {
     const std::vector<size_t> ranked = RankedParents(*problem);
     if (ranked.empty()) break;  // nothing to breed from
@@ -261,7 +303,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     // The screen: of screen_draws draws per slot, the one whose predicted objectives add the
     // most hypervolume to the front (with the batch's earlier picks believed), else the one
     // nearest to not being dominated.
-    const Screen screen(*problem);
+    const Screen screen(*problem, &scales, batches++ % kRelearnEvery == 0);
     std::vector<std::vector<double>> believed;
     const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
     if (screen.fitted()) {

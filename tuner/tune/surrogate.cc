@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <utility>
 
 namespace ringtune {
@@ -16,43 +17,52 @@ double Distance(const double* a, const double* b, int d) {
   return std::sqrt(s);
 }
 
-}  // namespace
 
-bool RbfSurrogate::Fit(const std::vector<std::vector<double>>& x,
-                       const std::vector<std::vector<double>>& y) {
-  *this = RbfSurrogate();
+/// Builds the system [Phi P; P^T 0] [lambda; c] = [y; 0] (P = [1 x]) of the points x scaled
+/// coordinate-wise by `scales` (none: 1), with the m outputs y as right-hand sides and, when
+/// `inverse_diagonal` is not null, the identity's first `probes` columns too, and solves it by
+/// Gaussian elimination with partial pivoting in a fixed order. `sol` gets the (n + d + 1) x m
+/// solution, row-major; `inverse_diagonal` the first `probes` diagonal entries of the system's
+/// inverse.
+/// False if the system is singular or the solution not finite.
+// Cloned for AVX-512 and AVX2, chosen at load time by the CPU: the loops are element-wise
+// (a row minus a multiple of another, with -ffp-contract=off so never fused), so the wider
+// vectors change the speed and not one bit of the result.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y,
+           const std::vector<double>* scales, std::vector<double>* sol,
+           std::vector<double>* inverse_diagonal, int probes) {
   const int n = static_cast<int>(x.size());
-  if (n == 0 || y.size() != x.size()) return false;
   const int d = static_cast<int>(x.front().size());
   const int m = static_cast<int>(y.front().size());
-  if (d == 0 || m == 0 || n < d + 2) return false;
-  for (int k = 0; k < n; ++k) {
-    if (static_cast<int>(x[k].size()) != d || static_cast<int>(y[k].size()) != m) return false;
-    for (double v : x[k]) {
-      if (!std::isfinite(v)) return false;
-    }
-    for (double v : y[k]) {
-      if (!std::isfinite(v)) return false;
-    }
-  }
-  // The system [Phi P; P^T 0] [lambda; c] = [y; 0], with P = [1 x], and m right-hand sides.
   const int size = n + d + 1;
-  const int cols = size + m;  // the augmented matrix
+  const int extra = inverse_diagonal != nullptr ? probes : 0;
+  const int cols = size + m + extra;  // the augmented matrix
   std::vector<double> a(static_cast<size_t>(size) * cols, 0.0);
   auto at = [&](int r, int c) -> double& { return a[static_cast<size_t>(r) * cols + c]; };
+  std::vector<double> xs(static_cast<size_t>(n) * d);
   for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) at(r, c) = Cubed(Distance(x[r].data(), x[c].data(), d));
+    for (int i = 0; i < d; ++i) {
+      xs[static_cast<size_t>(r) * d + i] = scales != nullptr ? (*scales)[i] * x[r][i] : x[r][i];
+    }
+  }
+  const double* row = xs.data();
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) at(r, c) = Cubed(Distance(row + r * d, row + c * d, d));
     at(r, n) = 1.0;
     at(n, r) = 1.0;
     for (int i = 0; i < d; ++i) {
-      at(r, n + 1 + i) = x[r][i];
-      at(n + 1 + i, r) = x[r][i];
+      at(r, n + 1 + i) = row[r * d + i];
+      at(n + 1 + i, r) = row[r * d + i];
     }
     for (int j = 0; j < m; ++j) at(r, size + j) = y[r][j];
+    if (r < extra) at(r, size + m + r) = 1.0;
   }
   // Gaussian elimination with partial pivoting, then back substitution.
   double scale = 0.0;
-  for (double v : a) scale = std::fmax(scale, std::fabs(v));
+  for (int r = 0; r < size; ++r) {
+    for (int c = 0; c < size + m; ++c) scale = std::fmax(scale, std::fabs(at(r, c)));
+  }
   const double tiny = 1e-13 * (scale > 0.0 ? scale : 1.0);
   for (int c = 0; c < size; ++c) {
     int pivot = c;
@@ -70,30 +80,160 @@ bool RbfSurrogate::Fit(const std::vector<std::vector<double>>& x,
       for (int k = c; k < cols; ++k) at(r, k) -= f * at(c, k);
     }
   }
-  std::vector<double> sol(static_cast<size_t>(size) * m);
-  for (int j = 0; j < m; ++j) {
-    for (int r = size - 1; r >= 0; --r) {
-      double s = at(r, size + j);
-      for (int k = r + 1; k < size; ++k) s -= at(r, k) * sol[static_cast<size_t>(k) * m + j];
-      sol[static_cast<size_t>(r) * m + j] = s / at(r, r);
+  const int rhs = m + extra;
+  // Row by row from the bottom, every right-hand side at once: for each of them the sum is
+  // the same sequence, b_r - a_r,r+1 x_r+1 - a_r,r+2 x_r+2 - ..., as one column at a time.
+  std::vector<double> all(static_cast<size_t>(size) * rhs);
+  for (int r = size - 1; r >= 0; --r) {
+    double* out = &all[static_cast<size_t>(r) * rhs];
+    for (int j = 0; j < rhs; ++j) out[j] = at(r, size + j);
+    for (int k = r + 1; k < size; ++k) {
+      const double f = at(r, k);
+      const double* xk = &all[static_cast<size_t>(k) * rhs];
+      for (int j = 0; j < rhs; ++j) out[j] -= f * xk[j];
     }
+    const double pivot = at(r, r);
+    for (int j = 0; j < rhs; ++j) out[j] /= pivot;
   }
-  for (double v : sol) {
+  for (double v : all) {
     if (!std::isfinite(v)) return false;
   }
+  sol->assign(static_cast<size_t>(size) * m, 0.0);
+  for (int r = 0; r < size; ++r) {
+    for (int j = 0; j < m; ++j) {
+      (*sol)[static_cast<size_t>(r) * m + j] = all[static_cast<size_t>(r) * rhs + j];
+    }
+  }
+  if (inverse_diagonal != nullptr) {
+    inverse_diagonal->resize(static_cast<size_t>(extra));
+    for (int r = 0; r < extra; ++r) {
+      (*inverse_diagonal)[static_cast<size_t>(r)] = all[static_cast<size_t>(r) * rhs + m + r];
+    }
+  }
+  return true;
+}
+
+/// Whether Fit() can take these data at all: sizes, finiteness, enough points.
+bool Fittable(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y) {
+  const size_t n = x.size();
+  if (n == 0 || y.size() != n) return false;
+  const size_t d = x.front().size();
+  const size_t m = y.front().size();
+  if (d == 0 || m == 0 || n < d + 2) return false;
+  for (size_t k = 0; k < n; ++k) {
+    if (x[k].size() != d || y[k].size() != m) return false;
+    for (double v : x[k]) {
+      if (!std::isfinite(v)) return false;
+    }
+    for (double v : y[k]) {
+      if (!std::isfinite(v)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool RbfSurrogate::Fit(const std::vector<std::vector<double>>& x,
+                       const std::vector<std::vector<double>>& y) {
+  return Fit(x, y, std::vector<double>());
+}
+
+bool RbfSurrogate::Fit(const std::vector<std::vector<double>>& x,
+                       const std::vector<std::vector<double>>& y,
+                       const std::vector<double>& scales) {
+  *this = RbfSurrogate();
+  if (!Fittable(x, y)) return false;
+  const int n = static_cast<int>(x.size());
+  const int d = static_cast<int>(x.front().size());
+  const int m = static_cast<int>(y.front().size());
+  if (!scales.empty()) {
+    if (static_cast<int>(scales.size()) != d || d > kMaxRbfDimension) return false;
+    for (double w : scales) {
+      if (!(w > 0.0) || !std::isfinite(w)) return false;
+    }
+  }
+  std::vector<double> sol;
+  if (!Solve(x, y, scales.empty() ? nullptr : &scales, &sol, nullptr, 0)) return false;
   n_ = n;
   d_ = d;
   m_ = m;
+  scales_ = scales;
   centers_.resize(static_cast<size_t>(n) * d);
   for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < d; ++i) centers_[static_cast<size_t>(k) * d + i] = x[k][i];
+    for (int i = 0; i < d; ++i) {
+      centers_[static_cast<size_t>(k) * d + i] = scales.empty() ? x[k][i] : scales[i] * x[k][i];
+    }
   }
   lambda_.assign(sol.begin(), sol.begin() + static_cast<long>(n) * m);
   tail_.assign(sol.begin() + static_cast<long>(n) * m, sol.end());
   return true;
 }
 
-void RbfSurrogate::Predict(const double* x, double* out) const {
+double RbfSurrogate::LeaveOneOutError(const std::vector<std::vector<double>>& x,
+                                      const std::vector<std::vector<double>>& y,
+                                      const std::vector<double>& scales, size_t probes) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!Fittable(x, y) || x.size() < x.front().size() + 3) return inf;
+  if (!scales.empty() && scales.size() != x.front().size()) return inf;
+  const size_t n = probes == 0 ? x.size() : std::min(probes, x.size());
+  std::vector<double> sol, diagonal;
+  if (!Solve(x, y, scales.empty() ? nullptr : &scales, &sol, &diagonal, static_cast<int>(n))) {
+    return inf;
+  }
+  const size_t m = y.front().size();
+  double total = 0.0;
+  for (size_t j = 0; j < m; ++j) {
+    double mean = 0.0;
+    for (size_t k = 0; k < n; ++k) mean += y[k][j];
+    mean /= static_cast<double>(n);
+    double variance = 0.0, squared = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+      variance += (y[k][j] - mean) * (y[k][j] - mean);
+      // Rippa: the interpolant without point k misses it by lambda_k / (A^-1)_kk.
+      const double e = sol[k * m + j] / diagonal[k];
+      squared += e * e;
+    }
+    if (!std::isfinite(squared)) return inf;
+    total += squared / std::fmax(variance, 1e-300);
+  }
+  return total;
+}
+
+std::vector<double> LearnRbfScales(const std::vector<std::vector<double>>& x,
+                                   const std::vector<std::vector<double>>& y,
+                                   std::vector<double> start, const std::vector<double>& steps,
+                                   size_t probes) {
+  if (x.empty()) return start;
+  if (start.size() != x.front().size()) start.assign(x.front().size(), 1.0);
+  double best = RbfSurrogate::LeaveOneOutError(x, y, start, probes);
+  if (!std::isfinite(best)) return start;
+  for (double step : steps) {
+    const double up = std::exp2(step);
+    for (size_t i = 0; i < start.size(); ++i) {
+      for (double f : {up, 1.0 / up}) {
+        std::vector<double> trial = start;
+        trial[i] *= f;
+        if (!(trial[i] >= kMinRbfScale && trial[i] <= kMaxRbfScale)) continue;
+        const double e = RbfSurrogate::LeaveOneOutError(x, y, trial, probes);
+        if (e < best) {
+          best = e;
+          start = std::move(trial);
+          break;
+        }
+      }
+    }
+  }
+  return start;
+}
+
+void RbfSurrogate::Predict(const double* x_in, double* out) const {
+  double scaled[kMaxRbfDimension];
+  const double* x = x_in;
+  if (!scales_.empty()) {
+    for (int i = 0; i < d_; ++i) scaled[i] = scales_[static_cast<size_t>(i)] * x_in[i];
+    x = scaled;
+  }
   for (int j = 0; j < m_; ++j) out[j] = tail_[j];
   for (int i = 0; i < d_; ++i) {
     for (int j = 0; j < m_; ++j) out[j] += tail_[static_cast<size_t>(1 + i) * m_ + j] * x[i];
