@@ -26,8 +26,8 @@
 // error (LearnRbfScales): a gain an objective hardly depends on (mu1 below 1e-4) is shrunk,
 // one it is sharp in is stretched. Measured on paper_tune (seeds 1 to 3, budgets 200 / 400 /
 // 800), the worst seed's hypervolume went from 0.714 / 0.774 / 0.838 unscreened to 0.782 /
-// 0.822 / 0.846 with one isotropic model, and the per-objective scales raised every one of
-// seeds 1 to 6 at 800, see the README.
+// 0.822 / 0.846 with one isotropic model; the per-objective scales raised the mean of seeds
+// 1 to 12 at 800 from 0.8515 to 0.8581 (10 of the 12 seeds gain), see the README.
 //
 // A batch is 8 candidates whatever the thread count, so the result is the same at
 // every thread count. Every draw comes from UniformDraw(seed ^ tag, .,.):
