@@ -17,17 +17,18 @@ double Distance(const double* a, const double* b, int d) {
   return std::sqrt(s);
 }
 
-
 /// Builds the system [Phi P; P^T 0] [lambda; c] = [y; 0] (P = [1 x]) of the points x scaled
 /// coordinate-wise by `scales` (none: 1), with the m outputs y as right-hand sides and, when
 /// `inverse_diagonal` is not null, the identity's first `probes` columns too, and solves it by
 /// Gaussian elimination with partial pivoting in a fixed order. `sol` gets the (n + d + 1) x m
 /// solution, row-major; `inverse_diagonal` the first `probes` diagonal entries of the system's
-/// inverse.
-/// False if the system is singular or the solution not finite.
-// Cloned for AVX-512 and AVX2, chosen at load time by the CPU: the loops are element-wise
-// (a row minus a multiple of another, with -ffp-contract=off so never fused), so the wider
-// vectors change the speed and not one bit of the result.
+/// inverse. False if the system is singular or the solution not finite.
+///
+/// Cloned for AVX-512 and AVX2, chosen at load time by the CPU: the vectorised loops are
+/// element-wise (a row minus a multiple of another, with -ffp-contract=off so never fused) and
+/// the sums stay sequential, so the wider vectors change the speed and not one bit of the
+/// result (checked: LeaveOneOutError, LearnRbfScales and a prediction give the same bits built
+/// for SSE2, AVX2 and AVX-512).
 __attribute__((target_clones("avx512f", "avx2", "default")))
 bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y,
            const std::vector<double>* scales, std::vector<double>* sol,
