@@ -118,20 +118,18 @@ TEST(RbfSurrogate, ScalesStretchTheDistanceAndPredictTakesUnscaledPoints) {
   EXPECT_TRUE(bad.empty());
 }
 
-TEST(RbfSurrogate, LeaveOneOutErrorIsThatOfRefittingWithoutEachPoint) {
-  // Rippa's closed form against the definition: refit without point k, predict it.
-  std::mt19937 rng(11u);
-  const auto x = RandomPoints(rng, 30, 2);
-  std::vector<std::vector<double>> y;
-  for (const auto& p : x) y.push_back({Smooth(p, 0), std::exp(p[0]) * p[1]});
-  const std::vector<double> w{1.0, 3.0};
-  double brute = 0.0;
-  for (int j = 0; j < 2; ++j) {
+/// The leave-one-out error by its definition: for each of the first `probes` points, refit
+/// without it and predict it; per output, the squared misses over the probes' variance.
+double RefitLeaveOneOutError(const std::vector<std::vector<double>>& x,
+                             const std::vector<std::vector<double>>& y,
+                             const std::vector<double>& w, size_t probes) {
+  double total = 0.0;
+  for (size_t j = 0; j < y.front().size(); ++j) {
     double mean = 0.0;
-    for (const auto& v : y) mean += v[j];
-    mean /= static_cast<double>(y.size());
+    for (size_t k = 0; k < probes; ++k) mean += y[k][j];
+    mean /= static_cast<double>(probes);
     double variance = 0.0, squared = 0.0;
-    for (size_t k = 0; k < x.size(); ++k) {
+    for (size_t k = 0; k < probes; ++k) {
       variance += (y[k][j] - mean) * (y[k][j] - mean);
       std::vector<std::vector<double>> xo, yo;
       for (size_t i = 0; i < x.size(); ++i) {
@@ -140,12 +138,23 @@ TEST(RbfSurrogate, LeaveOneOutErrorIsThatOfRefittingWithoutEachPoint) {
         yo.push_back(y[i]);
       }
       RbfSurrogate s;
-      ASSERT_TRUE(s.Fit(xo, yo, w));
+      EXPECT_TRUE(s.Fit(xo, yo, w));
       const double e = s.Predict(x[k])[j] - y[k][j];
       squared += e * e;
     }
-    brute += squared / variance;
+    total += squared / variance;
   }
+  return total;
+}
+
+TEST(RbfSurrogate, LeaveOneOutErrorIsThatOfRefittingWithoutEachPoint) {
+  // Rippa's closed form against the definition: refit without point k, predict it.
+  std::mt19937 rng(11u);
+  const auto x = RandomPoints(rng, 30, 2);
+  std::vector<std::vector<double>> y;
+  for (const auto& p : x) y.push_back({Smooth(p, 0), std::exp(p[0]) * p[1]});
+  const std::vector<double> w{1.0, 3.0};
+  const double brute = RefitLeaveOneOutError(x, y, w, x.size());
   const double rippa = RbfSurrogate::LeaveOneOutError(x, y, w);
   EXPECT_NEAR(rippa, brute, 1e-8 * brute);
   EXPECT_GT(rippa, 0.0);
@@ -162,25 +171,8 @@ TEST(RbfSurrogate, LeaveOneOutErrorOverTheFirstProbesLeavesOutOnlyThose) {
   const auto x = RandomPoints(rng, 30, 2);
   std::vector<std::vector<double>> y;
   for (const auto& p : x) y.push_back({Smooth(p, 3)});
-  double mean = 0.0;
-  for (size_t k = 0; k < 10; ++k) mean += y[k][0];
-  mean /= 10.0;
-  double variance = 0.0, squared = 0.0;
-  for (size_t k = 0; k < 10; ++k) {
-    variance += (y[k][0] - mean) * (y[k][0] - mean);
-    std::vector<std::vector<double>> xo, yo;
-    for (size_t i = 0; i < x.size(); ++i) {
-      if (i == k) continue;
-      xo.push_back(x[i]);
-      yo.push_back(y[i]);
-    }
-    RbfSurrogate s;
-    ASSERT_TRUE(s.Fit(xo, yo));
-    const double e = s.Predict(x[k])[0] - y[k][0];
-    squared += e * e;
-  }
   const double probed = RbfSurrogate::LeaveOneOutError(x, y, {}, 10);
-  EXPECT_NEAR(probed, squared / variance, 1e-8 * probed);
+  EXPECT_NEAR(probed, RefitLeaveOneOutError(x, y, {}, 10), 1e-8 * probed);
   EXPECT_NE(probed, RbfSurrogate::LeaveOneOutError(x, y, {}));
 }
 
