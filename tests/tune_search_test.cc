@@ -148,6 +148,33 @@ TEST(TuneSearch, DifferentSeedsGiveDifferentFronts) {
   EXPECT_NE(fronts[0], fronts[2]);
 }
 
+TEST(TuneSearch, TheDesignIsAShareOfTheBudgetWithAFloorPerGain) {
+  TunerSpec t;  // the defaults: a tenth of the budget, at least 10 points per gain
+  EXPECT_EQ(DesignSize(t, 800, 5), 80);   // the share
+  EXPECT_EQ(DesignSize(t, 400, 5), 50);   // the floor, 10 x 5 gains
+  EXPECT_EQ(DesignSize(t, 200, 5), 50);   // the floor, at a quarter of the budget
+  EXPECT_EQ(DesignSize(t, 100, 5), 25);   // the floor, capped at a quarter of the budget
+  EXPECT_EQ(DesignSize(t, 100, 2), 20);   // 10 x 2 gains
+  EXPECT_EQ(DesignSize(t, 3, 5), 1);      // llround(0.75)
+  t.initial_design_per_gain = 0;          // no floor: the share alone
+  EXPECT_EQ(DesignSize(t, 400, 5), 40);
+  EXPECT_EQ(DesignSize(t, 200, 5), 20);
+  t.initial_design_per_gain = 10;
+  t.initial_design = 0.0;                 // no design: the floor does not make one
+  EXPECT_EQ(DesignSize(t, 800, 5), 0);
+  t.initial_design = 0.9;
+  EXPECT_EQ(DesignSize(t, 800, 5), 720);
+  EXPECT_EQ(DesignSize(t, 0, 5), 0);
+  // In a search, the design driver's first run makes exactly that many evaluations.
+  const Config config = TwoObjectiveConfig(120, 1);  // 2 gains: max(12, min(20, 30)) = 20
+  TuningProblem problem(config, TwoObjectives, 2, 1, nullptr);
+  const TuneOutcome out = RunTune(&problem);
+  ASSERT_FALSE(out.runs.empty());
+  EXPECT_EQ(out.runs.front().driver, DriverKind::kDesign);
+  EXPECT_EQ(out.runs.front().evaluations, DesignSize(config.tuner, 120, 2));
+  EXPECT_EQ(out.runs.front().evaluations, 20);
+}
+
 TEST(TuneSearch, RunsThatGrowTheHypervolumeGetMoreBudget) {
   // The budget left goes to the runs that added hypervolume, in proportion.
   EXPECT_EQ(AdaptiveShares({0.3, 0.0, 0.1, -1e-3}, 400, 18), (std::vector<long>{300, 0, 100, 0}));

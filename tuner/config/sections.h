@@ -378,6 +378,7 @@ void VisitTuner(A* a, TunerSpec* t) {
     c->Number("relative_step", &s.relative_step, Rule::OpenClosed(0.0, 0.5));
   });
   a->Number("initial_design", &t->initial_design, Rule::Closed(0.0, 0.9));
+  a->Integer("initial_design_per_gain", &t->initial_design_per_gain, Rule::Count(0, 1000));
   a->Number("refine", &t->refine, Rule::Closed(0.0, 0.9));
   a->Integer("budget", &t->budget, Rule::Count(1, 1e9));
   a->Integer("seed", &t->seed, Rule::Count(0, 9007199254740992.0));

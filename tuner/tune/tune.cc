@@ -73,9 +73,7 @@ TuneOutcome RunTune(TuningProblem* problem) {
   };
 
   // 1. The seeded Latin-hypercube design, evaluated as parallel candidates.
-  const long design = std::min(problem->remaining(),
-                               static_cast<long>(std::llround(t.initial_design *
-                                                              static_cast<double>(t.budget))));
+  const long design = std::min(problem->remaining(), DesignSize(t, t.budget, n));
   if (design > 0 && !take(RunDesign(problem, design))) return out;
 
   const long refine_share = std::min(
@@ -174,6 +172,16 @@ TuneOutcome RunTune(TuningProblem* problem) {
     if (!take(RunDesign(problem, problem->remaining(), stream))) return out;
   }
   return out;
+}
+
+long DesignSize(const TunerSpec& t, long budget, int n) {
+  if (!(t.initial_design > 0.0) || budget <= 0) return 0;
+  const double b = static_cast<double>(budget);
+  const long share = static_cast<long>(std::llround(t.initial_design * b));
+  const long floor =
+      std::min(t.initial_design_per_gain * static_cast<long>(std::max(n, 0)),
+               static_cast<long>(std::llround(0.25 * b)));
+  return std::min(budget, std::max(share, floor));
 }
 
 std::vector<long> AdaptiveShares(const std::vector<double>& gains, long left, long min_run) {

@@ -184,9 +184,12 @@ struct TunerSpec {
   ScalarizationSpec scalarization;
   CeresSpec ceres;
   /// Share of the budget spent first on a seeded Latin-hypercube design (0 = none).
-  double initial_design = 0.2;
+  double initial_design = 0.1;
+  /// The design's floor: at least this many points per searched gain, up to a quarter of the
+  /// budget (when initial_design > 0; 0 = no floor).
+  long initial_design_per_gain = 10;
   /// Share of the budget for the front refinement (bred from the front, parallel batches).
-  double refine = 0.6;
+  double refine = 0.8;
   long budget = 600;   ///< total evaluations over all runs (exactly this many, distinct)
   long seed = 1;
   double progress_every = 5.0;  ///< s between progress lines when stderr is not a TTY

@@ -82,6 +82,13 @@ struct TuneSummary {
 /// starting from the knee of the archive so far (or the baseline if it runs first).
 TuneOutcome RunTune(TuningProblem* problem);
 
+/// The seeded design's size for a budget of `budget` evaluations over n searched gains:
+/// initial_design · budget, but at least initial_design_per_gain · n points, up to a quarter
+/// of the budget (the floor applies only when initial_design > 0). The design is the
+/// refinement's first training set: with too few points per gain its model, and the front it
+/// breeds from, start too thin (see the README's "How the search spends the budget").
+long DesignSize(const TunerSpec& t, long budget, int n);
+
 /// The adaptive allocation: of `left` evaluations, run i gets left * gain_i / sum of the
 /// positive gains (at least min_run); a run whose gain is 0 (or negative, or NaN) gets 0.
 /// The shares may add up to more than `left`: the runs are taken in order until it is spent.
