@@ -1,5 +1,6 @@
 #include "ringtune/tune/surrogate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -15,6 +16,30 @@ double Distance(const double* a, const double* b, int d) {
   double s = 0.0;
   for (int i = 0; i < d; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
   return std::sqrt(s);
+}
+
+/// row[k] -= f[0] from[0][k], then -= f[1] from[1][k], ..., for k in [begin, end): each
+/// element's subtractions in that order (so the same bits as one source row at a time), four
+/// source rows per pass, so that the element is loaded and stored once per four.
+__attribute__((always_inline)) inline void SubtractRows(double* __restrict row, const double* f,
+                                                        const double* const* from, int q,
+                                                        int begin, int end) {
+  int i = 0;
+  for (; i + 4 <= q; i += 4) {
+    const double f0 = f[i], f1 = f[i + 1], f2 = f[i + 2], f3 = f[i + 3];
+    const double* __restrict a0 = from[i];
+    const double* __restrict a1 = from[i + 1];
+    const double* __restrict a2 = from[i + 2];
+    const double* __restrict a3 = from[i + 3];
+    for (int k = begin; k < end; ++k) {
+      row[k] = (((row[k] - f0 * a0[k]) - f1 * a1[k]) - f2 * a2[k]) - f3 * a3[k];
+    }
+  }
+  for (; i < q; ++i) {
+    const double fi = f[i];
+    const double* __restrict a = from[i];
+    for (int k = begin; k < end; ++k) row[k] -= fi * a[k];
+  }
 }
 
 /// Builds the system [Phi P; P^T 0] [lambda; c] = [y; 0] (P = [1 x]) of the points x scaled
@@ -65,20 +90,45 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
     for (int c = 0; c < size + m; ++c) scale = std::fmax(scale, std::fabs(at(r, c)));
   }
   const double tiny = 1e-13 * (scale > 0.0 ? scale : 1.0);
-  for (int c = 0; c < size; ++c) {
-    int pivot = c;
-    for (int r = c + 1; r < size; ++r) {
-      if (std::fabs(at(r, c)) > std::fabs(at(pivot, c))) pivot = r;
+  // Blocked by panels of kPanel columns, with every element's sequence of operations that of
+  // the plain elimination (for c = 0, 1, ...: a_rk -= f_rc a_ck, skipped where f_rc = 0), so
+  // the same bits, with the trailing matrix streamed once per panel instead of once per
+  // column. Within a panel, each step updates the panel's own columns at once (the next
+  // pivot is chosen from them) and keeps its multiplier f_rc in place of a_rc, which the plain
+  // elimination leaves as an unused residual; a row swap moves those multipliers with the
+  // row. After the panel, each row's columns beyond it get the panel's updates in step order:
+  // the panel's pivot rows first, in order, since a later row's updates read them.
+  constexpr int kPanel = 8;
+  for (int c0 = 0; c0 < size; c0 += kPanel) {
+    const int c1 = std::min(size, c0 + kPanel);
+    for (int c = c0; c < c1; ++c) {
+      int pivot = c;
+      for (int r = c + 1; r < size; ++r) {
+        if (std::fabs(at(r, c)) > std::fabs(at(pivot, c))) pivot = r;
+      }
+      if (!(std::fabs(at(pivot, c)) > tiny)) return false;
+      if (pivot != c) {
+        for (int k = c0; k < cols; ++k) std::swap(at(c, k), at(pivot, k));
+      }
+      const double inv = 1.0 / at(c, c);
+      for (int r = c + 1; r < size; ++r) {
+        const double f = at(r, c) * inv;
+        at(r, c) = f;
+        if (f == 0.0) continue;
+        for (int k = c + 1; k < c1; ++k) at(r, k) -= f * at(c, k);
+      }
     }
-    if (!(std::fabs(at(pivot, c)) > tiny)) return false;
-    if (pivot != c) {
-      for (int k = c; k < cols; ++k) std::swap(at(c, k), at(pivot, k));
-    }
-    const double inv = 1.0 / at(c, c);
-    for (int r = c + 1; r < size; ++r) {
-      const double f = at(r, c) * inv;
-      if (f == 0.0) continue;
-      for (int k = c; k < cols; ++k) at(r, k) -= f * at(c, k);
+    for (int r = c0 + 1; r < size; ++r) {
+      double* row_r = &at(r, 0);
+      double f[kPanel];
+      const double* from[kPanel];
+      int q = 0;
+      for (int c = c0; c < std::min(r, c1); ++c) {
+        if (row_r[c] == 0.0) continue;
+        f[q] = row_r[c];
+        from[q++] = &at(c, 0);
+      }
+      SubtractRows(row_r, f, from, q, c1, cols);
     }
   }
   const int rhs = m + extra;
@@ -88,10 +138,15 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
   for (int r = size - 1; r >= 0; --r) {
     double* out = &all[static_cast<size_t>(r) * rhs];
     for (int j = 0; j < rhs; ++j) out[j] = at(r, size + j);
-    for (int k = r + 1; k < size; ++k) {
-      const double f = at(r, k);
-      const double* xk = &all[static_cast<size_t>(k) * rhs];
-      for (int j = 0; j < rhs; ++j) out[j] -= f * xk[j];
+    for (int k = r + 1; k < size; k += kPanel) {
+      double f[kPanel];
+      const double* from[kPanel];
+      int q = 0;
+      for (; q < kPanel && k + q < size; ++q) {
+        f[q] = at(r, k + q);
+        from[q] = &all[static_cast<size_t>(k + q) * rhs];
+      }
+      SubtractRows(out, f, from, q, 0, rhs);
     }
     const double pivot = at(r, r);
     for (int j = 0; j < rhs; ++j) out[j] /= pivot;
