@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -24,6 +25,60 @@ double Smooth(const std::vector<double>& x, int j) {
   double s = 0.0;
   for (size_t i = 0; i < x.size(); ++i) s += std::sin(1.5 * x[i] + j) * (1.0 + 0.3 * i);
   return s;
+}
+
+/// The plain elimination the fit's blocked one must equal bit for bit: the system of
+/// surrogate.cc's Solve (cubic RBF, linear tail, the identity's first `probes` columns after
+/// the outputs), eliminated one pivot column at a time over the whole trailing matrix, then
+/// back-substituted one row at a time. Returns the (n + d + 1) x (m + probes) solution,
+/// row-major (empty if a pivot is too small).
+std::vector<double> PlainSolve(const std::vector<std::vector<double>>& x,
+                               const std::vector<std::vector<double>>& y, int probes) {
+  const int n = static_cast<int>(x.size()), d = static_cast<int>(x[0].size());
+  const int m = static_cast<int>(y[0].size()), size = n + d + 1, cols = size + m + probes;
+  std::vector<double> a(static_cast<size_t>(size) * cols, 0.0);
+  auto at = [&](int r, int c) -> double& { return a[static_cast<size_t>(r) * cols + c]; };
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      double s = 0.0;
+      for (int i = 0; i < d; ++i) s += (x[r][i] - x[c][i]) * (x[r][i] - x[c][i]);
+      const double dist = std::sqrt(s);
+      at(r, c) = dist * dist * dist;
+    }
+    at(r, n) = 1.0;
+    at(n, r) = 1.0;
+    for (int i = 0; i < d; ++i) at(r, n + 1 + i) = at(n + 1 + i, r) = x[r][i];
+    for (int j = 0; j < m; ++j) at(r, size + j) = y[r][j];
+    if (r < probes) at(r, size + m + r) = 1.0;
+  }
+  double scale = 0.0;
+  for (int r = 0; r < size; ++r) {
+    for (int c = 0; c < size + m; ++c) scale = std::fmax(scale, std::fabs(at(r, c)));
+  }
+  for (int c = 0; c < size; ++c) {
+    int pivot = c;
+    for (int r = c + 1; r < size; ++r) {
+      if (std::fabs(at(r, c)) > std::fabs(at(pivot, c))) pivot = r;
+    }
+    if (!(std::fabs(at(pivot, c)) > 1e-13 * scale)) return {};
+    for (int k = c; k < cols && pivot != c; ++k) std::swap(at(c, k), at(pivot, k));
+    const double inv = 1.0 / at(c, c);
+    for (int r = c + 1; r < size; ++r) {
+      const double f = at(r, c) * inv;
+      if (f == 0.0) continue;
+      for (int k = c; k < cols; ++k) at(r, k) -= f * at(c, k);
+    }
+  }
+  const int rhs = m + probes;
+  std::vector<double> sol(static_cast<size_t>(size) * rhs);
+  for (int r = size - 1; r >= 0; --r) {
+    for (int j = 0; j < rhs; ++j) {
+      double v = at(r, size + j);
+      for (int k = r + 1; k < size; ++k) v -= at(r, k) * sol[static_cast<size_t>(k) * rhs + j];
+      sol[static_cast<size_t>(r) * rhs + j] = v / at(r, r);
+    }
+  }
+  return sol;
 }
 
 TEST(RbfSurrogate, InterpolatesItsPointsInEveryOutput) {
@@ -93,6 +148,52 @@ TEST(RbfSurrogate, TheSameDataGiveTheSameBits) {
   EXPECT_EQ(a.Predict(p), b.Predict(p));
 }
 
+
+TEST(RbfSurrogate, TheBlockedEliminationGivesThePlainOnesBits) {
+  // 150 points: 156 unknowns, so many panels of 8 and a partial last one. Predict() sums the
+  // tail and then the RBF terms, so the same weights give the same bits.
+  std::mt19937 rng(11u);
+  const auto x = RandomPoints(rng, 150, 5);
+  std::vector<std::vector<double>> y;
+  for (const auto& p : x) y.push_back({Smooth(p, 0), std::exp(Smooth(p, 1))});
+  const std::vector<double> sol = PlainSolve(x, y, 0);
+  ASSERT_FALSE(sol.empty());
+  RbfSurrogate s;
+  ASSERT_TRUE(s.Fit(x, y));
+  const auto probes = RandomPoints(rng, 20, 5);
+  for (const auto& q : probes) {
+    const std::vector<double> f = s.Predict(q);
+    for (int j = 0; j < 2; ++j) {
+      double v = sol[static_cast<size_t>(150) * 2 + j];
+      for (int i = 0; i < 5; ++i) v += sol[static_cast<size_t>(151 + i) * 2 + j] * q[i];
+      for (int k = 0; k < 150; ++k) {
+        double d2 = 0.0;
+        for (int i = 0; i < 5; ++i) d2 += (q[i] - x[k][i]) * (q[i] - x[k][i]);
+        const double r = std::sqrt(d2);
+        v += sol[static_cast<size_t>(k) * 2 + j] * (r * r * r);
+      }
+      EXPECT_EQ(f[j], v) << "output " << j;  // bit for bit, not near
+    }
+  }
+  // The leave-one-out error's inverse diagonal comes from the same elimination.
+  const std::vector<double> with_probes = PlainSolve(x, y, 40);
+  ASSERT_FALSE(with_probes.empty());
+  double total = 0.0;
+  for (int j = 0; j < 2; ++j) {
+    double mean = 0.0;
+    for (int k = 0; k < 40; ++k) mean += y[k][j];
+    mean /= 40.0;
+    double variance = 0.0, squared = 0.0;
+    for (int k = 0; k < 40; ++k) {
+      variance += (y[k][j] - mean) * (y[k][j] - mean);
+      const double e = with_probes[static_cast<size_t>(k) * 42 + j] /
+                       with_probes[static_cast<size_t>(k) * 42 + 2 + k];
+      squared += e * e;
+    }
+    total += squared / std::fmax(variance, 1e-300);
+  }
+  EXPECT_EQ(RbfSurrogate::LeaveOneOutError(x, y, {}, 40), total);
+}
 
 TEST(RbfSurrogate, ScalesStretchTheDistanceAndPredictTakesUnscaledPoints) {
   // A fit over scales w is the plain fit of the points w_i x_i, asked at w_i p_i.
