@@ -52,8 +52,10 @@ __attribute__((always_inline)) inline void SubtractRows(double* __restrict row, 
 /// Cloned for AVX-512 and AVX2, chosen at load time by the CPU: the vectorised loops are
 /// element-wise (a row minus a multiple of another, with -ffp-contract=off so never fused) and
 /// the sums stay sequential, so the wider vectors change the speed and not one bit of the
-/// result (checked: LeaveOneOutError, LearnRbfScales and a prediction give the same bits built
-/// for SSE2, AVX2 and AVX-512).
+/// result. Checked for the unblocked elimination by building it for SSE2, AVX2 and AVX-512;
+/// for this one by RbfSurrogate.TheBlockedEliminationGivesThePlainOnesBits, whose plain
+/// reference is built without clones, so on an AVX2 or AVX-512 CPU it compares that clone
+/// with the baseline instruction set.
 __attribute__((target_clones("avx512f", "avx2", "default")))
 bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y,
            const std::vector<double>* scales, std::vector<double>* sol,
@@ -138,7 +140,7 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
   for (int r = size - 1; r >= 0; --r) {
     double* out = &all[static_cast<size_t>(r) * rhs];
     for (int j = 0; j < rhs; ++j) out[j] = at(r, size + j);
-    for (int k = r + 1; k < size; k += kPanel) {
+    for (int k = r + 1; k < size; k += kPanel) {  // kPanel rows at a time, in order
       double f[kPanel];
       const double* from[kPanel];
       int q = 0;

@@ -87,6 +87,9 @@ TuneOutcome RunTune(TuningProblem* problem);
 /// of the budget (the floor applies only when initial_design > 0). The design is the
 /// refinement's first training set: with too few points per gain its model, and the front it
 /// breeds from, start too thin (see the README's "How the search spends the budget").
+/// The floor can take the design past initial_design · budget, and with the refinement's
+/// share past the validator's initial_design + refine <= 0.9: NLopt then gets what the two
+/// leave, but always its first run of 3n + 3 evaluations (RunTune).
 long DesignSize(const TunerSpec& t, long budget, int n);
 
 /// The adaptive allocation: of `left` evaluations, run i gets left * gain_i / sum of the
