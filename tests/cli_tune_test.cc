@@ -123,6 +123,52 @@ TEST(CliTune, ReportHasTheSchemaAndANonDominatedFront) {
   EXPECT_EQ(evals, r.at("evaluations").get<long>());
 }
 
+TEST(CliTune, TheReportSaysWhyItStoppedAndItsGainsStayInTheirBounds) {
+  const nlohmann::json& r = SmallReport();
+  ASSERT_FALSE(r.empty());
+  EXPECT_EQ(r.at("stop"), "budget");
+  // Evaluation 0 is the baseline's own gains, as the config gives them.
+  const nlohmann::json& runs = r.at("runs");
+  ASSERT_FALSE(runs.empty());
+  EXPECT_EQ(runs.front().at("algorithm"), "baseline");
+  EXPECT_EQ(runs.front().at("best_id"), 0);
+  EXPECT_EQ(runs.front().at("best_gains"), r.at("baseline").at("gains"));
+  const nlohmann::json& bounds = r.at("config").at("tuner").at("bounds");
+  for (const auto& p : r.at("pareto")) {
+    for (auto it = bounds.begin(); it != bounds.end(); ++it) {
+      const double v = p.at("gains").at(it.key()).get<double>();
+      EXPECT_GE(v, it.value().at("min").get<double>()) << it.key() << " of " << p.at("id");
+      EXPECT_LE(v, it.value().at("max").get<double>()) << it.key() << " of " << p.at("id");
+    }
+  }
+}
+
+TEST(CliTune, ARunWithNoFeasiblePointSaysSoAndStillWritesItsReport) {
+  const std::string out = ScratchDir("tune-infeasible") + "/r.json";
+  const auto r = RunRingtune(
+      std::string("tune ") + kSmall +
+      " --budget 40 --threads 2 --set 'tuner.constraints=[{\"metric\": "
+      "\"saturation_duration\", \"max\": 1e-6}, {\"metric\": \"settled_fraction\", "
+      "\"min\": 1}]' --out " + out);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("tune: warning: no evaluated point meets every constraint (40 "
+                       "evaluations): saturation_duration <= 1e-06 (best reached"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("settled_fraction >= 1 (best reached"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("tune: warning: the point closest to feasibility is evaluation "),
+            std::string::npos)
+      << r.err;
+  const nlohmann::json report = ReadJson(out);
+  EXPECT_EQ(report.at("hypervolume").at("value"), 0.0);
+  bool named = false;
+  for (const auto& w : report.at("warnings")) {
+    named = named || w.get<std::string>().find("no evaluated point meets every constraint") !=
+                         std::string::npos;
+  }
+  EXPECT_TRUE(named) << report.at("warnings").dump();
+}
+
 // At every SIMD width the CPU has (a width it lacks is skipped with a message): 2 threads at
 // that width give the report of 1 thread at the default width.
 class CliTuneWidths : public ringtune_test::SimdWidthTest {};

@@ -301,7 +301,9 @@ TEST(TunerDriversBudget, EvaluationsNeverExceedTheBudget) {
   ASSERT_FALSE(runs.empty());
   EXPECT_EQ(runs.back().termination, "budget");
   EXPECT_EQ(problem.evaluations(), 37);
-  EXPECT_EQ(calls, 37 + 1);  // + the baseline
+  // The first NLopt point is the baseline's gains (nothing was evaluated before): the
+  // simulation made when the problem was built serves it, so 37 evaluations are 37 calls.
+  EXPECT_EQ(calls, 37);
   EXPECT_EQ(problem.remaining(), 0);
   EXPECT_THROW(problem.Evaluate(problem.space().base()), StopRequest);
   EXPECT_EQ(problem.evaluations(), 37);

@@ -165,14 +165,18 @@ TEST(TuneSearch, TheDesignIsAShareOfTheBudgetWithAFloorPerGain) {
   t.initial_design = 0.9;
   EXPECT_EQ(DesignSize(t, 800, 5), 720);
   EXPECT_EQ(DesignSize(t, 0, 5), 0);
-  // In a search, the design driver's first run makes exactly that many evaluations.
+  // In a search, after the baseline (evaluation 0), the design driver's first run makes
+  // exactly that many evaluations.
   const Config config = TwoObjectiveConfig(120, 1);  // 2 gains: max(12, min(20, 30)) = 20
   TuningProblem problem(config, TwoObjectives, 2, 1, nullptr);
   const TuneOutcome out = RunTune(&problem);
-  ASSERT_FALSE(out.runs.empty());
-  EXPECT_EQ(out.runs.front().driver, DriverKind::kDesign);
-  EXPECT_EQ(out.runs.front().evaluations, DesignSize(config.tuner, 120, 2));
-  EXPECT_EQ(out.runs.front().evaluations, 20);
+  ASSERT_GE(out.runs.size(), 2u);
+  EXPECT_EQ(out.runs[0].algorithm, "baseline");
+  EXPECT_EQ(out.runs[0].evaluations, 1);
+  EXPECT_EQ(out.runs[1].driver, DriverKind::kDesign);
+  EXPECT_EQ(out.runs[1].algorithm, "latin_hypercube");
+  EXPECT_EQ(out.runs[1].evaluations, DesignSize(config.tuner, 120, 2));
+  EXPECT_EQ(out.runs[1].evaluations, 20);
 }
 
 TEST(TuneSearch, RunsThatGrowTheHypervolumeGetMoreBudget) {

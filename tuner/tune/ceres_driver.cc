@@ -59,7 +59,7 @@ class BatchResiduals {
     Evaluation r;
     const long before = ctx_->problem->evaluations();
     try {
-      r = ctx_->problem->Evaluate(ctx_->problem->space().Decode(parameters[0]), true);
+      r = ctx_->problem->Evaluate(ctx_->problem->Decode(parameters[0]), true);
     } catch (const StopRequest& s) {
       ctx_->stop = s.reason;
       return false;

@@ -48,7 +48,7 @@ struct RunContext {
     }
     const long before = problem->evaluations();
     try {
-      last = problem->Evaluate(problem->space().Decode(y.data()));
+      last = problem->Evaluate(problem->Decode(y.data()));
     } catch (const StopRequest& s) {
       stop = s.reason;
       throw nlopt::forced_stop();

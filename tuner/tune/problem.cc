@@ -126,6 +126,21 @@ TuningProblem::TuningProblem(const Config& config, Evaluator evaluator, long res
   baseline_.gains = config.tuner.baseline;
   scoring_.Score(&baseline_);
   scoring_.SetScales(baseline_);
+  baseline_in_space_ = space_.Contains(baseline_.gains);
+  if (baseline_in_space_) baseline_encoded_ = EncodedKey(space_.Encode(baseline_.gains).data());
+}
+
+std::vector<std::uint64_t> TuningProblem::EncodedKey(const double* y) const {
+  std::vector<std::uint64_t> key(static_cast<size_t>(space_.dim()));
+  for (int j = 0; j < space_.dim(); ++j) std::memcpy(&key[j], &y[j], sizeof(double));
+  return key;
+}
+
+Gains TuningProblem::Decode(const double* y) const {
+  const auto hit = encoded_.find(EncodedKey(y));
+  if (hit != encoded_.end()) return history_[hit->second].gains;
+  if (baseline_in_space_ && EncodedKey(y) == baseline_encoded_) return baseline_.gains;
+  return space_.Decode(y);
 }
 
 TuningProblem::GainsKey TuningProblem::KeyOf(const Gains& gains) {
@@ -190,13 +205,20 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
   const GainsKey key = KeyOf(gains);
   const auto hit = index_.find(key);
   if (hit != index_.end()) {
-    const auto res = residuals_.find(hit->second);
-    if (!want_residuals || res != residuals_.end()) {
-      ++cache_hits_;
-      Evaluation cached = history_[hit->second];
-      if (want_residuals) cached.residuals = res->second;
-      return cached;
+    ++cache_hits_;
+    Evaluation cached = history_[hit->second];
+    if (want_residuals) {
+      // Residuals of gains first evaluated without them: simulated again (the same bits, so
+      // the evaluation is unchanged), but neither counted nor journaled: budget N stays N
+      // distinct gain vectors. A resume simulates them again in the same way.
+      auto res = residuals_.find(hit->second);
+      if (res == residuals_.end()) {
+        Evaluation again = evaluator_(gains, true);
+        res = residuals_.emplace(hit->second, std::move(again.residuals)).first;
+      }
+      cached.residuals = res->second;
     }
+    return cached;
   }
   const long id = next_id_;
 
@@ -220,6 +242,8 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
     ++replayed_;
   } else if (computed != nullptr) {
     r = std::move(*computed);
+  } else if (!want_residuals && SameBits(gains, baseline_.gains)) {
+    r = baseline_;  // simulated once, when the problem was built
   } else {
     r = evaluator_(gains, want_residuals);
   }
@@ -234,7 +258,8 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
     compact.per_scenario.clear();
     compact.residuals.clear();
     history_.push_back(std::move(compact));
-    index_[key] = id;  // a re-evaluation with residuals supersedes the first entry
+    index_[key] = id;
+    encoded_.emplace(EncodedKey(space_.Encode(gains).data()), id);
     if (want_residuals) residuals_[id] = r.residuals;
   }
 

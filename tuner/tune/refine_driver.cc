@@ -60,6 +60,7 @@ constexpr double kSigmaEnd = 0.01;
 /// exclusive hypervolume contribution (largest first; ties: lower index).
 std::vector<size_t> RankedParents(const TuningProblem& p) {
   const auto& entries = p.archive().entries();
+  if (!p.archive().has_feasible()) return {};  // the infeasible phase: see LeastViolating
   std::vector<size_t> inside;
   std::vector<std::vector<double>> pts;
   for (size_t i = 0; i < entries.size(); ++i) {
@@ -95,12 +96,40 @@ std::vector<size_t> RankedParents(const TuningProblem& p) {
   return ranked;
 }
 
+/// Slots of a batch given to global candidates, the draws each screens, and the optimism of
+/// their prediction (Screen::Predict).
+constexpr long kGlobalSlots = 3;
+constexpr int kGlobalDraws = 64;
+constexpr double kOptimism = 1.0;
+
+/// Parents while no point is feasible: ids of the kInfeasibleParents evaluations of the least
+/// total constraint violation (ties: the lower id), least first.
+constexpr size_t kInfeasibleParents = 16;
+std::vector<long> LeastViolating(const TuningProblem& p) {
+  std::vector<std::pair<double, long>> by_violation;
+  for (const Evaluation& e : p.history()) {
+    if (std::isfinite(e.violation)) by_violation.emplace_back(e.violation, e.id);
+  }
+  const size_t k = std::min(kInfeasibleParents, by_violation.size());
+  std::partial_sort(by_violation.begin(), by_violation.begin() + static_cast<long>(k),
+                    by_violation.end());
+  std::vector<long> ids;
+  for (size_t i = 0; i < k; ++i) ids.push_back(by_violation[i].second);
+  return ids;
+}
+
 /// Candidates drawn per slot of a batch; the surrogate keeps the most promising one.
 /// Evaluations the surrogate is fitted to: those nearest the front.
 constexpr size_t kSurrogatePoints = 300;
 /// The surrogate models log(min(f, kClip) + kFloor) of each normalised objective f.
 constexpr double kFloor = 0.01;
 constexpr double kClip = 20.0;
+/// An infeasible training point lags the front by this much more per unit of violation.
+constexpr double kViolationLag = 1.0;
+/// The constraint model is fitted to each relative excess clipped to this magnitude.
+constexpr double kExcessClip = 4.0;
+/// A candidate whose predicted total violation is at most this is taken as feasible.
+constexpr double kFeasibleSlack = 0.02;
 /// Training points closer than this (in the scaled coordinates) to a better one are left out.
 constexpr double kMinSpacing = 1e-4;
 
@@ -111,6 +140,12 @@ const std::vector<double> kRescaleSteps = {0.5, 0.25};  ///< from the last batch
 constexpr long kRelearnEvery = 2;
 /// The leave-one-out error is taken over the first (nearest the front) training points only.
 constexpr size_t kScaleProbes = 100;
+
+double SquaredDistance(const std::vector<double>& a, const std::vector<double>& b) {
+  double d2 = 0.0;
+  for (size_t j = 0; j < a.size(); ++j) d2 += (a[j] - b[j]) * (a[j] - b[j]);
+  return d2;
+}
 
 double ToModel(double f) { return std::log(std::clamp(f, 0.0, kClip) + kFloor); }
 double FromModel(double z) { return std::exp(z) - kFloor; }
@@ -151,12 +186,15 @@ class Screen {
         for (size_t i = 0; i < z.size(); ++i) worst = std::max(worst, z[i] - a[i]);
         lag = std::min(lag, worst);
       }
+      // An infeasible point is as far behind as it is from feasibility, too.
+      if (!e.feasible) lag += kViolationLag * std::min(e.violation, kClip);
       behind.emplace_back(lag, k);
       modelled[k] = std::move(z);
     }
     std::stable_sort(behind.begin(), behind.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<std::vector<double>> x, y;
+    std::vector<std::vector<double>> x, y, c;
+    const size_t constraints = p.config().tuner.constraints.size();
     for (const auto& [lag, k] : behind) {
       if (x.size() == kSurrogatePoints) break;
       // A point next to one already taken (an optimiser's last steps) would make the
@@ -171,8 +209,36 @@ class Screen {
       if (near) continue;
       x.push_back(std::move(s));
       y.push_back(std::move(modelled[k]));
+      if (constraints > 0) {
+        std::vector<double> excess(constraints);
+        for (size_t j = 0; j < constraints; ++j) {
+          excess[j] = std::clamp(p.ConstraintExcess(j, history[k].constraints[j]),
+                                 -kExcessClip, kExcessClip);
+        }
+        c.push_back(std::move(excess));
+      }
     }
     if (x.empty()) return;
+    centers_ = x;
+    // The typical spacing: the median, over the training points, of the distance to the
+    // nearest other one.
+    {
+      std::vector<double> nearest;
+      for (size_t a = 0; a < x.size(); ++a) {
+        double best = std::numeric_limits<double>::infinity();
+        for (size_t b = 0; b < x.size(); ++b) {
+          if (a != b) best = std::min(best, SquaredDistance(x[a], x[b]));
+        }
+        if (std::isfinite(best)) nearest.push_back(best);
+      }
+      if (!nearest.empty()) {
+        std::nth_element(nearest.begin(), nearest.begin() + static_cast<long>(nearest.size() / 2),
+                         nearest.end());
+        spacing_ = std::sqrt(nearest[nearest.size() / 2]);
+      }
+    }
+    // The constraints' excesses: one model of every constraint, over the unscaled coordinates.
+    if (constraints > 0 && !constraint_model_.Fit(x, c)) return;
     const int m = static_cast<int>(y.front().size());
     if (static_cast<int>(scales->size()) != m) {
       scales->assign(static_cast<size_t>(m), std::vector<double>(x.front().size(), 1.0));
@@ -188,10 +254,15 @@ class Screen {
       yj.reserve(y.size());
       for (const std::vector<double>& v : y) yj.push_back({v[jj]});
       if (relearn) {
-        // The first time from 1 with every step, after that from the last scales.
+        // The first time from 1 with every step, after that from the last scales; over the
+        // training points nearest the front only, so that a trial costs a small factorisation.
         const bool first = (*scales)[jj] == std::vector<double>(x.front().size(), 1.0);
-        (*scales)[jj] = LearnRbfScales(x, yj, (*scales)[jj], first ? kScaleSteps : kRescaleSteps,
-                                       kScaleProbes);
+        const size_t probes = std::min(kScaleProbes, x.size());
+        const std::vector<std::vector<double>> xp(x.begin(), x.begin() + static_cast<long>(probes));
+        const std::vector<std::vector<double>> yp(yj.begin(),
+                                                  yj.begin() + static_cast<long>(probes));
+        (*scales)[jj] = LearnRbfScales(xp, yp, (*scales)[jj],
+                                       first ? kScaleSteps : kRescaleSteps);
       }
       ok[jj] = models_[jj].Fit(x, yj, (*scales)[jj]) ? 1 : 0;
     }
@@ -200,12 +271,29 @@ class Screen {
 
   bool fitted() const { return fitted_; }
 
-  /// The predicted normalised objectives at search coordinates y.
-  std::vector<double> Predict(const std::vector<double>& y) const {
+  /// The predicted normalised objectives at search coordinates y; *violation gets the
+  /// predicted total constraint violation (0 without constraints). With `optimism` > 0, each
+  /// objective is predicted that much better (in the model's log space) per typical spacing of
+  /// the training points between y and the nearest of them: a lower confidence bound, whose
+  /// width grows with the distance from what was evaluated.
+  std::vector<double> Predict(const std::vector<double>& y, double* violation,
+                              double optimism = 0.0) const {
     const std::vector<double> s = Scaled(y);
     std::vector<double> f(models_.size());
     for (size_t j = 0; j < models_.size(); ++j) models_[j].Predict(s.data(), &f[j]);
+    if (optimism > 0.0 && spacing_ > 0.0) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const std::vector<double>& c : centers_) nearest = std::min(nearest, SquaredDistance(s, c));
+      const double width = optimism * std::sqrt(nearest) / spacing_;
+      for (double& v : f) v -= width;
+    }
     for (double& v : f) v = FromModel(v);
+    *violation = 0.0;
+    if (!constraint_model_.empty()) {
+      std::vector<double> excess(static_cast<size_t>(constraint_model_.outputs()));
+      constraint_model_.Predict(s.data(), excess.data());
+      for (double e : excess) *violation += std::max(0.0, e);
+    }
     return f;
   }
 
@@ -222,6 +310,9 @@ class Screen {
 
   const TuningProblem& p_;
   std::vector<RbfSurrogate> models_;  ///< one per objective
+  RbfSurrogate constraint_model_;     ///< every constraint's excess (empty: no constraints)
+  std::vector<std::vector<double>> centers_;  ///< the training points, scaled to [0, 1]
+  double spacing_ = 0.0;  ///< their median nearest-neighbour distance
   bool fitted_ = false;
 };
 
@@ -255,28 +346,39 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
   // A fixed batch, not one sized by the thread count: the archive each batch breeds from
   // must not depend on it.
   const long batch = kRefineBatch;
-  std::uint64_t draw = 0;
+  std::uint64_t draw = 0, global_draw = 0;
+  double global_tried = 0.0, global_kept = 0.0, local_tried = 0.0, local_kept = 0.0;
   auto uniform = [&](std::uint64_t k) { return UniformDraw(seed, draw, k); };
   long made = 0;
   int idle = 0;
   std::vector<std::vector<double>> scales;
   long batches = 0;
   while (made < count) {
-    const std::vector<size_t> ranked = RankedParents(*problem);
-    if (ranked.empty()) break;  // nothing to breed from
-    const bool differential = ranked.size() >= 3;
+    // The parents: the feasible front ranked by contribution or, while no point is feasible,
+    // the evaluations of the least violation.
+    const bool feasible_phase = problem->archive().has_feasible();
     const auto& entries = problem->archive().entries();
     std::vector<std::vector<double>> ys;  // the ranked parents, in the search coordinates
-    for (size_t r : ranked) ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
+    if (feasible_phase) {
+      for (size_t r : RankedParents(*problem)) {
+        ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
+      }
+    } else {
+      for (long id : LeastViolating(*problem)) {
+        ys.push_back(space.Encode(problem->history()[static_cast<size_t>(id)].gains));
+      }
+    }
+    if (ys.empty()) break;  // nothing to breed from
+    const bool differential = ys.size() >= 3;
     const long size = std::min(batch, count - made);
-    const size_t k_parents = std::min<size_t>(ranked.size(), static_cast<size_t>(size));
+    const size_t k_parents = std::min<size_t>(ys.size(), static_cast<size_t>(size));
     // One draw of slot i's candidate, in the search coordinates.
     auto draw_candidate = [&](size_t parent) {
       const std::vector<double>& yp = ys[parent];
       std::vector<double> step(d, 0.0);
       if (differential) {
         // a, b: two distinct ranked points other than the parent.
-        const size_t n = ranked.size();
+        const size_t n = ys.size();
         size_t a = std::min(n - 1, static_cast<size_t>(uniform(0) * static_cast<double>(n)));
         while (a == parent) a = (a + 1) % n;
         size_t b = std::min(n - 1, static_cast<size_t>(uniform(1) * static_cast<double>(n)));
@@ -307,37 +409,113 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     std::vector<std::vector<double>> believed;
     const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
     if (screen.fitted()) {
-      for (const ArchiveEntry& e : entries) {
-        if (e.feasible) believed.push_back(problem->Normalized(e.f));
-      }
+      for (const ArchiveEntry& e : entries) believed.push_back(problem->Normalized(e.f));
     }
+    // A draw's predicted standing: predicted feasible first (with the feasible front's
+    // hypervolume gain, then the margin), else the least predicted violation. While no point
+    // is feasible, the least predicted violation alone (then the margin).
+    struct Standing {
+      bool feasible;
+      double gain, margin, violation;
+    };
+    auto predict = [&](const std::vector<double>& y, std::vector<double>* f,
+                       double optimism = 0.0) {
+      Standing st{};
+      *f = screen.Predict(y, &st.violation, optimism);
+      st.feasible = st.violation <= kFeasibleSlack;
+      st.gain = feasible_phase && st.feasible ? HypervolumeImprovement(believed, *f, ref) : 0.0;
+      st.margin = believed.empty() ? 0.0 : Margin(believed, *f);
+      return st;
+    };
+    auto better = [&](const Standing& a, const Standing& b) {
+      if (!feasible_phase) {
+        if (a.violation != b.violation) return a.violation < b.violation;
+        return a.margin > b.margin;
+      }
+      if (a.feasible != b.feasible) return a.feasible;
+      if (!a.feasible) return a.violation < b.violation;
+      if (a.gain != b.gain) return a.gain > b.gain;
+      return a.gain == 0.0 && a.margin > b.margin;
+    };
+    const double spent_share = static_cast<double>(problem->evaluations()) /
+                               static_cast<double>(std::max(1L, problem->budget()));
+    // Slots go to the global draws in proportion to how often each kind of slot's candidates
+    // have joined the front (with one success and one failure assumed of each), at most
+    // kGlobalSlots, and at least one while less than half the budget is spent.
+    const double p_global = (global_kept + 1.0) / (global_tried + 2.0);
+    const double p_local = (local_kept + 1.0) / (local_tried + 2.0);
+    const long global_slots = std::clamp(
+        std::lround(static_cast<double>(batch) * p_global / (p_global + p_local)),
+        spent_share < 0.5 ? 1L : 0L, spent_share < 0.5 ? kGlobalSlots : 0L);
     std::vector<Gains> candidates;
+    std::vector<bool> is_global;
     for (long i = 0; i < size; ++i) {
+      if (screen.fitted() && screen_draws > 1 && i >= batch - global_slots) {
+        // A global slot: of kGlobalDraws uniform points over the whole box, the best by its
+        // optimistic prediction, so that a region the front has not reached gets evaluated.
+        std::vector<double> best, best_f, f;
+        Standing best_st{};
+        for (int m = 0; m < kGlobalDraws; ++m) {
+          std::vector<double> y(static_cast<size_t>(d));
+          for (int j = 0; j < d; ++j) {
+            const double u = UniformDraw(seed ^ 0x676c6f62616cULL, global_draw,
+                                         static_cast<std::uint64_t>(j));
+            y[j] = space.lower()[j] + (space.upper()[j] - space.lower()[j]) * u;
+          }
+          ++global_draw;
+          const Standing st = predict(y, &f, kOptimism);
+          if (best.empty() || better(st, best_st)) {
+            best = std::move(y);
+            best_f = f;
+            best_st = st;
+          }
+        }
+        // Believed at its mean prediction, as the other picks are.
+        double violation = 0.0;
+        const std::vector<double> mean = screen.Predict(best, &violation);
+        if (violation <= kFeasibleSlack && HypervolumeImprovement(believed, mean, ref) > 0.0) {
+          believed.push_back(mean);
+        }
+        candidates.push_back(problem->Decode(best.data()));
+        is_global.push_back(true);
+        continue;
+      }
       const size_t parent = static_cast<size_t>(i) % k_parents;
       std::vector<double> best = draw_candidate(parent);
       if (screen.fitted() && screen_draws > 1) {
-        std::vector<double> best_f = screen.Predict(best);
-        double best_gain = HypervolumeImprovement(believed, best_f, ref);
-        double best_margin = Margin(believed, best_f);
+        std::vector<double> best_f, f;
+        Standing best_st = predict(best, &best_f);
         for (int m = 1; m < screen_draws; ++m) {
           std::vector<double> y = draw_candidate(parent);
-          std::vector<double> f = screen.Predict(y);
-          const double gain = HypervolumeImprovement(believed, f, ref);
-          const double margin = Margin(believed, f);
-          if (gain > best_gain || (gain == best_gain && best_gain == 0.0 && margin > best_margin)) {
+          const Standing st = predict(y, &f);
+          if (better(st, best_st)) {
             best = std::move(y);
-            best_f = std::move(f);
-            best_gain = gain;
-            best_margin = margin;
+            best_f = f;
+            best_st = st;
           }
         }
-        if (best_gain > 0.0) believed.push_back(best_f);
+        if (best_st.gain > 0.0) believed.push_back(best_f);
       }
-      candidates.push_back(space.Decode(best.data()));
+      candidates.push_back(problem->Decode(best.data()));
+      is_global.push_back(false);
     }
     const long before = problem->evaluations();
     if (!EvaluateCandidates(problem, candidates, &summary, &out)) break;
     const long added = problem->evaluations() - before;
+    // Which kind of slot fed the front: a new evaluation still in the archive after the batch.
+    {
+      std::vector<long> kept;
+      for (const ArchiveEntry& e : problem->archive().entries()) kept.push_back(e.id);
+      std::sort(kept.begin(), kept.end());
+      for (size_t i = 0; i < candidates.size(); ++i) {
+        const long id = problem->IdOf(candidates[i]);
+        if (id < before) continue;  // not new
+        const bool global = is_global[i];
+        const bool success = std::binary_search(kept.begin(), kept.end(), id);
+        (global ? global_tried : local_tried) += 1;
+        (global ? global_kept : local_kept) += success ? 1 : 0;
+      }
+    }
     made += added;
     idle = added == 0 ? idle + 1 : 0;
     if (idle > 3) break;  // the front breeds only points already evaluated

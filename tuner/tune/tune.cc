@@ -48,9 +48,8 @@ std::vector<size_t> SpreadOrder(const std::vector<std::vector<double>>& w) {
   return order;
 }
 
-}  // namespace
-
-TuneOutcome RunTune(TuningProblem* problem) {
+/// The drivers in order (RunTune without the baseline and the final stop reason).
+TuneOutcome RunDrivers(TuningProblem* problem) {
   const TunerSpec& t = problem->config().tuner;
   TuneOutcome out;
   const int n = problem->space().dim();
@@ -174,6 +173,37 @@ TuneOutcome RunTune(TuningProblem* problem) {
   return out;
 }
 
+}  // namespace
+
+TuneOutcome RunTune(TuningProblem* problem) {
+  // Evaluation 0: the baseline's own gains, when they are a point of the search space (their
+  // simulation was made when the problem was built, so this costs one evaluation of the
+  // budget and no simulation).
+  RunSummary baseline;
+  if (problem->baseline_in_space() && problem->evaluations() == 0 && problem->remaining() > 0) {
+    baseline.driver = DriverKind::kDesign;
+    baseline.algorithm = "baseline";
+    try {
+      const Evaluation e = problem->Evaluate(problem->config().tuner.baseline);
+      baseline.evaluations = 1;
+      baseline.best_id = e.id;
+      baseline.best_gains = e.gains;
+      baseline.termination = "complete";
+    } catch (const StopRequest& s) {
+      TuneOutcome out;
+      out.stop = s.reason;
+      out.partial = s.reason == StopReason::kInterrupted;
+      return out;
+    }
+  }
+  TuneOutcome out = RunDrivers(problem);
+  if (baseline.evaluations > 0) out.runs.insert(out.runs.begin(), baseline);
+  if (out.stop == StopReason::kNone) {
+    out.stop = problem->remaining() <= 0 ? StopReason::kBudget : StopReason::kConverged;
+  }
+  return out;
+}
+
 long DesignSize(const TunerSpec& t, long budget, int n) {
   if (!(t.initial_design > 0.0) || budget <= 0) return 0;
   const double b = static_cast<double>(budget);
@@ -275,6 +305,53 @@ std::vector<std::string> BoundWarnings(const SearchSpace& space, const TuneSumma
   return out;
 }
 
+std::vector<std::string> InfeasibleWarnings(const TuningProblem& p) {
+  const std::vector<ConstraintSpec>& cs = p.config().tuner.constraints;
+  if (cs.empty() || p.archive().has_feasible() || p.history().empty()) return {};
+  // Each constraint's least excess reached, and the point of the least total violation.
+  std::vector<double> best_excess(cs.size(), std::numeric_limits<double>::infinity());
+  std::vector<double> best_value(cs.size(), 0.0);
+  const Evaluation* closest = nullptr;
+  for (const Evaluation& e : p.history()) {
+    if (e.constraints.size() != cs.size()) continue;
+    for (size_t j = 0; j < cs.size(); ++j) {
+      const double x = p.ConstraintExcess(j, e.constraints[j]);
+      if (x < best_excess[j]) {
+        best_excess[j] = x;
+        best_value[j] = e.constraints[j];
+      }
+    }
+    if (closest == nullptr || e.violation < closest->violation) closest = &e;
+  }
+  if (closest == nullptr) return {};
+  auto rule = [](const ConstraintSpec& c) {
+    std::string r;
+    if (c.has_min) r += fmt::format("{} >= {}", c.metric, c.min);
+    if (c.has_max) r += fmt::format("{}{} <= {}", r.empty() ? "" : ", ", c.metric, c.max);
+    return r;
+  };
+  std::string each;
+  for (size_t j = 0; j < cs.size(); ++j) {
+    each += fmt::format("{}{} (best reached {:.6g}{})", j == 0 ? "" : "; ", rule(cs[j]),
+                        best_value[j], best_excess[j] > 0.0 ? ", never met" : ", met");
+  }
+  std::string values, gains;
+  for (size_t j = 0; j < cs.size(); ++j) {
+    values += fmt::format("{}{} = {:.6g}", j == 0 ? "" : ", ", cs[j].metric,
+                          closest->constraints[j]);
+  }
+  for (int gain : p.space().free_gains()) {
+    gains += fmt::format("{}{}={}", gains.empty() ? "" : ",", GainName(gain),
+                         GainAt(closest->gains, gain));
+  }
+  return {fmt::format("no evaluated point meets every constraint ({} evaluations): {}",
+                      p.evaluations(), each),
+          fmt::format("the point closest to feasibility is evaluation {} (total normalised "
+                      "violation {:.6g}: {}), gains {}: loosen tuner.constraints or widen "
+                      "tuner.bounds",
+                      closest->id, closest->violation, values, gains)};
+}
+
 TuneSummary Summarize(const TuningProblem& p, const TuneOutcome& outcome, int threads) {
   TuneSummary s;
   s.config = p.config();
@@ -298,6 +375,7 @@ TuneSummary Summarize(const TuningProblem& p, const TuneOutcome& outcome, int th
   s.hypervolume = p.Hypervolume();
   s.runs = outcome.runs;
   s.warnings = BoundWarnings(p.space(), s);
+  for (std::string& w : InfeasibleWarnings(p)) s.warnings.push_back(std::move(w));
   return s;
 }
 

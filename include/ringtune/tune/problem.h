@@ -103,10 +103,12 @@ class TuningProblem {
 
   /// Scores gains over the batch. Each new gains vector is one evaluation: counted, archived,
   /// journaled. Gains evaluated before (the same bits) are answered from the exact cache and
-  /// cost nothing, except that a request for residuals re-evaluates gains that were first
-  /// evaluated without them. So `budget` evaluations are `budget` distinct simulations of the
-  /// batch. Throws StopRequest when the budget is spent or a stop was requested; ResumeError
-  /// when a replayed journal does not match this run.
+  /// cost no evaluation; a request for residuals of gains first evaluated without them
+  /// simulates them again for the residuals alone (same bits, not counted, not journaled).
+  /// So `budget` evaluations are `budget` distinct gain vectors. The baseline's gains are
+  /// answered from the simulation the constructor made. Throws StopRequest when the budget is
+  /// spent or a stop was requested; ResumeError when a replayed journal does not match this
+  /// run.
   Evaluation Evaluate(const Gains& gains, bool want_residuals = false);
 
   /// Evaluate() of each gains vector in order, with the same results, counts and journal, but
@@ -115,6 +117,20 @@ class TuningProblem {
   /// several candidates at once keeps every core busy whatever the batch size. Throws
   /// StopRequest, as Evaluate() does, at the first candidate past the budget or a stop.
   std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains);
+
+  /// The gains of search coordinates y: the exact gains of an evaluated point (or of the
+  /// baseline) whose SearchSpace::Encode() y is, bit for bit, else SearchSpace::Decode(y). So a
+  /// driver that starts from an evaluated point's coordinates asks for that point again (a
+  /// cache hit), not for a neighbour one rounding error away.
+  Gains Decode(const double* y) const;
+  /// The id of the evaluation of these gains (bit for bit), or -1 if they were not evaluated.
+  long IdOf(const Gains& gains) const {
+    const auto hit = index_.find(KeyOf(gains));
+    return hit == index_.end() ? -1 : hit->second;
+  }
+  /// True if the baseline's gains are a point of the search space (SearchSpace::Contains):
+  /// then the search evaluates them first, as evaluation 0.
+  bool baseline_in_space() const { return baseline_in_space_; }
 
   /// Calls of Evaluate() answered from the cache.
   long cache_hits() const { return cache_hits_; }
@@ -139,6 +155,7 @@ class TuningProblem {
  private:
   using GainsKey = std::array<std::uint64_t, 6>;
   static GainsKey KeyOf(const Gains& gains);
+  std::vector<std::uint64_t> EncodedKey(const double* y) const;
   /// Evaluate(), with the simulation already done when `computed` is not null.
   Evaluation EvaluateWith(const Gains& gains, bool want_residuals, Evaluation* computed);
   /// The stop token, agreed over the distributor's ranks when there is one.
@@ -160,6 +177,9 @@ class TuningProblem {
   ParetoArchive archive_;
   std::map<long, Evaluation> front_;  ///< the evaluations in the archive, by id
   std::map<GainsKey, long> index_;             ///< gains bits -> id, for the cache
+  std::map<std::vector<std::uint64_t>, long> encoded_;  ///< Encode(gains) bits -> id (Decode)
+  bool baseline_in_space_ = false;
+  std::vector<std::uint64_t> baseline_encoded_;
   std::map<long, std::vector<double>> residuals_;  ///< the residuals of evaluations that have them
   std::vector<Evaluation> history_;
   long cache_hits_ = 0;

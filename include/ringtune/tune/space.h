@@ -17,8 +17,13 @@ class SearchSpace {
   const std::vector<int>& free_gains() const { return free_; }
   const std::vector<double>& lower() const { return lower_; }
   const std::vector<double>& upper() const { return upper_; }
-  /// The gains of y (clamped into the bounds); gains not searched are fixed or the config's.
+  /// The gains of y, clamped into the bounds in the gains' own units, so that a decoded gain
+  /// never lies outside [min, max] by a rounding error, and a coordinate at (or past) a bound
+  /// gives that bound's exact value. Gains not searched are fixed or the config's.
   Gains Decode(const double* y) const;
+  /// True if g is a point of the space: every searched gain within its bounds and every other
+  /// gain equal to base()'s (bit for bit).
+  bool Contains(const Gains& g) const;
   /// y of the given gains, clipped into the bounds.
   std::vector<double> Encode(const Gains& g) const;
   /// The gains every point starts from (fixed values applied to the config's gains).
@@ -29,6 +34,7 @@ class SearchSpace {
   std::vector<int> free_;
   std::vector<bool> log_;
   std::vector<double> lower_, upper_;
+  std::vector<double> min_, max_;  ///< the bounds in the gains' units
 };
 
 }  // namespace ringtune

@@ -26,14 +26,17 @@ enum class StopReason {
   kBudget,       ///< the evaluation budget (or the run's share of it) was spent
   kInterrupted,  ///< the StopToken asked to stop
   kError,        ///< an exception out of an evaluation (rethrown to the caller)
+  kConverged,    ///< the search ended with budget left: its drivers proposed nothing new
 };
 
-/// "", "budget", "interrupted" or "error" (the report's "stop" and "termination" texts).
+/// "", "budget", "interrupted", "error" or "converged" (the report's "stop" and
+/// "termination" texts).
 inline const char* StopReasonName(StopReason r) {
   switch (r) {
     case StopReason::kBudget: return "budget";
     case StopReason::kInterrupted: return "interrupted";
     case StopReason::kError: return "error";
+    case StopReason::kConverged: return "converged";
     case StopReason::kNone: break;
   }
   return "";

@@ -42,7 +42,9 @@ struct TuneOptions {
 struct TuneOutcome {
   std::vector<RunSummary> runs;
   bool partial = false;                 ///< interrupted before the drivers finished
-  StopReason stop = StopReason::kNone;  ///< kNone, kBudget or kInterrupted
+  /// kBudget (the budget spent), kInterrupted, or kConverged (budget left, nothing new to
+  /// evaluate)
+  StopReason stop = StopReason::kNone;
   double wall_time_s = 0.0;
 };
 
@@ -71,15 +73,17 @@ struct TuneSummary {
   double hypervolume = 0.0;        ///< of the feasible front, normalised, reference 1.1
   std::vector<RunSummary> runs;
   /// Bound warnings: the knee, or more than a quarter of the feasible front, on a bound of a
-  /// searched gain (BoundWarnings).
+  /// searched gain (BoundWarnings); with no feasible point, InfeasibleWarnings.
   std::vector<std::string> warnings;
 
   bool has_knee() const { return knee >= 0; }
 };
 
-/// Runs the configured drivers in order on the problem: NLopt gets the budget less Ceres'
+/// Runs the search on the problem: the baseline first (evaluation 0, when it is a point of the
+/// search space), then the configured drivers in order: NLopt gets the budget less Ceres'
 /// share, Ceres (if listed and enabled) min(budget/4, (2n+2)(max_iterations+1)) evaluations,
-/// starting from the knee of the archive so far (or the baseline if it runs first).
+/// starting from the knee of the archive so far (or the baseline if it runs first). The
+/// outcome's stop is never kNone.
 TuneOutcome RunTune(TuningProblem* problem);
 
 /// The seeded design's size for a budget of `budget` evaluations over n searched gains:
@@ -112,7 +116,13 @@ constexpr double kOnBoundTolerance = 1e-3;
 /// widen, e.g. "the knee has k2 = 50 at its maximum: widen tuner.bounds.k2.max (50)".
 std::vector<std::string> BoundWarnings(const SearchSpace& space, const TuneSummary& summary);
 
-/// The summary of a problem after RunTune().
+/// Warnings for a search none of whose evaluations meets every constraint (none otherwise):
+/// each constraint with the best value reached and whether any point met it alone, then the
+/// evaluation of the least total normalised violation, its constrained values and its searched
+/// gains (at full precision, e.g. for `evaluate --gains`).
+std::vector<std::string> InfeasibleWarnings(const TuningProblem& problem);
+
+/// The summary of a problem after RunTune(): bound warnings, then InfeasibleWarnings().
 TuneSummary Summarize(const TuningProblem& problem, const TuneOutcome& outcome, int threads);
 
 /// Builds the batch, runs RunTune() and summarises: the whole tuning run.
