@@ -14,6 +14,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(RINGTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RINGTUNE_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(RINGTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RINGTUNE_PEERS "Require pagmo2 for bench/peer_pagmo and its smoke test" OFF)
 option(RINGTUNE_FUZZ "Build the libFuzzer config target (clang only, see tests/fuzz/)" OFF)
 
 # The Python package (python/): on by default when pybind11 and NumPy are found for Debian's

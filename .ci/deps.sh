@@ -16,6 +16,7 @@ PACKAGES=(
   python3 python3-matplotlib  # ringtune plot (tuner/cli/plot/ringtune_plot.py)
   python3-jsonschema     # tests: every output validated against schemas/ (tests/validate_json.py)
   python3-optuna python3-numpy  # bench/peer_hv.py: search quality against Optuna's NSGA-II
+  libpagmo-dev           # bench/peer_pagmo (optional target): pagmo2's maco and ihs, peers of bench/peer_hv.py
   python3-dev pybind11-dev python3-pytest  # python/: the ringtune Python package and its tests
   clang libclang-rt-14-dev libomp-dev  # fuzz: clang, libFuzzer, LLVM OpenMP (tests/fuzz)
   libopenmpi-dev openmpi-bin  # ringtune-mpi (tuner/mpi/) and its tests, mpirun

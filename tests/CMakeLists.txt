@@ -78,3 +78,4 @@ add_test(NAME Bench.PeerHypervolumeSmoke
 [sys.exit('%s: %s' % (m, r[m])) for m in r if r[m]['6']['1']['evaluations'] != 6 or \
 r[m]['12']['1']['evaluations'] != 12 or (m != 'ringtune' and r[m]['6']['1']['hv'] > r[m]['12']['1']['hv'])]\" $j; rm -f $j")
 set_tests_properties(Bench.PeerHypervolumeSmoke PROPERTIES TIMEOUT 300)
+

@@ -1,37 +1,48 @@
-// Front refinement: batches of candidates bred from the front's points inside the
-// hypervolume's reference box, evaluated as parallel candidates.
+// Front refinement: batches of candidates bred from the front, screened by surrogates of the
+// objectives and the constraints, evaluated as parallel candidates.
 //
-// Each batch ranks the feasible front points inside the box by their exclusive hypervolume
-// contribution (the volume only they dominate), largest first. Candidate i of the batch takes
-// parent p = ranked[i mod K] (K = min(ranked, batch)) and, in the search coordinates
-// (log(gain) for a log-scale gain),
+// Parents. While some evaluated point is feasible, the parents are the front's points inside
+// the hypervolume's reference box, ranked by exclusive hypervolume contribution (the volume
+// only they dominate), largest first; with fewer than three in the box, every front point,
+// nearest the ideal point first. While no point is feasible, they are the kInfeasibleParents
+// evaluations of the least total constraint violation: the refinement breeds towards
+// feasibility instead of waiting for a random point to be feasible.
+//
+// Local slots. Slot i of a batch takes parent p = ranked[i mod K] (K = min(parents, batch))
+// and, in the search coordinates (log(gain) for a log-scale gain),
 //   y = y_p + 0.5 (y_a - y_b) + sigma * range * z,
-// with a, b two other ranked points drawn at random and z a standard normal vector (a
+// with a, b two other parents drawn at random and z a standard normal vector (a
 // differential-evolution step, whose length follows the spread of the front, plus a small
 // Gaussian one), clipped to the bounds. sigma falls linearly with the share of the budget
-// spent, from 0.05 at the first evaluation to 0.01 at the last: wide steps while the front
-// is young, fine ones at the end (measured on paper_tune against a fixed 0.02: as good or
-// better at budgets 200 and 400 on seeds 1 to 3, see the README). With fewer than three points in the box, the parents
-// are all feasible front points, nearest the ideal point first, and the step is 0.05 * range
-// * z alone.
+// spent, from kSigmaStart to kSigmaEnd: wide steps while the front is young, fine ones at the
+// end. With fewer than three parents the step is 0.05 * range * z alone.
 //
-// The surrogate screen. Each slot draws screen_draws such children (8 by default) and keeps
-// one: the one whose objectives, as predicted by cubic RBFs (RbfSurrogate) fitted to the 300
-// evaluations nearest the front, add the most hypervolume to the front, the batch's earlier
-// picks included as if their predictions were true (so that a batch spreads out); if none
-// is predicted to add any, the one nearest to being non-dominated. Each objective has its own
-// model of log(normalised objective + 0.01), over the search coordinates scaled to [0, 1] and
-// then stretched by that objective's own scale per coordinate, refitted once per batch. The
-// scales are relearned every kRelearnEvery batches, from the last ones, by the leave-one-out
-// error (LearnRbfScales): a gain an objective hardly depends on (mu1 below 1e-4) is shrunk,
-// one it is sharp in is stretched. Measured on paper_tune (seeds 1 to 3, budgets 200 / 400 /
-// 800), the worst seed's hypervolume went from 0.714 / 0.774 / 0.838 unscreened to 0.782 /
-// 0.822 / 0.846 with one isotropic model; the per-objective scales raised the mean of seeds
-// 1 to 12 at 800 from 0.8515 to 0.8581 (10 of the 12 seeds gain), see the README.
+// Global slots. Up to kGlobalSlots slots of a batch draw kGlobalDraws uniform points over the
+// whole box instead, and keep the best by an optimistic prediction (a lower confidence bound
+// that widens with the distance from the training points, Screen::Predict): a region no
+// parent is near still gets evaluated when the model cannot rule it out. The slots go to the
+// global draws in proportion to how often each kind of slot's candidates joined the front
+// (Laplace's rule on both), with one global slot at least, and none once half the budget is
+// spent.
 //
-// A batch is 8 candidates whatever the thread count, so the result is the same at
-// every thread count. Every draw comes from UniformDraw(seed ^ tag, .,.):
-// the candidates depend on tuner.seed, the stream and the archive, and on nothing else.
+// The screen. Each local slot draws screen_draws children (8 by default) and keeps one. A
+// draw predicted feasible (predicted total violation <= kFeasibleSlack) comes first; of
+// those, the one whose predicted objectives add the most hypervolume to the front, the
+// batch's earlier picks included as if their predictions were true (so that a batch spreads
+// out), else the one nearest to being non-dominated; of draws predicted infeasible, the one
+// of the least predicted violation. While nothing is feasible, the least predicted violation
+// decides. Each objective has its own cubic RBF (RbfSurrogate) of log(normalised objective +
+// 0.01), fitted to the kSurrogatePoints evaluations nearest the front (an infeasible one
+// counting as farther by its violation), over the search coordinates scaled to [0, 1] and
+// stretched by that objective's own scale per coordinate, refitted once per batch. The scales
+// are relearned every kRelearnEvery batches by the leave-one-out error (LearnRbfScales) over
+// the kScaleProbes training points nearest the front: a gain an objective hardly depends on
+// is shrunk, one it is sharp in is stretched. One more RBF, over the unscaled coordinates,
+// models every constraint's relative excess.
+//
+// A batch is 8 candidates whatever the thread count, so the result is the same at every
+// thread count. Every draw comes from UniformDraw(seed ^ tag, .,.): the candidates depend on
+// tuner.seed, the stream and the archive, and on nothing else.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -58,12 +69,68 @@ constexpr double kSigmaEnd = 0.01;
 
 /// Indices into the archive's entries of the feasible points inside the reference box, by
 /// exclusive hypervolume contribution (largest first; ties: lower index).
+/// The most front points the refinement works with: past it, every batch's ranking, training
+/// set and screen use a spread subset of the front (SpreadSubset), so that a batch costs the
+/// same however large the front grows.
+constexpr size_t kMaxFront = 256;
+
+/// Indices of at most k of the points spread over them: each objective's best point first
+/// (in objective order; ties: the lower index), then, one at a time, the point farthest
+/// (Euclidean) from those taken (ties: the lower index). All of them, in order, if n <= k.
+std::vector<size_t> SpreadSubset(const std::vector<std::vector<double>>& pts, size_t k) {
+  std::vector<size_t> out;
+  const size_t n = pts.size();
+  if (n <= k) {
+    out.resize(n);
+    std::iota(out.begin(), out.end(), size_t{0});
+    return out;
+  }
+  std::vector<char> taken(n, 0);
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  auto take = [&](size_t t) {
+    taken[t] = 1;
+    out.push_back(t);
+    for (size_t i = 0; i < n; ++i) {
+      if (taken[i]) continue;
+      double d2 = 0.0;
+      for (size_t j = 0; j < pts[i].size(); ++j) d2 += (pts[i][j] - pts[t][j]) * (pts[i][j] - pts[t][j]);
+      nearest[i] = std::min(nearest[i], d2);
+    }
+  };
+  for (size_t j = 0; j < pts.front().size() && out.size() < k; ++j) {
+    size_t best = 0;
+    for (size_t i = 1; i < n; ++i) {
+      if (pts[i][j] < pts[best][j]) best = i;
+    }
+    if (!taken[best]) take(best);
+  }
+  while (out.size() < k) {
+    size_t far = n;
+    for (size_t i = 0; i < n; ++i) {
+      if (!taken[i] && (far == n || nearest[i] > nearest[far])) far = i;
+    }
+    take(far);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// The archive's entries the refinement works with (indices, in entry order): all of them, or
+/// a spread subset of kMaxFront in the normalised objective space.
+std::vector<size_t> WorkingFront(const TuningProblem& p) {
+  const auto& entries = p.archive().entries();
+  std::vector<std::vector<double>> pts;
+  pts.reserve(entries.size());
+  for (const ArchiveEntry& e : entries) pts.push_back(p.Normalized(e.f));
+  return SpreadSubset(pts, kMaxFront);
+}
+
 std::vector<size_t> RankedParents(const TuningProblem& p) {
   const auto& entries = p.archive().entries();
   if (!p.archive().has_feasible()) return {};  // the infeasible phase: see LeastViolating
   std::vector<size_t> inside;
   std::vector<std::vector<double>> pts;
-  for (size_t i = 0; i < entries.size(); ++i) {
+  for (size_t i : WorkingFront(p)) {
     if (!entries[i].feasible) continue;
     std::vector<double> f = p.Normalized(entries[i].f);
     if (!InReferenceBox(f)) continue;
@@ -100,6 +167,8 @@ std::vector<size_t> RankedParents(const TuningProblem& p) {
 /// their prediction (Screen::Predict).
 constexpr long kGlobalSlots = 3;
 constexpr int kGlobalDraws = 64;
+/// Of a global slot's draws, those whose hypervolume gain is computed (by margin first).
+constexpr size_t kGlobalFinalists = 8;
 constexpr double kOptimism = 1.0;
 
 /// Parents while no point is feasible: ids of the kInfeasibleParents evaluations of the least
@@ -118,9 +187,8 @@ std::vector<long> LeastViolating(const TuningProblem& p) {
   return ids;
 }
 
-/// Candidates drawn per slot of a batch; the surrogate keeps the most promising one.
 /// Evaluations the surrogate is fitted to: those nearest the front.
-constexpr size_t kSurrogatePoints = 300;
+constexpr size_t kSurrogatePoints = 200;
 /// The surrogate models log(min(f, kClip) + kFloor) of each normalised objective f.
 constexpr double kFloor = 0.01;
 constexpr double kClip = 20.0;
@@ -137,8 +205,8 @@ constexpr double kMinSpacing = 1e-4;
 /// (in batches) they are.
 const std::vector<double> kScaleSteps = {1.0, 0.5, 0.25};
 const std::vector<double> kRescaleSteps = {0.5, 0.25};  ///< from the last batch's scales
-constexpr long kRelearnEvery = 2;
-/// The leave-one-out error is taken over the first (nearest the front) training points only.
+constexpr long kRelearnEvery = 4;
+/// The scales' leave-one-out search fits only the first (nearest the front) training points.
 constexpr size_t kScaleProbes = 100;
 
 double SquaredDistance(const std::vector<double>& a, const std::vector<double>& b) {
@@ -162,8 +230,8 @@ class Screen {
     const SearchSpace& space = p.space();
     const auto& entries = p.archive().entries();
     std::vector<std::vector<double>> front;
-    for (const ArchiveEntry& e : entries) {
-      std::vector<double> z = p.Normalized(e.f);
+    for (size_t i : WorkingFront(p)) {
+      std::vector<double> z = p.Normalized(entries[i].f);
       for (double& v : z) v = ToModel(v);
       front.push_back(std::move(z));
     }
@@ -409,7 +477,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     std::vector<std::vector<double>> believed;
     const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
     if (screen.fitted()) {
-      for (const ArchiveEntry& e : entries) believed.push_back(problem->Normalized(e.f));
+      for (size_t k : WorkingFront(*problem)) believed.push_back(problem->Normalized(entries[k].f));
     }
     // A draw's predicted standing: predicted feasible first (with the feasible front's
     // hypervolume gain, then the margin), else the least predicted violation. While no point
@@ -418,13 +486,20 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
       bool feasible;
       double gain, margin, violation;
     };
+    // The hypervolume a predicted point adds. A point some believed one weakly dominates
+    // (margin <= 0), or outside the reference box, adds nothing: only the others need it.
+    auto gain_of = [&](const Standing& st, const std::vector<double>& f) {
+      const bool can_add = (believed.empty() || st.margin > 0.0) && InReferenceBox(f);
+      return feasible_phase && st.feasible && can_add ? HypervolumeImprovement(believed, f, ref)
+                                                      : 0.0;
+    };
     auto predict = [&](const std::vector<double>& y, std::vector<double>* f,
-                       double optimism = 0.0) {
+                       double optimism = 0.0, bool with_gain = true) {
       Standing st{};
       *f = screen.Predict(y, &st.violation, optimism);
       st.feasible = st.violation <= kFeasibleSlack;
-      st.gain = feasible_phase && st.feasible ? HypervolumeImprovement(believed, *f, ref) : 0.0;
       st.margin = believed.empty() ? 0.0 : Margin(believed, *f);
+      st.gain = with_gain ? gain_of(st, *f) : 0.0;
       return st;
     };
     auto better = [&](const Standing& a, const Standing& b) {
@@ -453,21 +528,35 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
       if (screen.fitted() && screen_draws > 1 && i >= batch - global_slots) {
         // A global slot: of kGlobalDraws uniform points over the whole box, the best by its
         // optimistic prediction, so that a region the front has not reached gets evaluated.
-        std::vector<double> best, best_f, f;
-        Standing best_st{};
-        for (int m = 0; m < kGlobalDraws; ++m) {
-          std::vector<double> y(static_cast<size_t>(d));
+        // The draws are ranked by their standing without the hypervolume first (predicted
+        // feasible, then the margin); only the kGlobalFinalists best get it computed.
+        struct Draw {
+          std::vector<double> y, f;
+          Standing st;
+        };
+        std::vector<Draw> draws(static_cast<size_t>(kGlobalDraws));
+        for (Draw& g : draws) {
+          g.y.resize(static_cast<size_t>(d));
           for (int j = 0; j < d; ++j) {
             const double u = UniformDraw(seed ^ 0x676c6f62616cULL, global_draw,
                                          static_cast<std::uint64_t>(j));
-            y[j] = space.lower()[j] + (space.upper()[j] - space.lower()[j]) * u;
+            g.y[j] = space.lower()[j] + (space.upper()[j] - space.lower()[j]) * u;
           }
           ++global_draw;
-          const Standing st = predict(y, &f, kOptimism);
-          if (best.empty() || better(st, best_st)) {
-            best = std::move(y);
-            best_f = f;
-            best_st = st;
+          g.st = predict(g.y, &g.f, kOptimism, false);
+        }
+        std::stable_sort(draws.begin(), draws.end(), [&](const Draw& a, const Draw& b) {
+          return better(a.st, b.st);
+        });
+        draws.resize(std::min(draws.size(), kGlobalFinalists));
+        std::vector<double> best, best_f;
+        Standing best_st{};
+        for (Draw& g : draws) {
+          g.st.gain = gain_of(g.st, g.f);
+          if (best.empty() || better(g.st, best_st)) {
+            best = g.y;
+            best_f = g.f;
+            best_st = g.st;
           }
         }
         // Believed at its mean prediction, as the other picks are.

@@ -83,10 +83,12 @@ DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream 
 constexpr int kRefineScreenDraws = 8;
 
 /// Front refinement: `count` new evaluations bred from the front points inside the
-/// hypervolume's reference box, in parallel batches (see refine_driver.cc). Stream `stream`
-/// selects an independent sequence of draws of the same seed. Each candidate is the one of
-/// `screen_draws` draws that a cubic RBF surrogate of the objectives (RbfSurrogate) predicts
-/// adds the most hypervolume; 1 turns the screen off.
+/// hypervolume's reference box (or, while no point is feasible, from the least violating
+/// ones), in parallel batches, with global slots drawn over the whole box (see
+/// refine_driver.cc). Stream `stream` selects an independent sequence of draws of the same
+/// seed. Each local candidate is the one of `screen_draws` draws that cubic RBF surrogates
+/// (RbfSurrogate) of the objectives and the constraints rank best: predicted feasible, then
+/// the most hypervolume added; 1 turns the screen off.
 DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream = 0,
                        int screen_draws = kRefineScreenDraws);
 
