@@ -1,5 +1,6 @@
 // Tests of tuner/pareto.h: dominance, the archive, exact hypervolume, normalisation,
 // simplex-lattice weights, augmented Chebyshev scalarisation and the knee rule.
+#include "ringtune/config/errors.h"
 #include "ringtune/tune/pareto.h"
 
 #include <gtest/gtest.h>
@@ -180,7 +181,7 @@ TEST(ParetoDominatesTest, TruthTable) {
   EXPECT_FALSE(Dominates({kNaN, 0}, {1, 1}));
   EXPECT_FALSE(Dominates({1, 1}, {kNaN, 2}));
   EXPECT_FALSE(Dominates({}, {}));
-  EXPECT_THROW(Dominates({1, 2}, {1, 2, 3}), std::invalid_argument);
+  EXPECT_THROW(Dominates({1, 2}, {1, 2, 3}), InvalidArgument);
 }
 
 TEST(ParetoDominatesTest, ConstrainedDominanceRules) {
@@ -393,13 +394,13 @@ TEST(ParetoArchiveTest, FeasibleInfeasibleRule) {
 
 TEST(ParetoArchiveTest, InvalidEntriesThrow) {
   ParetoArchive archive;
-  EXPECT_THROW(archive.Insert(Feasible({}, 0)), std::invalid_argument);
-  EXPECT_THROW(archive.Insert(Feasible({1, kNaN}, 0)), std::invalid_argument);
-  EXPECT_THROW(archive.Insert(Infeasible({1, 1}, 0, -1.0)), std::invalid_argument);
-  EXPECT_THROW(archive.Insert(Infeasible({1, 1}, 0, kNaN)), std::invalid_argument);
+  EXPECT_THROW(archive.Insert(Feasible({}, 0)), InvalidArgument);
+  EXPECT_THROW(archive.Insert(Feasible({1, kNaN}, 0)), InvalidArgument);
+  EXPECT_THROW(archive.Insert(Infeasible({1, 1}, 0, -1.0)), InvalidArgument);
+  EXPECT_THROW(archive.Insert(Infeasible({1, 1}, 0, kNaN)), InvalidArgument);
   EXPECT_TRUE(archive.empty());
   EXPECT_TRUE(archive.Insert(Feasible({1, 1}, 0)));
-  EXPECT_THROW(archive.Insert(Feasible({0, 0, 0}, 1)), std::invalid_argument);
+  EXPECT_THROW(archive.Insert(Feasible({0, 0, 0}, 1)), InvalidArgument);
   EXPECT_EQ(archive.size(), 1u);
 }
 
@@ -610,12 +611,12 @@ TEST(ParetoHypervolumeTest, ManyPointsOnSpheresMatchMonteCarlo) {
 }
 
 TEST(ParetoHypervolumeTest, InvalidArgumentsThrow) {
-  EXPECT_THROW(Hypervolume({{1, 1, 1, 1, 1}}, {2, 2, 2, 2, 2}), std::invalid_argument);
-  EXPECT_THROW(Hypervolume({}, {}), std::invalid_argument);
-  EXPECT_THROW(Hypervolume({{1, 1}}, {2, 2, 2}), std::invalid_argument);
-  EXPECT_THROW(Hypervolume({{1, 1}}, {2, kNaN}), std::invalid_argument);
-  EXPECT_THROW(Hypervolume({{1, 1}}, {2, kInfD}), std::invalid_argument);
-  EXPECT_THROW(Hypervolume({{-kInfD, 1}}, {2, 2}), std::invalid_argument);
+  EXPECT_THROW(Hypervolume({{1, 1, 1, 1, 1}}, {2, 2, 2, 2, 2}), InvalidArgument);
+  EXPECT_THROW(Hypervolume({}, {}), InvalidArgument);
+  EXPECT_THROW(Hypervolume({{1, 1}}, {2, 2, 2}), InvalidArgument);
+  EXPECT_THROW(Hypervolume({{1, 1}}, {2, kNaN}), InvalidArgument);
+  EXPECT_THROW(Hypervolume({{1, 1}}, {2, kInfD}), InvalidArgument);
+  EXPECT_THROW(Hypervolume({{-kInfD, 1}}, {2, 2}), InvalidArgument);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -629,11 +630,11 @@ TEST(ParetoNormalizeTest, MapsIdealAndNadirAndHandlesEdgeCases) {
   EXPECT_EQ(Normalize({5.0, -4.0, -1.0}, norm), (Vec{2.0, -0.5, 0.0}));  // no clipping
   const Vec inf_in = Normalize({kInfD, 0.0, 5.0}, norm);
   EXPECT_EQ(inf_in[0], kInfD);
-  EXPECT_THROW(Normalize({1.0, 2.0}, norm), std::invalid_argument);
-  EXPECT_THROW(Normalize({1.0}, Normalization{{1.0}, {0.0}}), std::invalid_argument);
-  EXPECT_THROW(Normalize({1.0}, Normalization{{1.0}, {kInfD}}), std::invalid_argument);
-  EXPECT_THROW(Normalize({1.0}, Normalization{{kNaN}, {1.0}}), std::invalid_argument);
-  EXPECT_THROW(Normalize({1.0}, Normalization{{0.0, 0.0}, {1.0}}), std::invalid_argument);
+  EXPECT_THROW(Normalize({1.0, 2.0}, norm), InvalidArgument);
+  EXPECT_THROW(Normalize({1.0}, Normalization{{1.0}, {0.0}}), InvalidArgument);
+  EXPECT_THROW(Normalize({1.0}, Normalization{{1.0}, {kInfD}}), InvalidArgument);
+  EXPECT_THROW(Normalize({1.0}, Normalization{{kNaN}, {1.0}}), InvalidArgument);
+  EXPECT_THROW(Normalize({1.0}, Normalization{{0.0, 0.0}, {1.0}}), InvalidArgument);
   EXPECT_TRUE(Normalize({}, Normalization{}).empty());
 }
 
@@ -642,9 +643,9 @@ TEST(ParetoNormalizeTest, NormalizationOfFront) {
   EXPECT_EQ(norm.ideal, (Vec{1, 5, 4}));
   EXPECT_EQ(norm.nadir, (Vec{3, 9, 4}));
   EXPECT_EQ(Normalize({2, 7, 4}, norm), (Vec{0.5, 0.5, 0.0}));
-  EXPECT_THROW(NormalizationOf({}), std::invalid_argument);
-  EXPECT_THROW(NormalizationOf({{}}), std::invalid_argument);
-  EXPECT_THROW(NormalizationOf({{1, 2}, {1}}), std::invalid_argument);
+  EXPECT_THROW(NormalizationOf({}), InvalidArgument);
+  EXPECT_THROW(NormalizationOf({{}}), InvalidArgument);
+  EXPECT_THROW(NormalizationOf({{1, 2}, {1}}), InvalidArgument);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -686,9 +687,9 @@ TEST(ParetoWeightsTest, CountsSumsDistinctAndOrder) {
   EXPECT_EQ(SimplexLatticeWeights(4, 2).size(), 10u);
   EXPECT_EQ(SimplexLatticeWeights(2, 4),
             (Points{{1, 0}, {0.75, 0.25}, {0.5, 0.5}, {0.25, 0.75}, {0, 1}}));
-  EXPECT_THROW(SimplexLatticeWeights(0, 3), std::invalid_argument);
-  EXPECT_THROW(SimplexLatticeWeights(3, 0), std::invalid_argument);
-  EXPECT_THROW(SimplexLatticeWeights(30, 100), std::invalid_argument);  // far too many
+  EXPECT_THROW(SimplexLatticeWeights(0, 3), InvalidArgument);
+  EXPECT_THROW(SimplexLatticeWeights(3, 0), InvalidArgument);
+  EXPECT_THROW(SimplexLatticeWeights(30, 100), InvalidArgument);  // far too many
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -702,8 +703,8 @@ TEST(ParetoChebyshevTest, Formula) {
                    1.5 + 1e-3 * (0.2 + 0.6 + 1.5));
   EXPECT_DOUBLE_EQ(AugmentedChebyshev({-1.0, -2.0}, {0.5, 0.5}, 0.0), -0.5);
   EXPECT_TRUE(std::isnan(AugmentedChebyshev({kNaN, 0.0}, {0.5, 0.5}, 0.0)));
-  EXPECT_THROW(AugmentedChebyshev({1.0}, {0.5, 0.5}, 0.0), std::invalid_argument);
-  EXPECT_THROW(AugmentedChebyshev({}, {}, 0.0), std::invalid_argument);
+  EXPECT_THROW(AugmentedChebyshev({1.0}, {0.5, 0.5}, 0.0), InvalidArgument);
+  EXPECT_THROW(AugmentedChebyshev({}, {}, 0.0), InvalidArgument);
 }
 
 TEST(ParetoChebyshevTest, ReachesNonConvexZdt2Front) {
@@ -771,7 +772,7 @@ TEST(ParetoKneeTest, HandMadeFront) {
   EXPECT_EQ(KneeIndex({{kNaN, 0.0}, {0.9, 0.9}}), 1);  // NaN skipped
   EXPECT_EQ(KneeIndex({{kNaN, 0.0}}), -1);
   EXPECT_EQ(KneeIndex({{kInfD, 0.0}, {5.0, 5.0}}), 1);
-  EXPECT_THROW(KneeIndex({{0.0, 1.0}, {0.5}}), std::invalid_argument);
+  EXPECT_THROW(KneeIndex({{0.0, 1.0}, {0.5}}), InvalidArgument);
 }
 
 TEST(ParetoKneeTest, KneeOfNormalisedArchive) {
@@ -811,8 +812,8 @@ TEST(ParetoImprovementTest, ByHandAndZeroWhereNothingIsAdded) {
   EXPECT_EQ(HypervolumeImprovement({{1, 3}}, {kNaN, 0}, {4, 4}), 0.0);
   // Unused front points (outside the box) do not hide anything.
   EXPECT_DOUBLE_EQ(HypervolumeImprovement({{0, 5}, {5, 0}}, {1, 1}, {4, 4}), 9.0);
-  EXPECT_THROW(HypervolumeImprovement({{1, 1}}, {1, 1, 1}, {4, 4}), std::invalid_argument);
-  EXPECT_THROW(HypervolumeImprovement({{1, 1, 1}}, {1, 1}, {4, 4}), std::invalid_argument);
+  EXPECT_THROW(HypervolumeImprovement({{1, 1}}, {1, 1, 1}, {4, 4}), InvalidArgument);
+  EXPECT_THROW(HypervolumeImprovement({{1, 1, 1}}, {1, 1}, {4, 4}), InvalidArgument);
 }
 
 TEST(ParetoImprovementTest, EqualsTheDifferenceOfTwoHypervolumesInTwoToFourDimensions) {

@@ -467,5 +467,33 @@ TEST(TuneSearch, TheSurrogateScreenBreedsBetterPointsThanUnscreenedDraws) {
   EXPECT_GT(screened, unscreened);
 }
 
+TEST(TuneSearch, DriversRunInTheirListedOrder) {
+  // The first optimiser run after the baseline and the design is the first listed driver's.
+  auto first_after_design = [](const std::string& drivers) {
+    const Config config = ParseConfig(
+        TunerJson("LN_BOBYQA", 120, ""), "test",
+        {"tuner.objectives=[\"settling_time\"]", "tuner.drivers=" + drivers,
+         "tuner.ceres.enabled=true", "tuner.ceres.max_iterations=2"});
+    TuningProblem problem(config, Quadratic, 2, 1, nullptr);
+    const TuneOutcome out = RunTune(&problem);
+    std::vector<DriverKind> kinds;
+    for (const RunSummary& r : out.runs) {
+      if (r.driver == DriverKind::kNlopt || r.driver == DriverKind::kCeres) {
+        kinds.push_back(r.driver);
+      }
+    }
+    return kinds;
+  };
+  const std::vector<DriverKind> nlopt_first = first_after_design(R"(["nlopt", "ceres"])");
+  const std::vector<DriverKind> ceres_first = first_after_design(R"(["ceres", "nlopt"])");
+  ASSERT_GE(nlopt_first.size(), 2u);
+  ASSERT_GE(ceres_first.size(), 2u);
+  EXPECT_EQ(nlopt_first.front(), DriverKind::kNlopt);
+  EXPECT_EQ(ceres_first.front(), DriverKind::kCeres);
+  EXPECT_EQ(ceres_first[1], DriverKind::kNlopt);
+  EXPECT_NE(std::find(nlopt_first.begin(), nlopt_first.end(), DriverKind::kCeres),
+            nlopt_first.end());
+}
+
 }  // namespace
 }  // namespace ringtune

@@ -7,6 +7,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "ringtune/config/errors.h"
+
 namespace ringtune {
 
 namespace {
@@ -42,7 +44,7 @@ class Reader {
     return v;
   }
   std::string GetString(size_t n) {
-    if (n > s_.size() - pos_) throw std::logic_error("MpiDistributor: a truncated message");
+    if (n > s_.size() - pos_) throw InternalError("MpiDistributor: a truncated message");
     std::string out = s_.substr(pos_, n);
     pos_ += n;
     return out;
@@ -50,7 +52,7 @@ class Reader {
 
  private:
   void Take(void* to, size_t n) {
-    if (n > s_.size() - pos_) throw std::logic_error("MpiDistributor: a truncated message");
+    if (n > s_.size() - pos_) throw InternalError("MpiDistributor: a truncated message");
     std::memcpy(to, s_.data() + pos_, n);
     pos_ += n;
   }
@@ -81,7 +83,7 @@ Evaluation GetEvaluation(Reader* in) {
 }
 
 void Check(int code, const char* what) {
-  if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+  if (code != MPI_SUCCESS) throw Error(std::string("MPI: ") + what + " failed");
 }
 
 /// Every rank's block of `unit`-byte items, gathered in rank order into `all` (which holds
@@ -187,7 +189,7 @@ std::vector<Evaluation> MpiDistributor::EvaluateEach(const Batch& batch,
   out.reserve(n);
   Reader in(all);
   while (!in.done()) out.push_back(GetEvaluation(&in));
-  if (out.size() != n) throw std::logic_error("MpiDistributor: candidates lost in the gather");
+  if (out.size() != n) throw InternalError("MpiDistributor: candidates lost in the gather");
   return out;
 }
 
@@ -248,12 +250,12 @@ std::vector<std::string> MpiDistributor::RunIndependent(
   while (!in.done()) {
     const size_t k = static_cast<size_t>(in.Get<std::uint64_t>());
     const size_t len = static_cast<size_t>(in.Get<std::uint64_t>());
-    if (k >= n || have[k]) throw std::logic_error("MpiDistributor: a job reported twice");
+    if (k >= n || have[k]) throw InternalError("MpiDistributor: a job reported twice");
     out[k] = in.GetString(len);
     have[k] = 1;
   }
   for (char h : have) {
-    if (!h) throw std::logic_error("MpiDistributor: a job's result is missing");
+    if (!h) throw InternalError("MpiDistributor: a job's result is missing");
   }
   return out;
 }

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ringtune/config/errors.h"
+
 namespace ringtune {
 
 const char* VerdictName(Verdict v) {
@@ -214,7 +216,7 @@ CompareSummary Compare(
         f->tuned.wall_time_s = meta.at("wall_time_s").get<double>();
         f->tuned.replayed = 0;
         if (meta.at("partial").get<bool>() != f->tuned.partial) {
-          throw std::logic_error("compare: the replay of family " + f->name +
+          throw InternalError("compare: the replay of family " + f->name +
                                  " did not end as its run did");
         }
       }

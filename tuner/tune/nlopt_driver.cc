@@ -260,29 +260,4 @@ DriverResult RunNlopt(TuningProblem* problem, long budget) {
   return out;
 }
 
-namespace {
-
-class NloptDriver : public Driver {
- public:
-  DriverKind kind() const override { return DriverKind::kNlopt; }
-  DriverResult Run(TuningProblem* problem, const Gains&, long budget) const override {
-    return RunNlopt(problem, budget);
-  }
-};
-
-class CeresDriver : public Driver {
- public:
-  DriverKind kind() const override { return DriverKind::kCeres; }
-  DriverResult Run(TuningProblem* problem, const Gains& start, long budget) const override {
-    return RunCeres(problem, start, budget);
-  }
-};
-
-}  // namespace
-
-std::unique_ptr<Driver> MakeDriver(DriverKind kind) {
-  if (kind == DriverKind::kCeres) return std::make_unique<CeresDriver>();
-  return std::make_unique<NloptDriver>();
-}
-
 }  // namespace ringtune

@@ -6,15 +6,16 @@
 #include <iterator>
 #include <limits>
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "ringtune/config/errors.h"
 
 namespace ringtune {
 
 bool Dominates(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) {
-    throw std::invalid_argument("Dominates: vectors of different sizes (" +
+    throw InvalidArgument("Dominates: vectors of different sizes (" +
                                 std::to_string(a.size()) + " vs " + std::to_string(b.size()) +
                                 ")");
   }
@@ -55,21 +56,21 @@ bool IsDuplicate(const ArchiveEntry& a, const ArchiveEntry& b) {
 }  // namespace
 
 bool ParetoArchive::Insert(ArchiveEntry e) {
-  if (e.f.empty()) throw std::invalid_argument("ParetoArchive::Insert: empty objective vector");
+  if (e.f.empty()) throw InvalidArgument("ParetoArchive::Insert: empty objective vector");
   for (double v : e.f) {
     if (std::isnan(v)) {
-      throw std::invalid_argument("ParetoArchive::Insert: NaN objective (entry id " +
+      throw InvalidArgument("ParetoArchive::Insert: NaN objective (entry id " +
                                   std::to_string(e.id) + "); mark the evaluation infeasible "
                                   "with finite objectives instead");
     }
   }
   if (!entries_.empty() && entries_.front().f.size() != e.f.size()) {
-    throw std::invalid_argument("ParetoArchive::Insert: entry has " + std::to_string(e.f.size()) +
+    throw InvalidArgument("ParetoArchive::Insert: entry has " + std::to_string(e.f.size()) +
                                 " objectives, the archive " +
                                 std::to_string(entries_.front().f.size()));
   }
   if (!e.feasible && !(e.violation >= 0.0)) {
-    throw std::invalid_argument("ParetoArchive::Insert: infeasible entry id " +
+    throw InvalidArgument("ParetoArchive::Insert: infeasible entry id " +
                                 std::to_string(e.id) + " has a negative or NaN violation");
   }
 
@@ -225,18 +226,18 @@ double Hypervolume(const std::vector<std::vector<double>>& points,
                    const std::vector<double>& ref) {
   const std::size_t d = ref.size();
   if (d == 0 || d > static_cast<std::size_t>(kMaxHypervolumeDimension)) {
-    throw std::invalid_argument("Hypervolume: exact computation supports 1 to " +
+    throw InvalidArgument("Hypervolume: exact computation supports 1 to " +
                                 std::to_string(kMaxHypervolumeDimension) +
                                 " objectives, got " + std::to_string(d));
   }
   for (double r : ref) {
-    if (!std::isfinite(r)) throw std::invalid_argument("Hypervolume: reference point not finite");
+    if (!std::isfinite(r)) throw InvalidArgument("Hypervolume: reference point not finite");
   }
   std::vector<P4> pts;
   pts.reserve(points.size());
   for (const std::vector<double>& p : points) {
     if (p.size() != d) {
-      throw std::invalid_argument("Hypervolume: point of size " + std::to_string(p.size()) +
+      throw InvalidArgument("Hypervolume: point of size " + std::to_string(p.size()) +
                                   " with a reference point of size " + std::to_string(d));
     }
     bool used = true;
@@ -245,7 +246,7 @@ double Hypervolume(const std::vector<std::vector<double>>& points,
     P4 q{0.0, 0.0, 0.0, 0.0};
     for (std::size_t i = 0; i < d; ++i) {
       if (std::isinf(p[i])) {
-        throw std::invalid_argument("Hypervolume: point with a -inf coordinate (unbounded)");
+        throw InvalidArgument("Hypervolume: point with a -inf coordinate (unbounded)");
       }
       q[i] = p[i];
     }
@@ -272,7 +273,7 @@ double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
                               const std::vector<double>& p, const std::vector<double>& ref) {
   const std::size_t d = ref.size();
   if (p.size() != d) {
-    throw std::invalid_argument("HypervolumeImprovement: point of size " +
+    throw InvalidArgument("HypervolumeImprovement: point of size " +
                                 std::to_string(p.size()) + " with a reference point of size " +
                                 std::to_string(d));
   }
@@ -283,7 +284,7 @@ double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
   std::vector<std::vector<double>> projected;
   for (const std::vector<double>& q : points) {
     if (q.size() != d) {
-      throw std::invalid_argument("HypervolumeImprovement: point of size " +
+      throw InvalidArgument("HypervolumeImprovement: point of size " +
                                   std::to_string(q.size()) + " with a reference point of size " +
                                   std::to_string(d));
     }
@@ -347,13 +348,13 @@ std::vector<double> ExclusiveContributions(const std::vector<std::vector<double>
 // Normalisation
 
 Normalization NormalizationOf(const std::vector<std::vector<double>>& points) {
-  if (points.empty()) throw std::invalid_argument("NormalizationOf: empty set of points");
+  if (points.empty()) throw InvalidArgument("NormalizationOf: empty set of points");
   const std::size_t m = points.front().size();
-  if (m == 0) throw std::invalid_argument("NormalizationOf: empty objective vector");
+  if (m == 0) throw InvalidArgument("NormalizationOf: empty objective vector");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Normalization norm{std::vector<double>(m, nan), std::vector<double>(m, nan)};
   for (const std::vector<double>& p : points) {
-    if (p.size() != m) throw std::invalid_argument("NormalizationOf: vectors of different sizes");
+    if (p.size() != m) throw InvalidArgument("NormalizationOf: vectors of different sizes");
     for (std::size_t i = 0; i < m; ++i) {
       if (std::isnan(p[i])) continue;
       if (std::isnan(norm.ideal[i]) || p[i] < norm.ideal[i]) norm.ideal[i] = p[i];
@@ -365,7 +366,7 @@ Normalization NormalizationOf(const std::vector<std::vector<double>>& points) {
 
 std::vector<double> Normalize(const std::vector<double>& f, const Normalization& norm) {
   if (f.size() != norm.ideal.size() || f.size() != norm.nadir.size()) {
-    throw std::invalid_argument("Normalize: sizes of f (" + std::to_string(f.size()) +
+    throw InvalidArgument("Normalize: sizes of f (" + std::to_string(f.size()) +
                                 "), ideal (" + std::to_string(norm.ideal.size()) +
                                 ") and nadir (" + std::to_string(norm.nadir.size()) +
                                 ") differ");
@@ -374,7 +375,7 @@ std::vector<double> Normalize(const std::vector<double>& f, const Normalization&
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double width = norm.nadir[i] - norm.ideal[i];
     if (!std::isfinite(width) || width < 0.0) {
-      throw std::invalid_argument("Normalize: objective " + std::to_string(i) +
+      throw InvalidArgument("Normalize: objective " + std::to_string(i) +
                                   " has a negative or non-finite range (ideal " +
                                   std::to_string(norm.ideal[i]) + ", nadir " +
                                   std::to_string(norm.nadir[i]) + ")");
@@ -389,7 +390,7 @@ std::vector<double> Normalize(const std::vector<double>& f, const Normalization&
 
 std::vector<std::vector<double>> SimplexLatticeWeights(int m, int h) {
   if (m < 1 || h < 1) {
-    throw std::invalid_argument("SimplexLatticeWeights: need m >= 1 and h >= 1, got m = " +
+    throw InvalidArgument("SimplexLatticeWeights: need m >= 1 and h >= 1, got m = " +
                                 std::to_string(m) + ", h = " + std::to_string(h));
   }
   // count = C(h + m - 1, m - 1), computed incrementally with an overflow guard.
@@ -397,7 +398,7 @@ std::vector<std::vector<double>> SimplexLatticeWeights(int m, int h) {
   for (int j = 1; j < m; ++j) {
     count = count * static_cast<long double>(h + j) / static_cast<long double>(j);
     if (count > static_cast<long double>(kMaxLatticeWeights) + 0.5L) {
-      throw std::invalid_argument("SimplexLatticeWeights: more than " +
+      throw InvalidArgument("SimplexLatticeWeights: more than " +
                                   std::to_string(kMaxLatticeWeights) + " weight vectors for m = " +
                                   std::to_string(m) + ", h = " + std::to_string(h));
     }
@@ -431,7 +432,7 @@ std::vector<std::vector<double>> SimplexLatticeWeights(int m, int h) {
 double AugmentedChebyshev(const std::vector<double>& fnorm, const std::vector<double>& w,
                           double rho) {
   if (fnorm.empty() || fnorm.size() != w.size()) {
-    throw std::invalid_argument("AugmentedChebyshev: sizes of f (" +
+    throw InvalidArgument("AugmentedChebyshev: sizes of f (" +
                                 std::to_string(fnorm.size()) + ") and w (" +
                                 std::to_string(w.size()) + ") must be equal and non-zero");
   }
@@ -454,7 +455,7 @@ int KneeIndex(const std::vector<std::vector<double>>& normalized_front) {
   for (std::size_t i = 0; i < normalized_front.size(); ++i) {
     const std::vector<double>& p = normalized_front[i];
     if (p.size() != normalized_front.front().size()) {
-      throw std::invalid_argument("KneeIndex: points of different sizes");
+      throw InvalidArgument("KneeIndex: points of different sizes");
     }
     double d2 = 0.0;  // squared distance: same minimiser, no sqrt
     for (double v : p) d2 += v * v;

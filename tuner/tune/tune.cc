@@ -91,6 +91,14 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
     return take(RunCeres(problem, start, share));
   };
 
+  // Ceres listed before NLopt runs before NLopt's first pass (from the design's knee), else
+  // after it (from the knee that pass left).
+  const auto position = [&t](DriverKind kind) {
+    return std::find(t.drivers.begin(), t.drivers.end(), kind) - t.drivers.begin();
+  };
+  const bool ceres_first = position(DriverKind::kCeres) < position(DriverKind::kNlopt);
+  if (ceres_first && !run_ceres()) return out;
+
   if (has(DriverKind::kNlopt)) {
     // 2. The first pass: one run per (weight, start), starting from the evaluated point best
     //    for its weight. Half the NLopt budget, but at least kMinRun evaluations a run, so
@@ -134,8 +142,8 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
       if (!take_stop(r.stop)) return out;
     }
 
-    // 3. Ceres, from the knee so far.
-    if (!run_ceres()) return out;
+    // 3. Ceres, from the knee so far (unless it ran first).
+    if (!ceres_first && !run_ceres()) return out;
     hv = problem->Hypervolume();
 
     // 4. Adaptive passes: the budget left goes to the runs that grew the hypervolume, in
@@ -156,7 +164,7 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
       }
       if (problem->evaluations() == before_pass) break;
     }
-  } else if (!run_ceres()) {
+  } else if (!ceres_first && !run_ceres()) {
     return out;
   }
 

@@ -1,4 +1,5 @@
 // The library's error types. Every ringtune library throws only these (and std::bad_alloc);
+// no library source throws a standard exception type (.ci/run checks it);
 // each what() is the whole message, ready to show a person. A front end maps them to its own
 // conventions (the ringtune CLI: ConfigError, OutputError and ResumeError exit 2, IoError
 // exits 1).
@@ -41,6 +42,20 @@ class OutputError : public Error {
 class ResumeError : public Error {
  public:
   explicit ResumeError(const std::string& what) : Error(what) {}
+};
+
+/// A caller broke a function's documented precondition (e.g. vectors of different sizes, a
+/// NaN where a number is required). Names the function and the argument.
+class InvalidArgument : public Error {
+ public:
+  explicit InvalidArgument(const std::string& what) : Error(what) {}
+};
+
+/// An invariant of ringtune's own broke (a bug, or a peer process that broke the protocol):
+/// the message says which; please report it.
+class InternalError : public Error {
+ public:
+  explicit InternalError(const std::string& what) : Error(what) {}
 };
 
 }  // namespace ringtune

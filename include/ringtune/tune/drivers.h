@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,18 +31,6 @@ struct DriverResult {
   std::vector<RunSummary> runs;
   StopReason stop = StopReason::kNone;  ///< kBudget or kInterrupted ends the search
 };
-
-/// The driver interface: a driver spends at most `budget` of the problem's evaluations,
-/// starting from `start` where it has a single start point.
-class Driver {
- public:
-  virtual ~Driver() = default;
-  virtual DriverKind kind() const = 0;
-  virtual DriverResult Run(TuningProblem* problem, const Gains& start, long budget) const = 0;
-};
-
-/// The driver of a kind (NloptDriver or CeresDriver below).
-std::unique_ptr<Driver> MakeDriver(DriverKind kind);
 
 /// True if the NLopt algorithm takes inequality constraints natively.
 bool NloptHasNativeConstraints(const std::string& algorithm);

@@ -9,7 +9,8 @@
 //   * pure functions of their arguments (the archive only depends on the set of entries it was
 //     given, not on their order -- see ParetoArchive).
 //
-// Only the C++ standard library is used.
+// Only the C++ standard library is used, but for the error thrown on a broken precondition,
+// ringtune::InvalidArgument (ringtune/config/errors.h).
 #pragma once
 
 #include <cstddef>
@@ -21,7 +22,7 @@ namespace ringtune {
 /// Pareto dominance for minimisation: true iff a[i] <= b[i] for every i and a[i] < b[i] for at
 /// least one i. Equal vectors do not dominate each other. A NaN component makes every comparison
 /// involving it false, so a vector containing NaN neither dominates nor is dominated.
-/// Throws std::invalid_argument if the sizes differ.
+/// Throws InvalidArgument if the sizes differ.
 bool Dominates(const std::vector<double>& a, const std::vector<double>& b);
 
 /// One evaluated design as stored in a ParetoArchive.
@@ -69,7 +70,7 @@ class ParetoArchive {
   /// duplicates with a higher id, are then removed).
   /// Rejected (returns false): entries constrained-dominated by a stored one, and duplicates of a
   /// stored entry with an id <= theirs.
-  /// Throws std::invalid_argument for an empty f, an f containing NaN, an f whose size differs
+  /// Throws InvalidArgument for an empty f, an f containing NaN, an f whose size differs
   /// from the stored entries', or an infeasible entry whose violation is NaN or negative.
   bool Insert(ArchiveEntry e);
 
@@ -115,7 +116,7 @@ constexpr int kMaxHypervolumeDimension = 4;
 /// The points are sorted by a total order of their values, so the result is bit-identical for
 /// every permutation of the input.
 ///
-/// Throws std::invalid_argument if ref is empty, longer than kMaxHypervolumeDimension, not
+/// Throws InvalidArgument if ref is empty, longer than kMaxHypervolumeDimension, not
 /// finite, if a point's size differs from ref's, or if a used point has a -inf coordinate.
 double Hypervolume(const std::vector<std::vector<double>>& points, const std::vector<double>& ref);
 
@@ -139,14 +140,14 @@ struct Normalization {
 };
 
 /// Componentwise minimum (ideal) and maximum (nadir) of a set of objective vectors, e.g. of a
-/// Pareto front. Throws std::invalid_argument if the set is empty, a vector is empty or the
+/// Pareto front. Throws InvalidArgument if the set is empty, a vector is empty or the
 /// sizes differ. NaN components are skipped (a column of NaN only gives NaN).
 Normalization NormalizationOf(const std::vector<std::vector<double>>& points);
 
 /// Affine normalisation, per objective: (f_i - ideal_i) / (nadir_i - ideal_i).
 /// A zero-width range (nadir_i == ideal_i) maps every value of that objective to 0 (no division
 /// by zero). Values outside [ideal, nadir] map outside [0, 1]: nothing is clipped.
-/// Throws std::invalid_argument if the sizes of f, ideal and nadir differ, or if a range is
+/// Throws InvalidArgument if the sizes of f, ideal and nadir differ, or if a range is
 /// negative (nadir_i < ideal_i) or not finite.
 std::vector<double> Normalize(const std::vector<double>& f, const Normalization& norm);
 
@@ -158,7 +159,7 @@ constexpr long kMaxLatticeWeights = 10'000'000;
 /// C(h + m - 1, m - 1) vectors. w_i is computed as double(k_i) / double(h), so the sum is 1 up to
 /// rounding. Order: the integer vectors k in lexicographically DECREASING order, so the first
 /// vector is (1, 0, ..., 0) and the last (0, ..., 0, 1).
-/// Throws std::invalid_argument if m < 1, h < 1 or the count exceeds kMaxLatticeWeights.
+/// Throws InvalidArgument if m < 1, h < 1 or the count exceeds kMaxLatticeWeights.
 std::vector<std::vector<double>> SimplexLatticeWeights(int m, int h);
 
 /// Augmented Chebyshev scalarisation with the reference point at the ideal (0 after
@@ -168,14 +169,14 @@ std::vector<std::vector<double>> SimplexLatticeWeights(int m, int h);
 /// bounded (roughly by 1/rho), including points in non-convex parts of the front that no
 /// weighted sum can reach; for rho -> 0 the minimiser lies where the w_i * f_i balance. The
 /// small augmentation rho > 0 (e.g. 1e-3) rules out weakly dominated minimisers.
-/// Throws std::invalid_argument if the sizes differ or are zero.
+/// Throws InvalidArgument if the sizes differ or are zero.
 double AugmentedChebyshev(const std::vector<double>& fnorm, const std::vector<double>& w,
                           double rho);
 
 /// Knee point of a normalised front: the index of the point with the smallest Euclidean distance
 /// to the ideal point (0, ..., 0); ties go to the lowest index. Points whose distance is NaN are
 /// skipped. Returns -1 if the front is empty (or no point has a comparable distance).
-/// Throws std::invalid_argument if the points' sizes differ.
+/// Throws InvalidArgument if the points' sizes differ.
 int KneeIndex(const std::vector<std::vector<double>>& normalized_front);
 
 }  // namespace ringtune

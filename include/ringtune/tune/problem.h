@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "ringtune/config/config.h"
+#include "ringtune/config/errors.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/distributor.h"
 #include "ringtune/tune/journal.h"
@@ -33,8 +34,12 @@
 namespace ringtune {
 
 /// Thrown out of TuningProblem::Evaluate() when the budget is spent or a stop was requested.
-/// Drivers catch it and end their run with that reason.
-struct StopRequest {
+/// Drivers catch it and end their run with that reason; a caller that evaluates through the
+/// problem itself sees an Error whose message says why.
+class StopRequest : public Error {
+ public:
+  explicit StopRequest(StopReason why)
+      : Error(std::string("the search stops: ") + StopReasonName(why)), reason(why) {}
   StopReason reason;
 };
 
