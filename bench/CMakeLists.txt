@@ -33,7 +33,7 @@ if(Pagmo_FOUND)
         /usr/bin/python3 -c \"import json,sys; r=json.load(open(sys.argv[1]))['results']; \
   [sys.exit('%s: %s' % (m, r[m])) for m in r if r[m]['6']['1']['evaluations'] != 6 or \
   r[m]['12']['1']['evaluations'] != 12 or (m == 'maco' and r[m]['6']['1']['hv'] > r[m]['12']['1']['hv'])]\" $j; rm -f $j")
-    set_tests_properties(Bench.PagmoPeerSmoke PROPERTIES TIMEOUT 300)
+    set_tests_properties(Bench.PagmoPeerSmoke PROPERTIES TIMEOUT 300 LABELS e2e)
   endif()
 else()
   message(STATUS "pagmo not found (libpagmo-dev): bench/peer_pagmo is skipped")

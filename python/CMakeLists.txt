@@ -38,7 +38,7 @@ if(RINGTUNE_BUILD_TESTS)
     add_test(NAME Python.${stem}
       COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})  # not python/: its ringtune/ lacks the extension
-    set_tests_properties(Python.${stem} PROPERTIES TIMEOUT 900
+    set_tests_properties(Python.${stem} PROPERTIES TIMEOUT 900 LABELS python
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RINGTUNE_BIN=$<TARGET_FILE:ringtune>;RINGTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()

@@ -7,6 +7,19 @@
 # temporary prefix and builds examples/cpp against it, out of tree.
 include(GoogleTest)
 
+# ctest labels (ctest -L / -LE; ctest --print-labels lists them), one per test:
+#   unit     one module's tests, no binary run (core, objectives, config, eval, tune, report)
+#   e2e      the real binaries end to end (cli, integration, bench smoke runs)
+#   slow     end-to-end runs sized for a Release build (hundreds of evaluations, the shipped
+#            paper_tune): the sanitizer build leaves them to the Release stage
+#   release  meaningful only in a plain Release build: an RSS bound (the sanitizers' shadow
+#            memory breaks it) and the install test (its example links no sanitizer runtime)
+#   mpi      ringtune-mpi under mpirun
+#   python   the Python package's pytest files
+set(RINGTUNE_SLOW_TESTS
+  "CliFaults.*:CliTune.ResumeAfterSigkillGivesTheUninterruptedReport:CliSanity.PassesOnTheShippedConfig:TermAndHup/CliStopSignal.*:CliOutput.ASecondTuneOnTheSameOut*:PaperTune.*")
+set(RINGTUNE_RELEASE_TESTS "Hostile.SimulateCsvDoesNotHoldTheSeriesInMemory")
+
 function(ringtune_test_executable name pattern)
   set(sources)
   foreach(p IN LISTS pattern)
@@ -25,7 +38,20 @@ function(ringtune_test_executable name pattern)
     RINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RINGTUNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(${name} ringtune)  # the CLI and integration tests run the real binary
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  if(name MATCHES "_(cli|integration)_tests$")
+    # Each test is discovered once: the slow ones, the Release-only ones, then the rest.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${RINGTUNE_SLOW_TESTS}"
+                         PROPERTIES TIMEOUT 900 LABELS slow)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${RINGTUNE_RELEASE_TESTS}"
+                         PROPERTIES TIMEOUT 900 LABELS release)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         TEST_FILTER "-${RINGTUNE_SLOW_TESTS}:${RINGTUNE_RELEASE_TESTS}"
+                         PROPERTIES TIMEOUT 900 LABELS e2e)
+  elseif(name MATCHES "_mpi_tests$")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS mpi)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS unit)
+  endif()
 endfunction()
 
 ringtune_test_executable(ringtune_core_tests "core_*.cc" ringtune::core)
@@ -51,7 +77,7 @@ if(RINGTUNE_MPI)
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/mpi_scaling.py
             --ringtune-mpi $<TARGET_FILE:ringtune-mpi> --mpirun ${RINGTUNE_MPIEXEC}
             --ranks 1 2 3 --scenarios 6 --evaluations 3 --repeats 1 --tune-budget 8)
-  set_tests_properties(Bench.MpiScalingSmoke PROPERTIES TIMEOUT 300
+  set_tests_properties(Bench.MpiScalingSmoke PROPERTIES TIMEOUT 300 LABELS mpi
     PASS_REGULAR_EXPRESSION "evaluate lines byte-identical at ranks 1 2 3")
 endif()
 
@@ -63,7 +89,8 @@ add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
           "-DPYTHON=$<$<BOOL:${RINGTUNE_PYTHON}>:${Python_EXECUTABLE}>"
           -DPYTHON_DIR=${RINGTUNE_PYTHON_INSTALL_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
+set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900
+                     LABELS release)
 
 # The peer benchmark (bench/peer_hv.py) at a tiny budget: it runs ringtune, Optuna's NSGA-II
 # and random search through the real binary, and fails if its hypervolume of ringtune's front
@@ -77,5 +104,5 @@ add_test(NAME Bench.PeerHypervolumeSmoke
     /usr/bin/python3 -c \"import json,sys; r=json.load(open(sys.argv[1]))['results']; \
 [sys.exit('%s: %s' % (m, r[m])) for m in r if r[m]['6']['1']['evaluations'] != 6 or \
 r[m]['12']['1']['evaluations'] != 12 or (m != 'ringtune' and r[m]['6']['1']['hv'] > r[m]['12']['1']['hv'])]\" $j; rm -f $j")
-set_tests_properties(Bench.PeerHypervolumeSmoke PROPERTIES TIMEOUT 300)
+set_tests_properties(Bench.PeerHypervolumeSmoke PROPERTIES TIMEOUT 300 LABELS e2e)
 

@@ -173,6 +173,8 @@ TEST(TuneExactness, AResidualRequestForAKnownPointIsNoEvaluation) {
 }
 
 TEST(TuneExactness, StopSaysWhyTheRunEnded) {
+  // Built from temporary configs: the problem keeps its own copy (the sanitizer build checks
+  // that nothing refers to the temporaries afterwards).
   TuningProblem problem(LogBoundsConfig(50), Quadratic, 2, 1, nullptr);
   EXPECT_EQ(std::string(StopReasonName(RunTune(&problem).stop)), "budget");
   std::atomic<bool> flag{true};

@@ -99,9 +99,10 @@ TuningProblem::TuningProblem(const Config& config, const Batch& batch, int threa
                              Journal* journal, Distributor* distributor)
     : TuningProblem(
           config,
-          [&batch, &config, threads, distributor](const Gains& g, bool want_residuals) {
-            const ResidualSettings rs = ResidualSettingsOf(config.tuner.ceres);
-            return EvaluateOn(distributor, batch, config.aggregation, g, threads,
+          [&batch, aggregation = config.aggregation,
+           rs = ResidualSettingsOf(config.tuner.ceres), threads,
+           distributor](const Gains& g, bool want_residuals) {
+            return EvaluateOn(distributor, batch, aggregation, g, threads,
                               want_residuals ? &rs : nullptr);
           },
           static_cast<long>(batch.size()) *

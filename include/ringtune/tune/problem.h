@@ -75,7 +75,8 @@ class Scoring {
 class TuningProblem {
  public:
   /// Evaluates over `batch` on `threads` threads; with a `distributor`, over its ranks (every
-  /// rank then runs this problem in lockstep, see ringtune/eval/distributor.h).
+  /// rank then runs this problem in lockstep, see ringtune/eval/distributor.h). The problem
+  /// keeps a copy of `config`; `batch`, `journal` and `distributor` must outlive it.
   TuningProblem(const Config& config, const Batch& batch, int threads, Journal* journal,
                 Distributor* distributor = nullptr);
   /// Evaluates with `evaluator`, whose residual vectors have `residual_count` entries.
@@ -166,7 +167,7 @@ class TuningProblem {
   /// The stop token, agreed over the distributor's ranks when there is one.
   bool StopRequested();
 
-  const Config& config_;
+  const Config config_;  ///< a copy: the problem never refers to its caller's config
   Evaluator evaluator_;
   const Batch* batch_ = nullptr;  ///< the batch, for EvaluateMany's parallel candidates
   Distributor* distributor_ = nullptr;  ///< null: this process alone
