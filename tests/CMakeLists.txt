@@ -17,7 +17,7 @@ include(GoogleTest)
 #   mpi      ringtune-mpi under mpirun
 #   python   the Python package's pytest files
 set(RINGTUNE_SLOW_TESTS
-  "CliFaults.*:CliTune.ResumeAfterSigkillGivesTheUninterruptedReport:CliSanity.PassesOnTheShippedConfig:TermAndHup/CliStopSignal.*:CliOutput.ASecondTuneOnTheSameOut*:PaperTune.*")
+  "CliFaults.*:CliSanity.PassesOnTheShippedConfig:CliOutput.ASecondTuneOnTheSameOut*:PaperTune.*")
 set(RINGTUNE_RELEASE_TESTS "Hostile.SimulateCsvDoesNotHoldTheSeriesInMemory")
 
 function(ringtune_test_executable name pattern)

@@ -71,7 +71,8 @@ TEST(CliFaults, SigintWritesAPartialReportKeepsTheJournalAndResumes) {
                           dir + "/stdout 2>" + dir + "/stderr";
   pid_t pid = 0;
   const char* argv[] = {"/bin/sh", "-c", nullptr, nullptr};
-  const std::string exec_cmd = "exec " + cmd;
+  // The run holds after 39 evaluations (RINGTUNE_TEST_HOLD_AFTER) until the signal arrives.
+  const std::string exec_cmd = "exec env RINGTUNE_TEST_HOLD_AFTER=39 " + cmd;
   argv[2] = exec_cmd.c_str();
   ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
   // Interrupt once some evaluations are journaled (the header is line 1).
@@ -92,7 +93,7 @@ TEST(CliFaults, SigintWritesAPartialReportKeepsTheJournalAndResumes) {
   EXPECT_EQ(partial.at("stop"), "interrupted");
   EXPECT_FALSE(partial.at("pareto").empty());
   const long evals = partial.at("evaluations").get<long>();
-  EXPECT_LT(evals, 400);
+  EXPECT_EQ(evals, 39);
   EXPECT_EQ(ValidJournalLines(journal), evals + 1);  // header + one line per evaluation
   EXPECT_NE(ReadAll(dir + "/stdout").find("PARTIAL"), std::string::npos);
 

@@ -73,9 +73,12 @@ mode_t TypeOf(const std::string& path) {
 }
 
 /// Starts `ringtune ARGS` in the background; its stdout and stderr go to PREFIX.out/.err.
-pid_t Spawn(const std::string& args, const std::string& prefix) {
-  const std::string cmd = "exec " + std::string(RINGTUNE_BIN) + " " + args + " >" + prefix +
-                          ".out 2>" + prefix + ".err";
+/// Starts `ringtune ARGS` (with `env`, e.g. "RINGTUNE_TEST_HOLD_AFTER=19", in its
+/// environment), its output in PREFIX.out and PREFIX.err.
+pid_t Spawn(const std::string& args, const std::string& prefix, const std::string& env = "") {
+  const std::string cmd = "exec " + (env.empty() ? "" : "env " + env + " ") +
+                          std::string(RINGTUNE_BIN) + " " + args + " >" + prefix + ".out 2>" +
+                          prefix + ".err";
   const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
   pid_t pid = 0;
   if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0) {
@@ -249,8 +252,9 @@ TEST_P(CliStopSignal, GivesAPartialReportAndKeepsTheJournal) {
   const int sig = GetParam();
   const std::string dir = ScratchDir("signal" + std::to_string(sig));
   const std::string out = dir + "/r.json", journal = out + ".journal";
-  const std::string args = "tune " + kSmall + " --budget 400 --threads 1 --out " + out;
-  const pid_t pid = Spawn(args, dir + "/run");
+  const std::string args = "tune " + kSmall + " --budget 60 --threads 1 --out " + out;
+  // The run holds after 19 evaluations (RINGTUNE_TEST_HOLD_AFTER) until the signal arrives.
+  const pid_t pid = Spawn(args, dir + "/run", "RINGTUNE_TEST_HOLD_AFTER=19");
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(WaitForLines(journal, 20, 60)) << ReadAll(dir + "/run.err");
   ASSERT_EQ(kill(pid, sig), 0);
@@ -259,7 +263,7 @@ TEST_P(CliStopSignal, GivesAPartialReportAndKeepsTheJournal) {
   EXPECT_EQ(partial.at("partial"), true);
   EXPECT_EQ(partial.at("stop"), "interrupted");
   const long evals = partial.at("evaluations").get<long>();
-  EXPECT_LT(evals, 400);
+  EXPECT_EQ(evals, 19);
   EXPECT_EQ(CountLines(journal), evals + 1);
   const auto resumed = RunRingtune(args + " --resume");
   EXPECT_EQ(resumed.status, 0) << resumed.err;
@@ -268,13 +272,13 @@ TEST_P(CliStopSignal, GivesAPartialReportAndKeepsTheJournal) {
 
 INSTANTIATE_TEST_SUITE_P(TermAndHup, CliStopSignal, ::testing::Values(SIGTERM, SIGHUP));
 
-TEST(CliStopSignalEarly, ASigintDuringTheBaselineStillGivesAReport) {
-  // 300 000 steps a scenario: the baseline evaluation alone takes about a second, and the
-  // signal arrives while it runs (the journal header is written just before it starts).
+TEST(CliStopSignalEarly, ASigintBeforeTheFirstEvaluationStillGivesAReport) {
+  // The run holds once the batch is built and the baseline simulated, before evaluation 0
+  // (RINGTUNE_TEST_HOLD_AFTER=0); the signal arrives there.
   const std::string dir = ScratchDir("early");
   const std::string out = dir + "/r.json", journal = out + ".journal";
-  const pid_t pid = Spawn("tune builtin:paper_tune --set sim.T=3000 --budget 50 --threads 2 "
-                          "--out " + out, dir + "/run");
+  const pid_t pid = Spawn("tune " + kSmall + " --budget 50 --threads 2 --out " + out,
+                          dir + "/run", "RINGTUNE_TEST_HOLD_AFTER=0");
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(WaitForLines(journal, 1, 60)) << ReadAll(dir + "/run.err");
   ASSERT_EQ(kill(pid, SIGINT), 0);

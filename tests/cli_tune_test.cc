@@ -188,12 +188,11 @@ INSTANTIATE_TEST_SUITE_P(Widths, CliTuneWidths, ::testing::Values("scalar", "avx
                          ringtune_test::SimdWidthParamName);
 
 TEST(CliTune, ResumeAfterSigkillGivesTheUninterruptedReport) {
-  // Killed with SIGKILL once 30 evaluations are journaled (the journal is polled every 20 ms),
-  // however fast the machine: a fixed 1.5 s timeout stopped working when the forcing tables
-  // made these 400 evaluations take less than that.
+  // Killed with SIGKILL once 30 evaluations are journaled: the run holds there
+  // (RINGTUNE_TEST_HOLD_AFTER) until the kill, however fast the machine.
   const std::string args =
       std::string("tune builtin:paper_tune --set sim.T=60 --set scenarios.generators.0.count=3 "
-                  "--set tuner.ceres.max_iterations=2 --budget 400 --threads 1");
+                  "--set tuner.ceres.max_iterations=2 --budget 120 --threads 1");
   const std::string dir = ScratchDir("tune-kill");
   const std::string killed = dir + "/killed.json", full = dir + "/full.json";
   const auto uninterrupted = RunRingtune(args + " --out " + full);
@@ -201,17 +200,17 @@ TEST(CliTune, ResumeAfterSigkillGivesTheUninterruptedReport) {
   const long full_lines = LineCount(full + ".journal");
 
   const std::string journal = killed + ".journal";
-  const std::string cmd = "(" + std::string(RINGTUNE_BIN) + " " + args + " --out " + killed +
-                          " >/dev/null 2>&1 & p=$!; " + WaitForJournal(journal, 31) +
-                          "kill -KILL $p; wait $p)";
+  const std::string cmd = "(RINGTUNE_TEST_HOLD_AFTER=30 " + std::string(RINGTUNE_BIN) + " " +
+                          args + " --out " + killed + " >/dev/null 2>&1 & p=$!; " +
+                          WaitForJournal(journal, 31) + "kill -KILL $p; wait $p)";
   const int raw = std::system(cmd.c_str());
   (void)raw;
   const long lines = LineCount(killed + ".journal");
   std::printf("[measured] journal after SIGKILL: %ld of %ld lines (header + evaluations)\n",
               lines, full_lines);
   ASSERT_GE(lines, 2) << "the killed run journaled nothing";
-  ASSERT_LT(lines, full_lines) << "the run finished before the kill; make it bigger";
-  EXPECT_LT(lines - 1, 400);
+  ASSERT_LT(lines, full_lines) << "the run finished before the kill: the hold did not hold";
+  EXPECT_EQ(lines - 1, 30);
   std::ifstream probe(killed);
   EXPECT_FALSE(probe.good()) << "no report is written by a killed run";
 

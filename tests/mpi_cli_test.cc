@@ -216,21 +216,19 @@ std::vector<std::string> JournalLines(const std::string& path) {
 
 TEST(MpiJournal, SigintGivesAPartialReportAndAResumeWithOtherRanksFinishesIt) {
   const std::string dir = ScratchDir("mpi-sigint");
-  const std::string args = "tune " + kSmall + " --budget 800 --out " + dir + "/r.json";
-  // mpirun turns SIGINT into SIGTERM for the ranks; they agree to stop at one evaluation. The
-  // budget is large enough for the signal to land mid-run: 400 evaluations finished before it
-  // once the forcing tables made them fast, and the surrogate's work since makes the
-  // evaluations after the design slower (800 take about 28 s at one rank on an AVX2 machine;
-  // the budget was 1500 until then, 64 s).
-  const std::string cmd = "(" + MpiCommand(2, args) + " >" + dir + "/out 2>" + dir +
-                          "/err & p=$!; " + WaitForJournal(dir + "/r.json.journal", 12) +
-                          "kill -INT $p; wait $p)";
+  const std::string args = "tune " + kSmall + " --budget 100 --out " + dir + "/r.json";
+  // mpirun turns SIGINT into SIGTERM for the ranks; they agree to stop at one evaluation.
+  // Rank 0 holds after 11 evaluations (RINGTUNE_TEST_HOLD_AFTER), the other waiting for it,
+  // until the signal lands, however fast the machine.
+  const std::string cmd = "(RINGTUNE_TEST_HOLD_AFTER=11 " + MpiCommand(2, args) + " >" + dir +
+                          "/out 2>" + dir + "/err & p=$!; " +
+                          WaitForJournal(dir + "/r.json.journal", 12) + "kill -INT $p; wait $p)";
   ASSERT_NE(std::system(cmd.c_str()), -1);
   const auto partial = nlohmann::json::parse(ReadAll(dir + "/r.json"));
   ASSERT_TRUE(partial.at("partial").get<bool>()) << "the run ended before the signal";
   const long done = partial.at("evaluations").get<long>();
   EXPECT_GT(done, 0);
-  EXPECT_LT(done, 800);
+  EXPECT_LT(done, 100);
   EXPECT_EQ(static_cast<long>(JournalLines(dir + "/r.json.journal").size()), done + 1);
   EXPECT_NE(ReadAll(dir + "/out").find("PARTIAL"), std::string::npos);
 
@@ -239,7 +237,7 @@ TEST(MpiJournal, SigintGivesAPartialReportAndAResumeWithOtherRanksFinishesIt) {
   EXPECT_NE(resumed.err.find("resuming " + std::to_string(done) + " journaled evaluations"),
             std::string::npos)
       << resumed.err;
-  ASSERT_EQ(RunRingtune("tune " + kSmall + " --budget 800 --out " + dir + "/one.json").status, 0);
+  ASSERT_EQ(RunRingtune("tune " + kSmall + " --budget 100 --out " + dir + "/one.json").status, 0);
   ExpectSameReport(dir + "/one.json", dir + "/r.json", 3);
 }
 

@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 #include <memory>
+#include <thread>
 
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/distributor.h"
@@ -65,6 +67,24 @@ class StopSignals {
   static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
   struct sigaction previous_[3];
 };
+
+/// The test hook RINGTUNE_TEST_HOLD_AFTER=N: once N evaluations are journaled (N = 0: once the
+/// batch is built and the baseline simulated, before evaluation 0), the run holds, for at most
+/// 120 s, until a stop signal arrives. A test can then interrupt or kill it at a known point
+/// whatever the machine's speed. Unset or not a number >= 0: -1, off.
+long TestHoldAfter() {
+  const char* v = std::getenv("RINGTUNE_TEST_HOLD_AFTER");
+  if (v == nullptr) return -1;
+  char* end = nullptr;
+  const long n = std::strtol(v, &end, 10);
+  return end != v && *end == '\0' && n >= 0 ? n : -1;
+}
+
+void HoldForASignal() {
+  for (int i = 0; i < 12000 && !g_stop.load(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
 
 /// The default report path results/<stem>-<UTC time>[-N].json: the first whose report and
 /// journal are both absent, the journal reserved with O_EXCL so that two runs started in the
@@ -188,8 +208,12 @@ int Run(const TuneCommandOptions& o) {
   options.journal = journal.get();
   options.stop = StopToken(&g_stop);
   options.distributor = distributor;
+  const long hold_after = TestHoldAfter();
   if (IsWriter()) {
-    options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { progress.Update(p, r); };
+    options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) {
+      progress.Update(p, r);
+      if (hold_after > 0 && p.evaluations() == hold_after) HoldForASignal();
+    };
   }
   options.on_start = [&](const TuningProblem& p, size_t scenarios) {
     std::string objectives;
@@ -207,6 +231,7 @@ int Run(const TuneCommandOptions& o) {
                  "(%s)\n",
                  config.name.c_str(), scenarios, p.space().dim(), p.budget(), threads,
                  ranks.c_str(), resuming.c_str(), objectives.c_str());
+    if (hold_after == 0 && IsWriter()) HoldForASignal();
   };
 
   const TuneSummary summary = Tune(config, options);
