@@ -55,14 +55,14 @@ TEST(PaperTune, TheKneeDominatesTheBaselineOnTheBatchAndOnAnUnseenOne) {
   const nlohmann::json j = nlohmann::json::parse(ReadAll(report));
   EXPECT_EQ(j.at("evaluations").get<long>(), 800);
   EXPECT_EQ(j.at("config").at("tuner").at("budget").get<long>(), 800);
-  // The reviewed bounds hold the front: no bound holds more than a quarter of it, and the
-  // knee reaches a bound only at the flat end of mu1's or k2's asymptote at 0 (their minima,
-  // where a decade more changes no objective in its fourth digit), so tune warns about
-  // nothing else.
+  // The reviewed bounds hold the knee and the front but at the flat end of mu1's and k2's
+  // asymptotes at 0 (their minima, where a decade more changes no objective in its fourth
+  // digit): tune may warn that the knee, or a quarter of the front, sits on one of those two
+  // minima, and about nothing else.
   for (const auto& w : j.at("warnings")) {
     const std::string text = w.get<std::string>();
-    const bool asymptote = text.rfind("the knee has mu1 = ", 0) == 0 ||
-                           text.rfind("the knee has k2 = ", 0) == 0;
+    const bool asymptote = text.find("tuner.bounds.mu1.min") != std::string::npos ||
+                           text.find("tuner.bounds.k2.min") != std::string::npos;
     EXPECT_TRUE(asymptote && text.find("at its minimum") != std::string::npos) << text;
   }
   size_t at = 0;

@@ -92,11 +92,12 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
   };
 
   // Ceres listed before NLopt runs before NLopt's first pass (from the design's knee), else
-  // after it (from the knee that pass left).
+  // last, after the refinement (a polish of the knee it left).
   const auto position = [&t](DriverKind kind) {
     return std::find(t.drivers.begin(), t.drivers.end(), kind) - t.drivers.begin();
   };
   const bool ceres_first = position(DriverKind::kCeres) < position(DriverKind::kNlopt);
+  const long ceres_later = ceres_on && !ceres_first ? ceres_share : 0;  // kept for step 5
   if (ceres_first && !run_ceres()) return out;
 
   if (has(DriverKind::kNlopt)) {
@@ -142,14 +143,10 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
       if (!take_stop(r.stop)) return out;
     }
 
-    // 3. Ceres, from the knee so far (unless it ran first).
-    if (!ceres_first && !run_ceres()) return out;
-    hv = problem->Hypervolume();
-
-    // 4. Adaptive passes: the budget left goes to the runs that grew the hypervolume, in
+    // 3. Adaptive passes: the budget left goes to the runs that grew the hypervolume, in
     //    proportion to what they added, each continuing from its weight's best point. A run
     //    that added nothing gets nothing more.
-    auto passes_left = [&] { return problem->remaining() - refine_share; };
+    auto passes_left = [&] { return problem->remaining() - refine_share - ceres_later; };
     for (int pass = 0; pass < 8 && passes_left() > 0; ++pass) {
       std::vector<double> gains;
       for (const Slot& s : slots) gains.push_back(s.gain);
@@ -164,13 +161,18 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
       }
       if (problem->evaluations() == before_pass) break;
     }
-  } else if (!ceres_first && !run_ceres()) {
-    return out;
   }
 
-  // 5. The front refinement, then a top-up so that the budget is spent exactly: more
-  //    refinement while it finds new points, then fresh design points.
-  for (std::uint64_t stream = 0; stream < 4 && problem->remaining() > 0; ++stream) {
+  // 4. The front refinement, less Ceres' share when it runs last.
+  const long refine_count = problem->remaining() - std::min(ceres_later, problem->remaining());
+  if (refine_count > 0 && !take(RunRefine(problem, refine_count, 0))) return out;
+
+  // 5. Ceres last (unless it ran first): a polish of the knee the refinement left.
+  if (!ceres_first && !run_ceres()) return out;
+
+  // 6. A top-up so that the budget is spent exactly: more refinement while it finds new
+  //    points, then fresh design points.
+  for (std::uint64_t stream = 1; stream < 4 && problem->remaining() > 0; ++stream) {
     const long before = problem->evaluations();
     if (!take(RunRefine(problem, problem->remaining(), stream))) return out;
     if (problem->evaluations() == before) break;

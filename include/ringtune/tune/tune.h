@@ -80,12 +80,12 @@ struct TuneSummary {
 };
 
 /// Runs the search on the problem: the baseline first (evaluation 0, when it is a point of the
-/// search space), the seeded design, then the drivers of tuner.drivers in their order: NLopt's
-/// first pass, its adaptive passes and Ceres (if listed and enabled), which runs before NLopt's
-/// first pass when it is listed first and between NLopt's two passes otherwise, starting from
-/// the knee of the archive so far. NLopt gets the budget less Ceres' share and the
-/// refinement's, Ceres min(budget/4, (2n+2)(max_iterations+1)) evaluations; then the front
-/// refinement and the top-up. The outcome's stop is never kNone.
+/// search space), the seeded design, then the drivers of tuner.drivers in their order:
+/// NLopt's first and adaptive passes, the front refinement, and Ceres (if listed and enabled)
+/// from the knee of the archive so far, after the refinement when it is listed after nlopt and
+/// right after the design when it is listed first; then the top-up. NLopt gets the budget less
+/// Ceres' share and the refinement's, Ceres min(budget/4, (2n+2)(max_iterations+1))
+/// evaluations. The outcome's stop is never kNone.
 TuneOutcome RunTune(TuningProblem* problem);
 
 /// The seeded design's size for a budget of `budget` evaluations over n searched gains:
