@@ -59,6 +59,13 @@ ringtune_test_executable(ringtune_objectives_tests "objectives_*.cc" ringtune::o
 ringtune_test_executable(ringtune_config_tests "config_*.cc" ringtune::config)
 ringtune_test_executable(ringtune_eval_tests "eval_*.cc" ringtune::eval)
 ringtune_test_executable(ringtune_tune_tests "tune_*.cc" ringtune::tune)
+# glog, to check that the library leaves it to the host (tune_drivers_test.cc).
+find_package(glog QUIET CONFIG)
+if(TARGET glog::glog)
+  target_link_libraries(ringtune_tune_tests PRIVATE glog::glog)
+else()
+  target_link_libraries(ringtune_tune_tests PRIVATE Ceres::ceres)  # brings glog along
+endif()
 ringtune_test_executable(ringtune_report_tests "report_*.cc" ringtune::report)
 ringtune_test_executable(ringtune_cli_tests "cli_*.cc" nlohmann_json::nlohmann_json)
 ringtune_test_executable(ringtune_integration_tests "integration_*.cc" ringtune::ringtune)

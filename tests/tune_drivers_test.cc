@@ -8,6 +8,7 @@
 //   saturation_duration(x) = mu1                         (for the constraint tests)
 // The baseline (10, 2) scores 11, so the scalarised value is f/11 * (1 + rho).
 #include <gtest/gtest.h>
+#include <glog/logging.h>
 
 #include <unistd.h>
 
@@ -492,6 +493,21 @@ TEST_F(TunerDriversJournal, TornLastLineIsDropped) {
   EXPECT_EQ(problem.replayed(), 10);
   EXPECT_GT(problem.evaluations(), 10);
   EXPECT_EQ(LineCount(path_), problem.evaluations() + 1);
+}
+
+TEST(TunerDriversCeres, TheLibraryLeavesGlogToTheHost) {
+  // Ceres runs, but glog is set up only when the host asks (QuietCeresLogging).
+  const Config config = ParseConfig(TunerJson("LN_BOBYQA", 40, ""), "test",
+                                    {"tuner.objectives=[\"settling_time\"]",
+                                     "tuner.drivers=[\"ceres\"]"});
+  TuningProblem problem(config, Quadratic, 2, 1, nullptr);
+  const DriverResult r = RunCeres(&problem, config.tuner.baseline, 20);
+  ASSERT_FALSE(r.runs.empty());
+  EXPECT_GT(r.runs.front().evaluations, 0);
+  EXPECT_FALSE(google::IsGoogleLoggingInitialized());
+  QuietCeresLogging();
+  EXPECT_TRUE(google::IsGoogleLoggingInitialized());
+  EXPECT_EQ(FLAGS_minloglevel, google::GLOG_FATAL);
 }
 
 }  // namespace

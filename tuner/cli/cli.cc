@@ -16,6 +16,7 @@
 #include "ringtune/config/errors.h"
 #include "ringtune/config/version.h"
 #include "ringtune/eval/distributor.h"
+#include "ringtune/tune/drivers.h"
 
 namespace ringtune {
 
@@ -205,6 +206,7 @@ std::string mpi_title(const CliRuntime& runtime) {
 
 int RunCli(int argc, char** argv, const CliRuntime& runtime) {
   g_runtime = runtime;
+  QuietCeresLogging();  // the CLI is glog's host: no log lines and no log files
   CLI::App app{mpi_title(runtime)};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(Version()) + " (" + GitHash() + ")");

@@ -18,21 +18,6 @@ namespace ringtune {
 
 namespace {
 
-/// Ceres logs through glog, which writes to stderr until it is initialised. A library must not
-/// write to stderr: if the host program has not set glog up, set it up here with nothing below
-/// FATAL logged (and so no log files written). A host that initialised glog keeps its settings.
-void QuietGlog() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (google::IsGoogleLoggingInitialized()) return;
-    FLAGS_minloglevel = google::GLOG_FATAL;
-    FLAGS_logtostderr = false;
-    FLAGS_alsologtostderr = false;
-    FLAGS_stderrthreshold = google::GLOG_FATAL;
-    google::InitGoogleLogging("ringtune");
-  });
-}
-
 struct CeresContext {
   TuningProblem* problem;
   RunSummary* summary;
@@ -107,8 +92,19 @@ class BudgetCallback : public ceres::IterationCallback {
 
 }  // namespace
 
+void QuietCeresLogging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (google::IsGoogleLoggingInitialized()) return;
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    FLAGS_logtostderr = false;
+    FLAGS_alsologtostderr = false;
+    FLAGS_stderrthreshold = google::GLOG_FATAL;
+    google::InitGoogleLogging("ringtune");
+  });
+}
+
 DriverResult RunCeres(TuningProblem* problem, const Gains& start, long budget) {
-  QuietGlog();
   const TunerSpec& t = problem->config().tuner;
   const SearchSpace& space = problem->space();
   const int n = space.dim();

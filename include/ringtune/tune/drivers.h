@@ -79,6 +79,13 @@ constexpr int kRefineScreenDraws = 8;
 DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream = 0,
                        int screen_draws = kRefineScreenDraws);
 
+/// Ceres logs through glog. The library never sets glog up (Ceres runs with logging_type
+/// SILENT and no progress output, so it has nothing to say below a warning); a host program
+/// that has not set glog up itself and wants no word from it calls this once: it initialises
+/// glog with nothing below FATAL logged and no log files. A host that initialised glog keeps
+/// its settings. The ringtune CLI, ringtune-mpi and the Python package call it.
+void QuietCeresLogging();
+
 /// One Ceres Levenberg-Marquardt run from `start`, at most `budget` evaluations.
 DriverResult RunCeres(TuningProblem* problem, const Gains& start, long budget);
 
