@@ -1,8 +1,64 @@
+// Simulate(): the kernel's loop (core/kernel.h) at width 1, with an observer that hands each
+// sample to the caller as a Sample.
 #include "ringtune/core/simulate.h"
 
 #include <algorithm>
 
+#include "core/kernel.h"
+#include "core/lane_setup.h"
+
 namespace ringtune {
+namespace {
+
+/// The width-1 observer: the kernel's sample, leader and state as core's types.
+class SampleForwarder {
+ public:
+  SampleForwarder(const Plant& plant, SampleSink sink)
+      : sink_(sink),
+        dt_(plant.sim.dt),
+        radius_(plant.ring.radius),
+        gamma_(plant.leader.params().kind == LeaderKind::kSturn ? 0.0
+                                                               : plant.leader.params().gamma0) {}
+
+  void Observe(long k, const lane::SampleLanes<double>& s, const lane::LeaderLanes<double>& L) {
+    LeaderState l;
+    for (int i = 0; i < 3; ++i) {
+      l.p[i] = L.p[i];
+      l.v[i] = L.v[i];
+      l.a[i] = L.a[i];
+    }
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) l.R(r, c) = L.R[3 * r + c];
+    l.gamma = gamma_;
+    l.chi = L.chi;
+    l.omega = Vec3(0.0, 0.0, L.wz);
+    State x;
+    for (int i = 0; i < 3; ++i) {
+      x.p[i] = s.x[i];
+      x.v[i] = s.x[3 + i];
+      x.xi[i] = s.x[6 + i];
+      x.x1[i] = s.x[9 + i];
+      x.x2[i] = s.x[12 + i];
+    }
+    Outputs out;
+    out.ring.q = Vec3(s.q[0], s.q[1], s.q[2]);
+    out.ring.f1 = s.f1;
+    out.ring.f2 = s.f2;
+    out.vref = Vec3(s.vref[0], s.vref[1], s.vref[2]);
+    out.s = Vec3(s.s[0], s.s[1], s.s[2]);
+    out.ud = Vec3(s.ud[0], s.ud[1], s.ud[2]);
+    out.u = Vec3(s.u[0], s.u[1], s.u[2]);
+    double radial, e;
+    lane::RingChannels<double>(s.q, radius_, &radial, &e);
+    sink_(Sample{k, static_cast<double>(k) * dt_, l, x, out, e});
+  }
+
+ private:
+  SampleSink sink_;
+  double dt_, radius_, gamma_;
+};
+
+}  // namespace
 
 const char* TerminationName(Termination t) {
   switch (t) {
@@ -41,6 +97,22 @@ Termination CheckState(const SimSettings& sim, const LeaderState& leader, const 
                                     x.x2.cwiseAbs().maxCoeff()});
   if (internal > sim.max_internal) return Termination::kInternal;
   return Termination::kCompleted;
+}
+
+SimStatus SimulateTo(const Plant& plant, const Gains& gains, SampleSink observer) {
+  LaneScenario lane;
+  internal::FillLane(plant, gains, &lane);
+  GroupShared shared;
+  internal::FillShared(plant, gains, &shared);
+  const LaneScenario* ptr = &lane;
+  SampleForwarder forward(plant, observer);
+  LaneStatus st;
+  lane::SimulateLanesComputed<double>(shared, &ptr, 1, &internal::CheckLane, forward, &st);
+  SimStatus status;
+  status.termination = static_cast<Termination>(st.termination);
+  status.steps = st.steps;
+  status.t_end = st.t_end;
+  return status;
 }
 
 }  // namespace ringtune

@@ -4,19 +4,21 @@
 
 #include <cstddef>
 
-#include "ringtune/core/batch_sim.h"
+#include "core/lane_data.h"
+#include "ringtune/objectives/totals.h"
 
 namespace ringtune {
 namespace internal {
 
-/// lane::SimulateMetricsGroup at width 1, 4 and 8. result has room for the width's lanes.
+/// lane::SimulateMetricsGroup at width 1, 4 and 8: status and totals have room for the width's
+/// lanes, tol[j] is lane j's settling band.
 /// forcing: the group's table (BuildForcing* of the same width and lanes) or nullptr.
-void SimulateGroupScalar(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                         LaneCheckFn check, const double* forcing, LaneResult* result);
-void SimulateGroupAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                       LaneCheckFn check, const double* forcing, LaneResult* result);
-void SimulateGroupAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                         LaneCheckFn check, const double* forcing, LaneResult* result);
+void SimulateGroupScalar(const GroupShared& s, const LaneScenario* const* lanes, const double* tol,
+    int count, LaneCheckFn check, const double* forcing, LaneStatus* status, MetricTotals* totals);
+void SimulateGroupAvx2(const GroupShared& s, const LaneScenario* const* lanes, const double* tol,
+    int count, LaneCheckFn check, const double* forcing, LaneStatus* status, MetricTotals* totals);
+void SimulateGroupAvx512(const GroupShared& s, const LaneScenario* const* lanes, const double* tol,
+    int count, LaneCheckFn check, const double* forcing, LaneStatus* status, MetricTotals* totals);
 
 /// lane::ForcingSize and lane::BuildForcing at width 1, 4 and 8.
 size_t ForcingSizeScalar(const GroupShared& s, const LaneScenario* const* lanes, int count);

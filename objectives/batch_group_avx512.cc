@@ -1,15 +1,16 @@
 // The batched metrics at width 8, compiled with -mavx512f -mavx512dq: called only where the CPU
 // has them. Includes no header with inline functions shared with generic code.
 #include "objectives/batch_group.h"
-#include "ringtune/core/lanes_x86.h"
-#include "ringtune/objectives/lane_metrics.h"
+#include "core/lanes_x86.h"
+#include "objectives/lane_metrics.h"
 
 namespace ringtune {
 namespace internal {
 
-void SimulateGroupAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                         LaneCheckFn check, const double* forcing, LaneResult* result) {
-  lane::SimulateMetricsGroup<lane::V8d>(s, lanes, count, check, forcing, result);
+void SimulateGroupAvx512(const GroupShared& s, const LaneScenario* const* lanes, const double* tol,
+                         int count, LaneCheckFn check, const double* forcing, LaneStatus* status,
+                         MetricTotals* totals) {
+  lane::SimulateMetricsGroup<lane::V8d>(s, lanes, tol, count, check, forcing, status, totals);
 }
 
 size_t ForcingSizeAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "objectives/lane_metrics.h"
+
 namespace ringtune {
 namespace {
 
@@ -47,19 +49,43 @@ MetricsAccumulator::MetricsAccumulator(const MetricSettings& settings, const Rin
 void MetricsAccumulator::Reset() {
   count_ = 0;
   stream_ok_ = true;
-  all_finite_ = true;
-  last_outside_ = -1;
-  final_error_ = 0.0;
-  axial0_ = 0.0;
-  radial0_ = 0.0;
-  axial_excursion_ = 0.0;
-  radial_excursion_ = 0.0;
-  saturated_ = 0;
-  prev_f2_ = 0.0;
-  oscillating_ = false;
-  f2_sum_ = 0.0;
-  effort_sum_ = 0.0;
-  peak_xi_ = 0.0;
+  totals_ = MetricTotals{};
+}
+
+MetricSample ToMetricSample(const Sample& s, const RingParams& ring) {
+  const Vec3& q = s.out.ring.q;
+  const double qa[3] = {q[0], q[1], q[2]};
+  MetricSample m;
+  m.k = s.k;
+  m.axial = q.x();
+  double e;
+  lane::RingChannels<double>(qa, ring.radius, &m.radial, &e);
+  m.f2 = s.out.ring.f2;
+  m.ring_error = s.ring_error;
+  m.ud = s.out.ud;
+  m.u = s.out.u;
+  m.xi = s.x.xi;
+  return m;
+}
+
+void MetricsAccumulator::Add(const MetricSample& s) {
+  const long k = count_;
+  const long n = settings_.steps;
+  assert(s.k == k && "samples must arrive as k = 0, 1, ..., N");
+  if (s.k != k || k > n) stream_ok_ = false;
+  const double ubar[3] = {settings_.ubar[0], settings_.ubar[1], settings_.ubar[2]};
+  const double ud[3] = {s.ud[0], s.ud[1], s.ud[2]};
+  const double u[3] = {s.u[0], s.u[1], s.u[2]};
+  const double xi[3] = {s.xi[0], s.xi[1], s.xi[2]};
+  lane::Accumulate<double>(&totals_, k, n, settings_.tol, ubar, s.axial, s.radial, s.f2,
+                           s.ring_error, ud, u, xi);
+  ++count_;
+}
+
+void MetricsAccumulator::operator()(const Sample& s) {
+  assert(has_ring_ && "MetricsAccumulator used as an observer needs RingParams");
+  if (!has_ring_) stream_ok_ = false;
+  Add(ToMetricSample(s, ring_));
 }
 
 Metrics MetricsAccumulator::Penalty(const MetricSettings& settings, Termination termination,
@@ -91,25 +117,27 @@ Metrics MetricsAccumulator::Finish(const SimStatus& status) const {
 
   // A completed run must have delivered exactly k = 0..N, all finite.
   const bool complete = count_ == st.steps + 1 && status.steps == st.steps;
-  if (!stream_ok_ || !all_finite_ || !complete)
+  const MetricTotals& t = totals_;
+  if (!stream_ok_ || !(t.finite == 0.0) || !complete)
     return Penalty(st, Termination::kNonFinite, status.t_end);
 
   const double dt = st.dt;
   const double T = st.T;
   const double tol = st.tol;
   Metrics m;
-  m.settled = final_error_ <= tol;
-  m.settling_time =
-      m.settled ? static_cast<double>(last_outside_ + 1) * dt : T + T * (final_error_ - tol) / tol;
+  const long last_outside = static_cast<long>(t.last_outside);
+  m.settled = t.final_error <= tol;
+  m.settling_time = m.settled ? static_cast<double>(last_outside + 1) * dt
+                              : T + T * (t.final_error - tol) / tol;
   m.true_settling_time = m.settling_time;
-  m.overshoot_axial = axial_excursion_;
-  m.overshoot_radial = radial_excursion_;
-  m.overshoot = std::max(axial_excursion_, radial_excursion_);
-  m.saturation_duration = dt * static_cast<double>(saturated_);
-  m.f2_oscillation_energy = dt * f2_sum_;
-  m.final_ring_error = final_error_;
-  m.control_effort = dt * effort_sum_;
-  m.peak_xi = peak_xi_;
+  m.overshoot_axial = t.axial_excursion;
+  m.overshoot_radial = t.radial_excursion;
+  m.overshoot = std::max(t.axial_excursion, t.radial_excursion);
+  m.saturation_duration = dt * static_cast<double>(static_cast<long>(t.saturated));
+  m.f2_oscillation_energy = dt * t.f2_sum;
+  m.final_ring_error = t.final_error;
+  m.control_effort = dt * t.effort_sum;
+  m.peak_xi = t.peak_xi;
   m.diverged = false;
   m.termination = Termination::kCompleted;
   m.t_end = status.t_end;
@@ -117,27 +145,11 @@ Metrics MetricsAccumulator::Finish(const SimStatus& status) const {
   return m;
 }
 
-Metrics MetricsAccumulator::FinishLane(const MetricSettings& settings, const LaneResult& r) {
+Metrics MetricsAccumulator::FromTotals(const MetricSettings& settings, const SimStatus& status,
+                                       const MetricTotals& totals) {
   MetricsAccumulator acc(settings);
-  acc.count_ = r.count;
-  acc.stream_ok_ = true;
-  acc.all_finite_ = r.all_finite;
-  acc.last_outside_ = r.last_outside;
-  acc.final_error_ = r.final_error;
-  acc.axial0_ = r.axial0;
-  acc.radial0_ = r.radial0;
-  acc.axial_excursion_ = r.axial_excursion;
-  acc.radial_excursion_ = r.radial_excursion;
-  acc.saturated_ = r.saturated;
-  acc.prev_f2_ = r.prev_f2;
-  acc.oscillating_ = r.oscillating;
-  acc.f2_sum_ = r.f2_sum;
-  acc.effort_sum_ = r.effort_sum;
-  acc.peak_xi_ = r.peak_xi;
-  SimStatus status;
-  status.termination = static_cast<Termination>(r.termination);
-  status.steps = r.steps;
-  status.t_end = r.t_end;
+  acc.count_ = status.steps + 1;
+  acc.totals_ = totals;
   return acc.Finish(status);
 }
 

@@ -1,5 +1,7 @@
 #include "ringtune/objectives/residuals.h"
 
+#include "core/lane_math.h"
+
 #include <algorithm>
 #include <cmath>
 

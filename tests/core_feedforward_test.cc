@@ -253,8 +253,8 @@ TEST(CoreFeedForward, TermEntersVrefAndItsInitialValueOnly) {
     const Exogenous ex = EvalExogenous(on.plant, 7.3);
     State d_off, d_on;
     Outputs o_off, o_on;
-    Derivatives<false>(off.plant, off.gains, ex, x, &d_off, &o_off);
-    Derivatives<true>(on.plant, on.gains, ex, x, &d_on, &o_on);
+    Derivatives(off.plant, off.gains, ex, x, &d_off, &o_off, /*feedforward=*/false);
+    Derivatives(on.plant, on.gains, ex, x, &d_on, &o_on, /*feedforward=*/true);
     const Vec3 term = RingFeedForward(on.plant.ring, ex.leader.R, ex.leader.omega, x.p - ex.leader.p);
     EXPECT_GT(term.norm(), 0.1);
     EXPECT_LE((o_on.vref - (o_off.vref + term)).norm(), 1e-12);
@@ -264,7 +264,7 @@ TEST(CoreFeedForward, TermEntersVrefAndItsInitialValueOnly) {
     EXPECT_EQ(o_on.ring.q, o_off.ring.q);
     EXPECT_EQ(d_on.p, d_off.p);
     EXPECT_EQ(d_on.x1, d_off.x1);
-    // Derivatives() without a template argument is the paper's loop.
+    // Derivatives() without the feedforward argument is the paper's loop.
     State d_default;
     Outputs o_default;
     Derivatives(on.plant, on.gains, ex, x, &d_default, &o_default);

@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "ringtune/core/lane_math.h"
+#include "core/lane_math.h"
 
 namespace ringtune {
 namespace {

@@ -1,11 +1,9 @@
 // Ring residuals (7)-(8), their Jacobian (10), the reference velocity (11) and its optional
 // feed-forward of the ring's own motion (RingFeedForward).
 //
-// All functions are pure and inline: they sit in the innermost loop of the simulator.
+// The functions are compiled in the library: each is the model kernel's equation
+// (core/kernel_model.h) at width 1, the one the simulator runs.
 #pragma once
-
-#include <cmath>
-#include <limits>
 
 #include "ringtune/core/types.h"
 
@@ -36,52 +34,14 @@ struct RingResidual {
   double f2 = 0.0;        ///< q_y^2 + q_z^2 - Rr^2, m^2
 };
 
-/// R * c with each row summed left to right, (r0 c0 + r1 c1) + r2 c2: the one order the SIMD
-/// lanes (core/batch_kernel.h) repeat, so that every width computes the same bits.
-inline Vec3 MulRc(const Mat3& R, const Vec3& c) {
-  return Vec3(R(0, 0) * c[0] + R(0, 1) * c[1] + R(0, 2) * c[2],
-              R(1, 0) * c[0] + R(1, 1) * c[1] + R(1, 2) * c[2],
-              R(2, 0) * c[0] + R(2, 1) * c[1] + R(2, 2) * c[2]);
-}
-
-/// R^T * c in the same order.
-inline Vec3 MulRtc(const Mat3& R, const Vec3& c) {
-  return Vec3(R(0, 0) * c[0] + R(1, 0) * c[1] + R(2, 0) * c[2],
-              R(0, 1) * c[0] + R(1, 1) * c[1] + R(2, 1) * c[2],
-              R(0, 2) * c[0] + R(1, 2) * c[1] + R(2, 2) * c[2]);
-}
-
-/// |v|^2 as (v0^2 + v1^2) + v2^2.
-inline double SquaredNorm3(const Vec3& v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
-
 /// q, f1 and f2 for a relative position p_d = p_f - p_l (inertial) and leader rotation R.
-inline RingResidual EvalRing(const RingParams& ring, const Mat3& R, const Vec3& p_d) {
-  RingResidual r;
-  if (ring.frame == RingFrame::kInertial) {
-    r.q = p_d - MulRc(R, ring.center);
-  } else {
-    r.q = MulRtc(R, p_d) - ring.center;
-  }
-  r.f1 = r.q.x() * r.q.x();
-  r.f2 = r.q.y() * r.q.y() + r.q.z() * r.q.z() - ring.radius * ring.radius;
-  return r;
-}
+RingResidual EvalRing(const RingParams& ring, const Mat3& R, const Vec3& p_d);
 
 /// J of (10), without the factor 2 (so the true df/dp_d is 2 J). In the leader frame J = J_q R^T.
-inline Mat23 RingJacobian(const RingParams& ring, const Mat3& R, const RingResidual& r) {
-  Mat23 jq;
-  jq << r.q.x(), 0.0, 0.0,  //
-      0.0, r.q.y(), r.q.z();
-  if (ring.frame == RingFrame::kInertial) return jq;
-  return jq * R.transpose();
-}
+Mat23 RingJacobian(const RingParams& ring, const Mat3& R, const RingResidual& r);
 
 /// Distance from the point q (ring frame) to the nearest point of the ring, m.
-inline double RingError(const RingParams& ring, const Vec3& q) {
-  const double rho = std::sqrt(q.y() * q.y() + q.z() * q.z());
-  const double dr = rho - ring.radius;
-  return std::sqrt(q.x() * q.x() + dr * dr);
-}
+double RingError(const RingParams& ring, const Vec3& q);
 
 /// The reference velocity (11), v_ref = -(mu1 I + mu2 J^T J)^-1 J^T f, with the optional norm
 /// cap |v_ref| <= vref_max (pass +inf for none).
@@ -94,19 +54,8 @@ inline double RingError(const RingParams& ring, const Vec3& q) {
 /// In the leader frame J = J_q R^T and M^-1 = R (mu1 I + mu2 J_q^T J_q)^-1 R^T, so v_ref = R v_q.
 /// Tests check this against a general symmetric solve of the full system.
 /// @pre mu1 > 0, mu2 >= 0.
-inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingResidual& r,
-                              double mu1, double mu2, double vref_max) {
-  const double qx = r.q.x(), qy = r.q.y(), qz = r.q.z();
-  const double ax = r.f1 / (mu1 + mu2 * qx * qx);
-  const double ayz = r.f2 / (mu1 + mu2 * (qy * qy + qz * qz));
-  Vec3 v(-qx * ax, -qy * ayz, -qz * ayz);
-  if (ring.frame == RingFrame::kLeader) v = MulRc(R, v);
-  if (vref_max < std::numeric_limits<double>::infinity()) {
-    const double n2 = SquaredNorm3(v);
-    if (n2 > vref_max * vref_max) v *= vref_max / std::sqrt(n2);
-  }
-  return v;
-}
+Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingResidual& r, double mu1,
+                       double mu2, double vref_max);
 
 /// The feed-forward term of the reference: the velocity, relative to the leader, at which the
 /// ring carries the point p_d along, so that v_ref + this term makes q follow the flow of (11)
@@ -118,15 +67,6 @@ inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingR
 ///                                       so (v_ref = R v_q) the term is omega x p_d
 ///                                       = dR/dt R^T p_d.
 /// With either term, v_f - v_l = v_ref + term gives dq/dt = v_q, the ring-frame flow of (11).
-inline Vec3 RingFeedForward(const RingParams& ring, const Mat3& R, const Vec3& omega,
-                            const Vec3& p_d) {
-  // a x b written out (core/ needs no Eigen/Geometry for one cross product).
-  auto cross = [](const Vec3& a, const Vec3& b) {
-    return Vec3(a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(),
-                a.x() * b.y() - a.y() * b.x());
-  };
-  if (ring.frame == RingFrame::kInertial) return cross(omega, MulRc(R, ring.center));
-  return cross(omega, p_d);
-}
+Vec3 RingFeedForward(const RingParams& ring, const Mat3& R, const Vec3& omega, const Vec3& p_d);
 
 }  // namespace ringtune

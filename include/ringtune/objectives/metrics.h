@@ -2,7 +2,8 @@
 //
 // A MetricsAccumulator sees the samples at the step boundaries t_k = k*dt, k = 0..N (N = T/dt),
 // one at a time, in order, and keeps O(1) state: no time series is stored and Add() allocates
-// nothing. It is directly usable as the observer of Simulate():
+// nothing. Add() is the batched simulator's accumulation (objectives/lane_metrics.h) at width 1.
+// It is directly usable as the observer of Simulate():
 //
 //   ringtune::MetricsAccumulator acc(ringtune::MakeMetricSettings(plant, tol), plant.ring);
 //   const ringtune::SimStatus status = ringtune::Simulate(plant, gains, acc);
@@ -72,11 +73,11 @@
 #include <string_view>
 #include <vector>
 
-#include "ringtune/core/batch_sim.h"
 #include "ringtune/core/model.h"
 #include "ringtune/core/ring.h"
 #include "ringtune/core/simulate.h"
 #include "ringtune/core/types.h"
+#include "ringtune/objectives/totals.h"
 
 namespace ringtune {
 
@@ -93,7 +94,7 @@ struct MetricSample {
 };
 
 /// Adapts core's Sample; ring supplies Rr for the radial channel.
-inline MetricSample ToMetricSample(const Sample& s, const RingParams& ring);
+MetricSample ToMetricSample(const Sample& s, const RingParams& ring);
 
 /// The constants the metrics depend on, for one scenario.
 struct MetricSettings {
@@ -154,9 +155,10 @@ class MetricsAccumulator {
   /// The penalty Metrics of a diverged run (the table at the top of this file).
   static Metrics Penalty(const MetricSettings& settings, Termination termination, double t_end);
 
-  /// The Metrics of a lane of the batched simulator (objectives/lane_metrics.h): its running
-  /// totals and SimStatus, finished exactly as Finish() would.
-  static Metrics FinishLane(const MetricSettings& settings, const LaneResult& lane);
+  /// The Metrics of a run from its totals (a lane of the batched simulator) and SimStatus,
+  /// finished exactly as Finish() would.
+  static Metrics FromTotals(const MetricSettings& settings, const SimStatus& status,
+                            const MetricTotals& totals);
 
   const MetricSettings& settings() const { return settings_; }
   long samples() const { return count_; }  ///< number of samples added
@@ -166,102 +168,10 @@ class MetricsAccumulator {
   RingParams ring_;
   bool has_ring_ = false;
 
-  long count_ = 0;            // samples added; the next expected k
-  bool stream_ok_ = true;     // every k was in sequence, and operator() had a ring
-  bool all_finite_ = true;    // every sample field was finite
-  long last_outside_ = -1;    // last k with e > tol (-1: none)
-  double final_error_ = 0.0;  // e of the last sample, m
-  double axial0_ = 0.0;       // c0 of each channel
-  double radial0_ = 0.0;
-  double axial_excursion_ = 0.0;  // max(0, max_k -sign(c0) c), m
-  double radial_excursion_ = 0.0;
-  long saturated_ = 0;        // #samples k < N with any |ud_i| > ubar_i
-  double prev_f2_ = 0.0;      // f2 of the previous sample
-  bool oscillating_ = false;  // the index c has been found
-  double f2_sum_ = 0.0;       // sum_{k=c}^{N-1} f2^2, m^4
-  double effort_sum_ = 0.0;   // sum_{k<N} |u|^2, m^2/s^4
-  double peak_xi_ = 0.0;      // m/s
+  long count_ = 0;         // samples added; the next expected k
+  bool stream_ok_ = true;  // every k was in sequence, and operator() had a ring
+  MetricTotals totals_;    // the running totals (objectives/lane_metrics.h, Accumulate)
 };
-
-// ---- MetricsAccumulator's per-sample code, inline: it is the observer of the simulator's
-// innermost loop (a call into another translation unit per step would cost more than it does).
-
-namespace metrics_internal {
-
-/// -sign(c0) * c, the signed excursion past 0 on the side opposite to c0; 0 for c0 == 0.
-inline double Excursion(double c0, double c) {
-  if (c0 > 0.0) return -c;
-  if (c0 < 0.0) return c;
-  return 0.0;
-}
-
-inline bool AllFinite(const MetricSample& s) {
-  return std::isfinite(s.axial) && std::isfinite(s.radial) && std::isfinite(s.f2) &&
-         std::isfinite(s.ring_error) && s.ud.allFinite() && s.u.allFinite() && s.xi.allFinite();
-}
-
-}  // namespace metrics_internal
-
-inline MetricSample ToMetricSample(const Sample& s, const RingParams& ring) {
-  const Vec3& q = s.out.ring.q;
-  MetricSample m;
-  m.k = s.k;
-  m.axial = q.x();
-  m.radial = std::sqrt(q.y() * q.y() + q.z() * q.z()) - ring.radius;
-  m.f2 = s.out.ring.f2;
-  m.ring_error = s.ring_error;
-  m.ud = s.out.ud;
-  m.u = s.out.u;
-  m.xi = s.x.xi;
-  return m;
-}
-
-inline void MetricsAccumulator::Add(const MetricSample& s) {
-  using metrics_internal::Excursion;
-  const long k = count_;
-  const long n = settings_.steps;
-  assert(s.k == k && "samples must arrive as k = 0, 1, ..., N");
-  if (s.k != k || k > n) stream_ok_ = false;
-  if (!metrics_internal::AllFinite(s)) all_finite_ = false;
-
-  // settling_time: a NaN error counts as outside the band (and flags the run anyway).
-  if (!(s.ring_error <= settings_.tol)) last_outside_ = k;
-  final_error_ = s.ring_error;
-
-  // overshoot, per channel, relative to the side the channel started on.
-  if (k == 0) {
-    axial0_ = s.axial;
-    radial0_ = s.radial;
-  }
-  axial_excursion_ = std::max(axial_excursion_, Excursion(axial0_, s.axial));
-  radial_excursion_ = std::max(radial_excursion_, Excursion(radial0_, s.radial));
-
-  // f2 oscillation: find c, the first sign change or exact zero, then sum f2^2 over c..N-1.
-  if (!oscillating_) {
-    const bool zero = s.f2 == 0.0;
-    const bool crossed =
-        k > 0 && ((prev_f2_ < 0.0 && s.f2 > 0.0) || (prev_f2_ > 0.0 && s.f2 < 0.0));
-    oscillating_ = zero || crossed;
-  }
-  prev_f2_ = s.f2;
-
-  if (k < n) {
-    if (oscillating_) f2_sum_ += s.f2 * s.f2;
-    bool saturated = false;
-    for (int i = 0; i < 3; ++i) saturated = saturated || std::abs(s.ud[i]) > settings_.ubar[i];
-    if (saturated) ++saturated_;
-    effort_sum_ += s.u[0] * s.u[0] + s.u[1] * s.u[1] + s.u[2] * s.u[2];
-  }
-
-  for (int i = 0; i < 3; ++i) peak_xi_ = std::max(peak_xi_, std::abs(s.xi[i]));
-  ++count_;
-}
-
-inline void MetricsAccumulator::operator()(const Sample& s) {
-  assert(has_ring_ && "MetricsAccumulator used as an observer needs RingParams");
-  if (!has_ring_) stream_ok_ = false;
-  Add(ToMetricSample(s, ring_));
-}
 
 /// Simulates plant with gains, streaming into a MetricsAccumulator, and returns its metrics.
 /// settle_tol as for MakeMetricSettings().

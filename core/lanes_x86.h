@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "ringtune/core/lane_math.h"
+#include "core/lane_math.h"
 
 namespace ringtune {
 namespace lane {

@@ -1,9 +1,9 @@
-// Plain-data description of a group of scenarios for the batched (SIMD lane) simulator.
+// Plain-data description of a group of scenarios for the model kernel (core/kernel.h).
 //
-// The batched kernel (core/batch_kernel.h) is compiled once per target (scalar, AVX2, AVX-512)
-// in translation units that must not include Eigen or any other header with inline functions
-// shared with generic code (see lane_math.h). So everything it reads and writes is here, in
-// plain doubles, built from a Plant by generic code (objectives/batch_metrics.cc).
+// The kernel is compiled once per target (scalar, AVX2, AVX-512) in translation units that must
+// not include Eigen or any other header with inline functions shared with generic code (see
+// lane_math.h). So everything it reads and writes is here, in plain doubles, built from a Plant
+// by generic code (core/lane_setup.h).
 //
 // Lanes are scenarios: lane j of a group holds one scenario, with its own leader kind and
 // parameters, ring radius, limits, disturbance and initial state. What a group shares (the
@@ -49,8 +49,6 @@ struct LaneScenario {
   // Initial state (InitialState) p, v, xi, x1, x2, and whether CheckState() stops it at t = 0.
   double x0[15];
   int initial_termination = 0;  // Termination as int (0: completed)
-  // Metrics: the settling band, m.
-  double tol = 0.0;
 };
 
 /// What every lane of a group shares.
@@ -79,25 +77,11 @@ struct GroupShared {
 using LaneCheckFn = int (*)(const GroupShared& shared, const double* x, const double* lp,
                             const double* lv);
 
-/// One lane's result: MetricsAccumulator's running totals and the SimStatus.
-struct LaneResult {
-  // SimStatus
-  int termination = 0;
-  long steps = 0;
+/// How one lane's run ended: SimStatus in plain data.
+struct LaneStatus {
+  int termination = 0;  // Termination as int (0: completed)
+  long steps = 0;       // the last observed sample (-1: none)
   double t_end = 0.0;
-  // MetricsAccumulator totals
-  long count = 0;
-  bool all_finite = true;
-  long last_outside = -1;
-  double final_error = 0.0;
-  double axial0 = 0.0, radial0 = 0.0;
-  double axial_excursion = 0.0, radial_excursion = 0.0;
-  long saturated = 0;
-  double prev_f2 = 0.0;
-  bool oscillating = false;
-  double f2_sum = 0.0;
-  double effort_sum = 0.0;
-  double peak_xi = 0.0;
 };
 
 }  // namespace ringtune
