@@ -45,6 +45,36 @@ endif()
 # The installed CLI runs too, and finds its plot script under share/ringtune.
 run(${prefix}/bin/ringtune --version)
 
+# No installed header holds the model's kernel, the SIMD lanes or the config visitors.
+foreach(h IN LISTS headers)
+  file(READ ${h} text)
+  if(text MATCHES "immintrin[.]h|vector_size|namespace lane|namespace internal|Visit[A-Z][A-Za-z]*Archive")
+    message(FATAL_ERROR "${h} exposes an internal: ${CMAKE_MATCH_0}")
+  endif()
+endforeach()
+
+# The bits do not depend on the user's flags: ringtune_bits, built once with the example's flags
+# and once with -O3 -march=native -ffp-contract=fast, recomputes what the installed CLI wrote.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/cpp -B ${WORK_DIR}/example-fast
+    -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
+    -Dringtune_DIR=${prefix}/lib/cmake/ringtune
+    "-DCMAKE_CXX_FLAGS=-O3 -march=native -ffp-contract=fast")
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/example-fast -j2 --target ringtune_bits)
+set(gains 3 1.5 0.4 2.5 0.8)
+foreach(name paper_sturn paper_case1_gradient paper_sturn_ff)
+  run(${prefix}/bin/ringtune simulate builtin:${name} --json ${WORK_DIR}/${name}.sim.json)
+  run(${prefix}/bin/ringtune evaluate builtin:${name} --gains mu1=3,mu2=1.5,k=0.4,k2=2.5,k3=0.8
+      --json ${WORK_DIR}/${name}.eval.json)
+  foreach(build example example-fast)
+    run(${WORK_DIR}/${build}/ringtune_bits builtin:${name} ${WORK_DIR}/${name}.sim.json
+        ${WORK_DIR}/${name}.eval.json ${gains})
+    message(STATUS "${build} ${name}: ${run_output}")
+    if(NOT run_output MATCHES "bits: 18 values identical")
+      message(FATAL_ERROR "${build} ${name}: ${run_output}")
+    endif()
+  endforeach()
+endforeach()
+
 # The Python package: installed under the prefix, importable from there (not the build tree),
 # and working.
 if(PYTHON)

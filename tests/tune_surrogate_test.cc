@@ -1,5 +1,5 @@
 // The refinement's surrogate: a cubic RBF with a linear tail.
-#include "ringtune/tune/surrogate.h"
+#include "tuner/tune/surrogate.h"
 
 #include <gtest/gtest.h>
 

@@ -10,3 +10,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(ringtune REQUIRED)
 add_executable(ringtune_example example.cc)
 target_link_libraries(ringtune_example PRIVATE ringtune::ringtune)
+# Compares its own Simulate() and Evaluate() results with the CLI's JSON, bit for bit: built with
+# any flags (say -O3 -march=native -ffp-contract=fast), it must still get the CLI's bits.
+add_executable(ringtune_bits bits.cc)
+target_link_libraries(ringtune_bits PRIVATE ringtune::ringtune nlohmann_json::nlohmann_json)

@@ -29,6 +29,7 @@ int Run(const SearchRunOptions& o) {
     CheckWritable(out, InputsOf(o.config), "--out");
   });
   TuneOptions options;
+  options.simd = o.simd;
   options.threads = ThreadsOf(o);
   options.distributor = CliDistributor();
   // Under MPI, rank 0 tells of the families it tunes itself (the others are replayed).
@@ -59,7 +60,7 @@ void AddCompareCommand(CLI::App* app, int* status) {
       "configured, then each tuned");
   AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-compare.json)",
                       "Evaluations per family (overrides tuner.budget)");
-  AddSimdOption(cmd);
+  AddSimdOption(cmd, &o->simd);
   cmd->callback([o, status]() { *status = Run(*o); });
 }
 

@@ -12,6 +12,7 @@
 
 #include "ringtune/config/config.h"
 #include "ringtune/config/json.h"
+#include "tuner/config/config_io.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/distributor.h"
 #include "ringtune/eval/scenarios.h"
@@ -77,6 +78,7 @@ Gains ParseGainsList(const std::string& text, const Gains& base) {
 namespace {
 
 struct EvaluateOptions {
+  SimdWidth simd = SimdWidth::kAuto;
   std::string config;
   std::string from_report;
   PointSelector selector;
@@ -196,7 +198,7 @@ int Run(const EvaluateOptions& o) {
   const Config config = CommandConfig("evaluate", o.config, o.from_report, o.sets, o.selector,
                                       !o.stdin_mode && o.gains.empty(), &inputs);
   const int threads = o.threads > 0 ? o.threads : DefaultThreads();
-  const Batch batch(config);
+  const Batch batch(config, o.simd);
   if (o.stdin_mode) return RunStdin(config, batch, threads);
 
   const Gains gains = o.gains.empty() ? config.gains : ParseGainsOption(o.gains, config.gains);
@@ -244,7 +246,7 @@ int RunScenarios(const ScenariosOptions& o) {
 void AddEvaluateCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<EvaluateOptions>();
   CLI::App* cmd = app->add_subcommand("evaluate", "Score gains over a config's scenario batch");
-  AddSimdOption(cmd);
+  AddSimdOption(cmd, &o->simd);
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (or use --from-report)");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--gains", o->gains,

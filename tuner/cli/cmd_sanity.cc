@@ -24,6 +24,7 @@ namespace ringtune {
 namespace {
 
 struct SanityOptions {
+  SimdWidth simd = SimdWidth::kAuto;
   std::string config = "builtin:ci_sanity";
   std::vector<std::string> sets;
   std::string out;
@@ -47,6 +48,7 @@ int Run(const SanityOptions& o) {
     }
   });
   TuneOptions options;
+  options.simd = o.simd;
   options.threads = o.threads > 0 ? o.threads : DefaultThreads();
   options.distributor = CliDistributor();
   const SanitySummary summary = Sanity(config, options);
@@ -100,7 +102,7 @@ int Run(const SanityOptions& o) {
 void AddSanityCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<SanityOptions>();
   CLI::App* cmd = app->add_subcommand("sanity", "A quick tuning run that passes or fails, for CI");
-  AddSimdOption(cmd);
+  AddSimdOption(cmd, &o->simd);
   cmd->add_option("CONFIG", o->config, "Config file, or builtin:NAME (default builtin:ci_sanity)");
   AddSetOption(cmd, &o->sets);
   cmd->add_option("--out", o->out, "Also write the Pareto report, with its \"sanity\" block, here");

@@ -19,6 +19,7 @@ namespace ringtune {
 namespace {
 
 struct SimulateOptions {
+  SimdWidth simd = SimdWidth::kAuto;  // accepted for uniformity: one scenario runs at width 1
   std::string config = "builtin:paper_case2_damped";
   bool config_given = false;
   std::string from_report;
@@ -140,7 +141,7 @@ int Run(const SimulateOptions& o) {
 void AddSimulateCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app->add_subcommand("simulate", "Simulate a config's base scenario (or --scenario)");
-  AddSimdOption(cmd);
+  AddSimdOption(cmd, &o->simd);
   cmd->add_option("CONFIG", o->config,
                   "Config file, or builtin:NAME (default: builtin:paper_case2_damped)")
       ->each([o](const std::string&) { o->config_given = true; });

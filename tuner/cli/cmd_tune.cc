@@ -204,6 +204,7 @@ int Run(const TuneCommandOptions& o) {
 
   Progress progress(config.tuner.progress_every);
   TuneOptions options;
+  options.simd = o.simd;
   options.threads = threads;
   options.journal = journal.get();
   options.stop = StopToken(&g_stop);
@@ -284,7 +285,7 @@ void AddTuneCommand(CLI::App* app, int* status) {
   AddSearchRunOptions(cmd, o.get(), "Report path (default results/<config>-<UTC time>.json)",
                       "Total evaluations (overrides tuner.budget)");
   AddDigitsOption(cmd, &o->digits);
-  AddSimdOption(cmd);
+  AddSimdOption(cmd, &o->simd);
   cmd->add_flag("--resume", o->resume, "Replay FILE.journal and continue an interrupted run");
   cmd->add_flag("--force", o->force,
                 "Start over even if FILE.journal holds an earlier run (it is replaced)");

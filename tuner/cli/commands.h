@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "ringtune/objectives/batch_metrics.h"
 #include "ringtune/objectives/metrics.h"
 
 namespace ringtune {
@@ -61,13 +62,14 @@ inline void AddDigitsOption(CLI::App* cmd, int* digits) {
 
 /// `--simd auto|scalar|avx2|avx512` (tuner/cli/simd_option.cc): sets the width of every scenario
 /// batch; a width the CPU lacks is refused with the widths it has.
-void AddSimdOption(CLI::App* cmd);
+void AddSimdOption(CLI::App* cmd, SimdWidth* out);
 
 void AddSimulateCommand(CLI::App* app, int* status);
 void AddPickCommand(CLI::App* app, int* status);
 void AddConfigCommand(CLI::App* app, int* status);
 /// The options tune and compare share.
 struct SearchRunOptions {
+  SimdWidth simd = SimdWidth::kAuto;  ///< --simd
   std::string config = "builtin:paper_tune";
   std::vector<std::string> sets;
   std::string out;

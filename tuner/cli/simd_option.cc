@@ -1,5 +1,5 @@
 // --simd auto|scalar|avx2|avx512: the SIMD width of every scenario batch the command runs
-// (SetDefaultSimdWidth). Results are the same bits at every width, so the choice is not
+// (Batch::set_simd, TuneOptions::simd). Results are the same bits at every width, so the choice is not
 // written to any report; asking for a width the CPU lacks is a usage error naming it.
 #include <string>
 
@@ -8,7 +8,7 @@
 
 namespace ringtune {
 
-void AddSimdOption(CLI::App* cmd) {
+void AddSimdOption(CLI::App* cmd, SimdWidth* out) {
   const CLI::Validator width(
       [](std::string& value) -> std::string {
         SimdWidth w;
@@ -21,10 +21,10 @@ void AddSimdOption(CLI::App* cmd) {
       "WIDTH");
   cmd->add_option_function<std::string>(
          "--simd",
-         [](const std::string& value) {
+         [out](const std::string& value) {
            SimdWidth w = SimdWidth::kAuto;
            ParseSimdWidth(value, &w);
-           SetDefaultSimdWidth(w);
+           *out = w;
          },
          "SIMD width of the scenario batches: auto (default: the widest this CPU has), scalar, "
          "avx2, avx512; results are identical at every width")

@@ -1,4 +1,4 @@
-#include "ringtune/config/config_io.h"
+#include "tuner/config/config_io.h"
 
 #include "ringtune/config/json.h"
 

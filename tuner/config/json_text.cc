@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-#include "ringtune/config/config_io.h"
+#include "tuner/config/config_io.h"
 #include "ringtune/config/json.h"
 
 namespace ringtune {

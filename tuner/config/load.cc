@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "ringtune/config/config.h"
-#include "ringtune/config/config_io.h"
+#include "tuner/config/config_io.h"
 #include "tuner/config/json_text.h"
 #include "tuner/config/sections.h"
 

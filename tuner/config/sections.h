@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ringtune/config/config.h"
-#include "ringtune/config/config_io.h"
+#include "tuner/config/config_io.h"
 
 namespace ringtune {
 

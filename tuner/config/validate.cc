@@ -8,7 +8,7 @@
 #include <string>
 
 #include "ringtune/config/config.h"
-#include "ringtune/config/config_io.h"
+#include "tuner/config/config_io.h"
 #include "tuner/config/sections.h"
 
 namespace ringtune {

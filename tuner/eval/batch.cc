@@ -111,8 +111,8 @@ const Batch::ForcingEntry* Batch::Forcing(SimdWidth width, size_t first, size_t 
   return cache.entries.back().get();
 }
 
-Batch::Batch(const Config& config)
-    : specs_(ResolveScenarios(config)), forcing_(std::make_shared<ForcingCache>()) {
+Batch::Batch(const Config& config, SimdWidth simd)
+    : specs_(ResolveScenarios(config)), simd_(simd), forcing_(std::make_shared<ForcingCache>()) {
   plants_.reserve(specs_.size());
   settings_.reserve(specs_.size());
   for (const ScenarioSpec& s : specs_) {
@@ -149,7 +149,7 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
     // in that order, lane j of group g = the slice's (g * W + j)-th. The grouping does not
     // depend on the thread count, and each group writes only its scenarios' out[]. (A lane's
     // Metrics do not depend on the group either: any grouping gives the same bits.)
-    const SimdWidth width = ResolveSimdWidth(simd_ != SimdWidth::kAuto ? simd_ : DefaultSimdWidth());
+    const SimdWidth width = ResolveSimdWidth(simd_);
     const long w = SimdLanes(width);
     const size_t* order = order_.data();
     std::vector<size_t> slice;
@@ -274,14 +274,6 @@ std::vector<Evaluation> EvaluateEach(const Batch& batch, const AggregationSpec& 
   }
   return out;
 }
-
-namespace {
-std::atomic<int> g_default_simd{static_cast<int>(SimdWidth::kAuto)};
-}  // namespace
-
-void SetDefaultSimdWidth(SimdWidth w) { g_default_simd.store(static_cast<int>(w)); }
-
-SimdWidth DefaultSimdWidth() { return static_cast<SimdWidth>(g_default_simd.load()); }
 
 int DefaultThreads() {
   // The cores, not omp_get_max_threads(): OMP_NUM_THREADS does not choose ringtune's thread

@@ -136,7 +136,7 @@ CompareSummary Compare(
     any_feedforward = any_feedforward || IsFeedForwardFamily(f);
   }
   for (size_t k = 0; k < n; ++k) {
-    const Batch batch(family_configs[k]);
+    const Batch batch(family_configs[k], options.simd);
     s.scenarios = static_cast<long>(batch.size());
     const Gains& g = IsGradientFamily(s.families[k].family) ? config.compare.gradient
                                                              : config.compare.damped;
@@ -157,7 +157,7 @@ CompareSummary Compare(
   std::vector<double> paper_scales;
   if (any_feedforward) {
     const Config paper = FamilyConfig(config, CompareFamily::kDamped);
-    const Batch batch(paper);
+    const Batch batch(paper, options.simd);
     Evaluation b = EvaluateOn(options.distributor, batch, paper.aggregation, paper.tuner.baseline,
                               s.threads);
     Scoring scoring(paper.tuner);

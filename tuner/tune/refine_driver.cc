@@ -53,7 +53,7 @@
 
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/tune/drivers.h"
-#include "ringtune/tune/surrogate.h"
+#include "tuner/tune/surrogate.h"
 
 namespace ringtune {
 

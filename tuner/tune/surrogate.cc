@@ -1,4 +1,4 @@
-#include "ringtune/tune/surrogate.h"
+#include "tuner/tune/surrogate.h"
 
 #include <algorithm>
 #include <cmath>

@@ -391,7 +391,7 @@ TuneSummary Summarize(const TuningProblem& p, const TuneOutcome& outcome, int th
 
 TuneSummary Tune(const Config& config, const TuneOptions& options) {
   const int threads = options.threads > 0 ? options.threads : DefaultThreads();
-  const Batch batch(config);
+  const Batch batch(config, options.simd);
   const auto t0 = std::chrono::steady_clock::now();
   TuningProblem problem(config, batch, threads, options.journal, options.distributor);
   if (!options.scales.empty()) problem.SetScales(options.scales);

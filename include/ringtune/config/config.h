@@ -6,7 +6,7 @@
 //
 // Loading order: read the file (or an embedded config, "builtin:NAME"), parse the JSON, apply
 // every --set override to the JSON document, then map it to the structs through the section
-// visitors of config_io.h, which check types and ranges and reject unknown keys, and finally
+// visitors (tuner/config/config_io.h), which check types and ranges and reject unknown keys, and finally
 // check the rules that span several fields. Every failure is a ConfigError whose text names
 // the JSON path, the value and the rule.
 #pragma once
@@ -20,9 +20,20 @@
 #include "ringtune/core/model.h"
 #include "ringtune/objectives/aggregate.h"
 #include "ringtune/objectives/metrics.h"
-#include "ringtune/config/config_io.h"
 
 namespace ringtune {
+
+/// A closed interval [lo, hi] to draw from; a fixed value has lo == hi.
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+  double Lerp(double u) const { return lo == hi ? lo : lo + (hi - lo) * u; }
+};
+/// A per-axis interval.
+struct Range3 {
+  Vec3 lo = Vec3::Zero();
+  Vec3 hi = Vec3::Zero();
+};
 
 /// The follower's initial condition as the user writes it: an inertial position or an offset
 /// in the leader frame (exactly one), a speed and a heading error relative to the leader.

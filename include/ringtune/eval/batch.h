@@ -23,14 +23,15 @@ namespace ringtune {
 
 class Batch {
  public:
-  explicit Batch(const Config& config);
+  /// simd: the width of set_simd().
+  explicit Batch(const Config& config, SimdWidth simd = SimdWidth::kAuto);
 
   size_t size() const { return plants_.size(); }
   const std::vector<ScenarioSpec>& scenarios() const { return specs_; }
   const Plant& plant(size_t i) const { return plants_[i]; }
   const MetricSettings& metric_settings(size_t i) const { return settings_[i]; }
 
-  /// The SIMD width Run() uses: kAuto (the default) takes DefaultSimdWidth(). Scenarios run in
+  /// The SIMD width Run() uses: kAuto (the default) is the widest the CPU has. Scenarios run in
   /// groups of SimdLanes() lanes, in lane_order(): lane j of group g holds the (g * W + j)-th
   /// scenario of the run (or slice) in that order; a group is the unit of OpenMP work. The
   /// Metrics are the same bits at every width, thread count and grouping.
@@ -93,11 +94,6 @@ class Batch {
   SimdWidth simd_ = SimdWidth::kAuto;
   std::shared_ptr<ForcingCache> forcing_;
 };
-
-/// The width of every Batch left at kAuto (the CLI's --simd). Default kAuto: the widest the CPU
-/// has. @pre SimdWidthSupported(w). Results do not depend on it.
-void SetDefaultSimdWidth(SimdWidth w);
-SimdWidth DefaultSimdWidth();
 
 /// One gains vector scored over a batch: the one in-memory shape of an evaluation, from the
 /// batch loop to a tuning problem's archive and the report. Evaluate() fills the batch part;

@@ -36,6 +36,9 @@ struct TuneOptions {
   /// evaluation is shared out over the ranks (ringtune/eval/distributor.h); the summary is the
   /// same on every rank and, but for wall_time_s and ranks, the same as without.
   Distributor* distributor = nullptr;
+  /// The SIMD width of the scenario batches (Batch::set_simd); the results are the same bits at
+  /// every width.
+  SimdWidth simd = SimdWidth::kAuto;
 };
 
 /// What the drivers did on a problem.

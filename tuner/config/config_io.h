@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ringtune/config/errors.h"
+#include "ringtune/config/config.h"
 #include "ringtune/core/types.h"
 
 namespace ringtune {
@@ -49,18 +50,6 @@ struct Rule {
 
  private:
   static double kHuge() { return std::numeric_limits<double>::max(); }
-};
-
-/// A closed interval [lo, hi] to draw from; a fixed value has lo == hi.
-struct Range {
-  double lo = 0.0;
-  double hi = 0.0;
-  double Lerp(double u) const { return lo == hi ? lo : lo + (hi - lo) * u; }
-};
-/// A per-axis interval.
-struct Range3 {
-  Vec3 lo = Vec3::Zero();
-  Vec3 hi = Vec3::Zero();
 };
 
 /// Formats a JSON value for a message: numbers shortest round-trip, strings quoted.
