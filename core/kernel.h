@@ -268,20 +268,14 @@ void SimulateLanesT(const GroupShared& s, const LaneConst<V>& c, const LaneScena
   }
 }
 
-template <class V, bool kGeneral, class Observer>
-void SimulateLanesF(const GroupShared& s, const LaneConst<V>& c, const LaneScenario* const* lanes,
-                    int count, LaneCheckFn check, const double* forcing, Observer& obs,
-                    LaneStatus* result) {
-  const int fields = forcing != nullptr ? ForcingFields<V>(s, c) : 0;
-  if (fields == kForcingFull) {
-    TabulatedForcing<V, true> f(c, forcing);
-    SimulateLanesT<V, kGeneral>(s, c, lanes, count, check, f, obs, result);
-  } else if (fields == kForcingWind) {
-    TabulatedForcing<V, false> f(c, forcing);
-    SimulateLanesT<V, kGeneral>(s, c, lanes, count, check, f, obs, result);
+/// SimulateLanesT() with the group's choice of the general or the paper's loop.
+template <class V, class Forcing, class Observer>
+void SimulateWith(const GroupShared& s, const LaneConst<V>& c, const LaneScenario* const* lanes,
+                  int count, LaneCheckFn check, Forcing& f, Observer& obs, LaneStatus* result) {
+  if (s.leader_frame || s.sign_switching || s.limits) {
+    SimulateLanesT<V, true>(s, c, lanes, count, check, f, obs, result);
   } else {
-    ComputedForcing<V> f(c);
-    SimulateLanesT<V, kGeneral>(s, c, lanes, count, check, f, obs, result);
+    SimulateLanesT<V, false>(s, c, lanes, count, check, f, obs, result);
   }
 }
 
@@ -292,11 +286,16 @@ void SimulateLanes(const GroupShared& s, const LaneScenario* const* lanes, int c
                    LaneCheckFn check, const double* forcing, Observer& obs, LaneStatus* result) {
   LaneConst<V> c{};  // value-initialised: else GCC 12 warns -Wmaybe-uninitialized (falsely)
   BuildConst<V>(lanes, count, &c);
-  const bool general = s.leader_frame || s.sign_switching || s.limits;
-  if (general) {
-    SimulateLanesF<V, true>(s, c, lanes, count, check, forcing, obs, result);
+  const int fields = forcing != nullptr ? ForcingFields<V>(s, c) : 0;
+  if (fields == kForcingFull) {
+    TabulatedForcing<V, true> f(c, forcing);
+    SimulateWith<V>(s, c, lanes, count, check, f, obs, result);
+  } else if (fields == kForcingWind) {
+    TabulatedForcing<V, false> f(c, forcing);
+    SimulateWith<V>(s, c, lanes, count, check, f, obs, result);
   } else {
-    SimulateLanesF<V, false>(s, c, lanes, count, check, forcing, obs, result);
+    ComputedForcing<V> f(c);
+    SimulateWith<V>(s, c, lanes, count, check, f, obs, result);
   }
 }
 
@@ -308,11 +307,7 @@ void SimulateLanesComputed(const GroupShared& s, const LaneScenario* const* lane
   LaneConst<V> c{};
   BuildConst<V>(lanes, count, &c);
   ComputedForcing<V> f(c);
-  if (s.leader_frame || s.sign_switching || s.limits) {
-    SimulateLanesT<V, true>(s, c, lanes, count, check, f, obs, result);
-  } else {
-    SimulateLanesT<V, false>(s, c, lanes, count, check, f, obs, result);
-  }
+  SimulateWith<V>(s, c, lanes, count, check, f, obs, result);
 }
 
 /// The size (doubles) of the group's forcing table, 0 if nothing is tabulated for it.

@@ -7,15 +7,39 @@
 namespace ringtune {
 namespace internal {
 
+void ToArray(const State& x, double* a) {
+  ToArray(x.p, a);
+  ToArray(x.v, a + 3);
+  ToArray(x.xi, a + 6);
+  ToArray(x.x1, a + 9);
+  ToArray(x.x2, a + 12);
+}
+
+State ToState(const double* a) {
+  State x;
+  x.p = ToVec3(a), x.v = ToVec3(a + 3), x.xi = ToVec3(a + 6), x.x1 = ToVec3(a + 9);
+  x.x2 = ToVec3(a + 12);
+  return x;
+}
+
+void ToArray(const Mat3& R, double* a) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a[3 * r + c] = R(r, c);
+}
+
+Mat3 ToMat3(const double* a) {
+  Mat3 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = a[3 * r + c];
+  return R;
+}
+
 void FillLaneLeader(const LeaderModel& lm, LaneScenario* l) {
   const LeaderParams& lp = lm.params();
   l->kind = lp.kind == LeaderKind::kStraight ? 0 : (lp.kind == LeaderKind::kSturn ? 1 : 2);
-  for (int i = 0; i < 3; ++i) {
-    l->pos[i] = lp.position[i];
-    l->v0[i] = lm.velocity0()[i];
-  }
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) l->R0[3 * r + c] = lm.rotation0()(r, c);
+  ToArray(lp.position, l->pos);
+  ToArray(lm.velocity0(), l->v0);
+  ToArray(lm.rotation0(), l->R0);
   l->speed = lp.speed;
   l->chi0 = lp.chi0;
   l->cg0 = lm.cos_gamma0();
@@ -48,13 +72,7 @@ void FillLaneForcing(const Plant& p, LaneScenario* l) {
 void FillLane(const Plant& p, const Gains& gains, LaneScenario* l) {
   FillLaneForcing(p, l);
   const State x0 = InitialState(p, gains);
-  for (int i = 0; i < 3; ++i) {
-    l->x0[i] = x0.p[i];
-    l->x0[3 + i] = x0.v[i];
-    l->x0[6 + i] = x0.xi[i];
-    l->x0[9 + i] = x0.x1[i];
-    l->x0[12 + i] = x0.x2[i];
-  }
+  ToArray(x0, l->x0);
   l->initial_termination = static_cast<int>(CheckState(p.sim, p.leader.Eval(0.0), x0));
 }
 
@@ -111,18 +129,10 @@ int CheckLane(const GroupShared& s, const double* x, const double* lp, const dou
   sim.max_distance = s.max_distance;
   sim.max_speed = s.max_speed;
   sim.max_internal = s.max_internal;
-  State st;
-  for (int i = 0; i < 3; ++i) {
-    st.p[i] = x[i];
-    st.v[i] = x[3 + i];
-    st.xi[i] = x[6 + i];
-    st.x1[i] = x[9 + i];
-    st.x2[i] = x[12 + i];
-  }
   LeaderState l;
-  l.p = Vec3(lp[0], lp[1], lp[2]);
-  l.v = Vec3(lv[0], lv[1], lv[2]);
-  return static_cast<int>(CheckState(sim, l, st));
+  l.p = ToVec3(lp);
+  l.v = ToVec3(lv);
+  return static_cast<int>(CheckState(sim, l, ToState(x)));
 }
 
 }  // namespace internal

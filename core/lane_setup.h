@@ -9,6 +9,16 @@
 namespace ringtune {
 namespace internal {
 
+// Between core's types and the kernel's plain arrays (copies only, no arithmetic).
+inline void ToArray(const Vec3& v, double* a) { a[0] = v[0], a[1] = v[1], a[2] = v[2]; }
+inline Vec3 ToVec3(const double* a) { return Vec3(a[0], a[1], a[2]); }
+/// p, v, xi, x1, x2 as 15 doubles, and back.
+void ToArray(const State& x, double* a);
+State ToState(const double* a);
+/// R row-major, and back.
+void ToArray(const Mat3& R, double* a);
+Mat3 ToMat3(const double* a);
+
 /// The leader's constants of a lane.
 void FillLaneLeader(const LeaderModel& leader, LaneScenario* lane);
 

@@ -73,13 +73,8 @@ LeaderState LeaderModel::Eval(double t) const {
   lane::LeaderLanes<double> L;
   lane::EvalLeader<double>(c, t, &L);
   LeaderState s;
-  for (int i = 0; i < 3; ++i) {
-    s.p[i] = L.p[i];
-    s.v[i] = L.v[i];
-    s.a[i] = L.a[i];
-  }
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) s.R(r, col) = L.R[3 * r + col];
+  s.p = internal::ToVec3(L.p), s.v = internal::ToVec3(L.v), s.a = internal::ToVec3(L.a);
+  s.R = internal::ToMat3(L.R);
   s.gamma = params_.kind == LeaderKind::kSturn ? 0.0 : params_.gamma0;
   s.chi = L.chi;
   s.omega = Vec3(0.0, 0.0, L.wz);

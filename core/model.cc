@@ -20,7 +20,7 @@ Vec3 Disturbance::Eval(double t) const {
   }
   double w[3];
   lane::EvalWind<double>(c, t, w);
-  return Vec3(w[0], w[1], w[2]);
+  return internal::ToVec3(w);
 }
 
 Exogenous EvalExogenous(const Plant& plant, double t) {
@@ -38,41 +38,28 @@ void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex, const 
   c.all_straight = false;  // R c^L from ex.leader.R, whatever the leader's kind
   GroupShared s;
   internal::FillShared(plant, g, &s);
+  using internal::ToArray;
+  using internal::ToVec3;
   lane::LeaderLanes<double> l;
-  for (int i = 0; i < 3; ++i) {
-    l.p[i] = ex.leader.p[i];
-    l.v[i] = ex.leader.v[i];
-    l.a[i] = ex.leader.a[i];
-  }
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) l.R[3 * r + col] = ex.leader.R(r, col);
+  ToArray(ex.leader.p, l.p);
+  ToArray(ex.leader.v, l.v);
+  ToArray(ex.leader.a, l.a);
+  ToArray(ex.leader.R, l.R);
   l.wz = ex.leader.omega[2];
   l.chi = ex.leader.chi;
-  const double w[3] = {ex.w[0], ex.w[1], ex.w[2]};
-  double xs[15], d[15];
-  for (int i = 0; i < 3; ++i) {
-    xs[i] = x.p[i];
-    xs[3 + i] = x.v[i];
-    xs[6 + i] = x.xi[i];
-    xs[9 + i] = x.x1[i];
-    xs[12 + i] = x.x2[i];
-  }
+  double w[3], xs[15], d[15];
+  ToArray(ex.w, w);
+  ToArray(x, xs);
   lane::SampleLanes<double> o;
   lane::LaneDerivatives<double, true, true>(s, c, l, w, xs, d, &o);
-  for (int i = 0; i < 3; ++i) {
-    dx->p[i] = d[i];
-    dx->v[i] = d[3 + i];
-    dx->xi[i] = d[6 + i];
-    dx->x1[i] = d[9 + i];
-    dx->x2[i] = d[12 + i];
-  }
-  out->ring.q = Vec3(o.q[0], o.q[1], o.q[2]);
+  *dx = internal::ToState(d);
+  out->ring.q = ToVec3(o.q);
   out->ring.f1 = o.f1;
   out->ring.f2 = o.f2;
-  out->vref = Vec3(o.vref[0], o.vref[1], o.vref[2]);
-  out->s = Vec3(o.s[0], o.s[1], o.s[2]);
-  out->ud = Vec3(o.ud[0], o.ud[1], o.ud[2]);
-  out->u = Vec3(o.u[0], o.u[1], o.u[2]);
+  out->vref = ToVec3(o.vref);
+  out->s = ToVec3(o.s);
+  out->ud = ToVec3(o.ud);
+  out->u = ToVec3(o.u);
 }
 
 Vec3 ReferenceAt(const Plant& plant, const Gains& g, const LeaderState& l, const Vec3& p_f,

@@ -4,23 +4,18 @@
 #include <limits>
 
 #include "core/kernel_model.h"
+#include "core/lane_setup.h"
 
 namespace ringtune {
-namespace {
 
-void RowMajor(const Mat3& R, double out[9]) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out[3 * r + c] = R(r, c);
-}
-
-}  // namespace
+using internal::ToArray;
+using internal::ToVec3;
 
 RingResidual EvalRing(const RingParams& ring, const Mat3& R, const Vec3& p_d) {
-  double r9[9];
-  RowMajor(R, r9);
-  const double pd[3] = {p_d[0], p_d[1], p_d[2]};
-  const double center[3] = {ring.center[0], ring.center[1], ring.center[2]};
-  double q[3];
+  double r9[9], pd[3], center[3], q[3];
+  ToArray(R, r9);
+  ToArray(p_d, pd);
+  ToArray(ring.center, center);
   if (ring.frame == RingFrame::kInertial) {
     double rc[3];
     for (int i = 0; i < 3; ++i) rc[i] = lane::RotatedCentre<double>(r9, center, i);
@@ -29,7 +24,7 @@ RingResidual EvalRing(const RingParams& ring, const Mat3& R, const Vec3& p_d) {
     lane::RingOffsetLeader<double>(r9, pd, center, q);
   }
   RingResidual r;
-  r.q = Vec3(q[0], q[1], q[2]);
+  r.q = ToVec3(q);
   lane::RingResiduals<double>(q, ring.radius * ring.radius, &r.f1, &r.f2);
   return r;
 }
@@ -43,39 +38,39 @@ Mat23 RingJacobian(const RingParams& ring, const Mat3& R, const RingResidual& r)
 }
 
 double RingError(const RingParams& ring, const Vec3& q) {
-  const double qa[3] = {q[0], q[1], q[2]};
-  double radial, e;
+  double qa[3], radial, e;
+  ToArray(q, qa);
   lane::RingChannels<double>(qa, ring.radius, &radial, &e);
   return e;
 }
 
 Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingResidual& r, double mu1,
                        double mu2, double vref_max) {
-  const double q[3] = {r.q[0], r.q[1], r.q[2]};
-  double v[3];
+  double q[3], v[3];
+  ToArray(r.q, q);
   lane::ReferenceInRing<double>(q, r.f1, r.f2, mu1, mu2, v);
   if (ring.frame == RingFrame::kLeader) {
     double r9[9];
-    RowMajor(R, r9);
+    ToArray(R, r9);
     const double vq[3] = {v[0], v[1], v[2]};
     for (int i = 0; i < 3; ++i) v[i] = lane::RotatedRow<double>(r9, vq, i);
   }
   if (vref_max < std::numeric_limits<double>::infinity()) lane::CapNorm<double>(v, vref_max);
-  return Vec3(v[0], v[1], v[2]);
+  return ToVec3(v);
 }
 
 Vec3 RingFeedForward(const RingParams& ring, const Mat3& R, const Vec3& omega, const Vec3& p_d) {
-  const double w[3] = {omega[0], omega[1], omega[2]};
-  double b[3] = {p_d[0], p_d[1], p_d[2]};
+  double w[3], b[3], ff[3];
+  ToArray(omega, w);
+  ToArray(p_d, b);
   if (ring.frame == RingFrame::kInertial) {
-    double r9[9];
-    RowMajor(R, r9);
-    const double center[3] = {ring.center[0], ring.center[1], ring.center[2]};
+    double r9[9], center[3];
+    ToArray(R, r9);
+    ToArray(ring.center, center);
     for (int i = 0; i < 3; ++i) b[i] = lane::RotatedCentre<double>(r9, center, i);
   }
-  double ff[3];
   lane::Cross<double>(w, b, ff);
-  return Vec3(ff[0], ff[1], ff[2]);
+  return ToVec3(ff);
 }
 
 }  // namespace ringtune

@@ -21,33 +21,18 @@ class SampleForwarder {
                                                                : plant.leader.params().gamma0) {}
 
   void Observe(long k, const lane::SampleLanes<double>& s, const lane::LeaderLanes<double>& L) {
+    using internal::ToVec3;
     LeaderState l;
-    for (int i = 0; i < 3; ++i) {
-      l.p[i] = L.p[i];
-      l.v[i] = L.v[i];
-      l.a[i] = L.a[i];
-    }
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) l.R(r, c) = L.R[3 * r + c];
+    l.p = ToVec3(L.p), l.v = ToVec3(L.v), l.a = ToVec3(L.a), l.R = internal::ToMat3(L.R);
     l.gamma = gamma_;
     l.chi = L.chi;
     l.omega = Vec3(0.0, 0.0, L.wz);
-    State x;
-    for (int i = 0; i < 3; ++i) {
-      x.p[i] = s.x[i];
-      x.v[i] = s.x[3 + i];
-      x.xi[i] = s.x[6 + i];
-      x.x1[i] = s.x[9 + i];
-      x.x2[i] = s.x[12 + i];
-    }
+    const State x = internal::ToState(s.x);
     Outputs out;
-    out.ring.q = Vec3(s.q[0], s.q[1], s.q[2]);
+    out.ring.q = ToVec3(s.q);
     out.ring.f1 = s.f1;
     out.ring.f2 = s.f2;
-    out.vref = Vec3(s.vref[0], s.vref[1], s.vref[2]);
-    out.s = Vec3(s.s[0], s.s[1], s.s[2]);
-    out.ud = Vec3(s.ud[0], s.ud[1], s.ud[2]);
-    out.u = Vec3(s.u[0], s.u[1], s.u[2]);
+    out.vref = ToVec3(s.vref), out.s = ToVec3(s.s), out.ud = ToVec3(s.ud), out.u = ToVec3(s.u);
     double radial, e;
     lane::RingChannels<double>(s.q, radius_, &radial, &e);
     sink_(Sample{k, static_cast<double>(k) * dt_, l, x, out, e});

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/lane_setup.h"
 #include "objectives/lane_metrics.h"
 
 namespace ringtune {
@@ -53,12 +54,11 @@ void MetricsAccumulator::Reset() {
 }
 
 MetricSample ToMetricSample(const Sample& s, const RingParams& ring) {
-  const Vec3& q = s.out.ring.q;
-  const double qa[3] = {q[0], q[1], q[2]};
+  double qa[3], e;
+  internal::ToArray(s.out.ring.q, qa);
   MetricSample m;
   m.k = s.k;
-  m.axial = q.x();
-  double e;
+  m.axial = qa[0];
   lane::RingChannels<double>(qa, ring.radius, &m.radial, &e);
   m.f2 = s.out.ring.f2;
   m.ring_error = s.ring_error;
@@ -73,10 +73,11 @@ void MetricsAccumulator::Add(const MetricSample& s) {
   const long n = settings_.steps;
   assert(s.k == k && "samples must arrive as k = 0, 1, ..., N");
   if (s.k != k || k > n) stream_ok_ = false;
-  const double ubar[3] = {settings_.ubar[0], settings_.ubar[1], settings_.ubar[2]};
-  const double ud[3] = {s.ud[0], s.ud[1], s.ud[2]};
-  const double u[3] = {s.u[0], s.u[1], s.u[2]};
-  const double xi[3] = {s.xi[0], s.xi[1], s.xi[2]};
+  double ubar[3], ud[3], u[3], xi[3];
+  internal::ToArray(settings_.ubar, ubar);
+  internal::ToArray(s.ud, ud);
+  internal::ToArray(s.u, u);
+  internal::ToArray(s.xi, xi);
   lane::Accumulate<double>(&totals_, k, n, settings_.tol, ubar, s.axial, s.radial, s.f2,
                            s.ring_error, ud, u, xi);
   ++count_;

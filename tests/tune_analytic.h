@@ -6,9 +6,13 @@
 // The baseline (10, 2) scores 11, so the scalarised value is f/11 * (1 + rho).
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
+#include "ringtune/config/config.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/objectives/metrics.h"
 
@@ -49,6 +53,26 @@ Evaluation Quadratic(const Gains& g, bool want_residuals) {
   e.settled = 1;
   if (want_residuals) e.residuals = {a, b};
   return e;
+}
+
+/// Quadratic() as a TuningProblem evaluator that counts its calls in *calls, and those that ask
+/// for residuals in *residual_calls (if given).
+inline auto CountingQuadratic(long* calls, long* residual_calls = nullptr) {
+  return [calls, residual_calls](const Gains& g, bool want) {
+    ++*calls;
+    if (want && residual_calls != nullptr) ++*residual_calls;
+    return Quadratic(g, want);
+  };
+}
+
+/// The gains' bit patterns in registry order: equal iff the gains are the same doubles.
+inline std::vector<std::uint64_t> BitsOf(const Gains& g) {
+  std::vector<std::uint64_t> b(kNumGains);
+  for (int i = 0; i < kNumGains; ++i) {
+    const double x = GainAt(g, i);
+    std::memcpy(&b[i], &x, sizeof x);
+  }
+  return b;
 }
 
 }  // namespace

@@ -123,11 +123,7 @@ TEST(TunerDriversCeres, ConvergesToTheLeastSquaresMinimum) {
   long calls = 0, residual_calls = 0;
   TuningProblem problem(
       config,
-      [&](const Gains& g, bool want) {
-        ++calls;
-        if (want) ++residual_calls;
-        return Quadratic(g, want);
-      },
+      CountingQuadratic(&calls, &residual_calls),
       2, 1, nullptr);
   Gains start = problem.space().base();
   start.mu1 = 15.0;
@@ -291,10 +287,7 @@ TEST(TunerDriversBudget, EvaluationsNeverExceedTheBudget) {
   long calls = 0;
   TuningProblem problem(
       config,
-      [&](const Gains& g, bool want) {
-        ++calls;
-        return Quadratic(g, want);
-      },
+      CountingQuadratic(&calls),
       2, 1, nullptr);
   const DriverResult result = RunNlopt(&problem, 1000);  // > tuner.budget
   const std::vector<RunSummary>& runs = result.runs;

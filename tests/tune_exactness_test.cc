@@ -20,16 +20,7 @@
 namespace ringtune {
 namespace {
 
-using Bits = std::vector<std::uint64_t>;
-
-Bits BitsOf(const Gains& g) {
-  Bits b(kNumGains);
-  for (int i = 0; i < kNumGains; ++i) {
-    const double x = GainAt(g, i);
-    std::memcpy(&b[i], &x, sizeof x);
-  }
-  return b;
-}
+using Bits = std::vector<std::uint64_t>;  // BitsOf() (tune_analytic.h)
 
 /// mu1 on a log scale over [1e-6, 100] (exp(log(100)) rounds past 100), k2 linear.
 Config LogBoundsConfig(long budget, const std::string& drivers = R"(["nlopt"])",
@@ -85,10 +76,7 @@ TEST(TuneExactness, EvaluationZeroIsTheBaselinesBitsAndCostsNoSimulation) {
   long calls = 0;
   TuningProblem problem(
       config,
-      [&](const Gains& g, bool want) {
-        ++calls;
-        return Quadratic(g, want);
-      },
+      CountingQuadratic(&calls),
       2, 1, nullptr);
   ASSERT_TRUE(problem.baseline_in_space());
   const TuneOutcome out = RunTune(&problem);
@@ -125,11 +113,7 @@ TEST(TuneExactness, BudgetNIsNDistinctGainVectorsWithCeresToo) {
     long calls = 0, residual_calls = 0;
     TuningProblem problem(
         config,
-        [&](const Gains& g, bool want) {
-          ++calls;
-          residual_calls += want ? 1 : 0;
-          return Quadratic(g, want);
-        },
+        CountingQuadratic(&calls, &residual_calls),
         2, 1, nullptr);
     const TuneOutcome out = RunTune(&problem);
     EXPECT_EQ(problem.evaluations(), budget);
@@ -152,10 +136,7 @@ TEST(TuneExactness, AResidualRequestForAKnownPointIsNoEvaluation) {
   long calls = 0;
   TuningProblem problem(
       config,
-      [&](const Gains& g, bool want) {
-        ++calls;
-        return Quadratic(g, want);
-      },
+      CountingQuadratic(&calls),
       2, 1, nullptr);
   Gains g = problem.space().base();
   g.mu1 = 3.0;

@@ -22,16 +22,7 @@
 namespace ringtune {
 namespace {
 
-using Key = std::vector<std::uint64_t>;
-
-Key BitsOf(const Gains& g) {
-  Key k(kNumGains);
-  for (int i = 0; i < kNumGains; ++i) {
-    const double x = GainAt(g, i);
-    std::memcpy(&k[i], &x, sizeof x);
-  }
-  return k;
-}
+using Key = std::vector<std::uint64_t>;  // BitsOf() (tune_analytic.h)
 
 /// Two objectives over (mu1, k2): settling = mu1, overshoot = 1 - sqrt(mu1) + (k2 - 3)^2.
 Evaluation TwoObjectives(const Gains& g, bool) {

@@ -9,61 +9,13 @@
 //   const ringtune::SimStatus status = ringtune::Simulate(plant, gains, acc);
 //   const ringtune::Metrics m = acc.Finish(status);
 //
-// Definitions (e is the ring error, the distance to the nearest point of the ring, m):
-//
-//   settling_time          s     smallest t_k with e(t_j) <= tol for every j >= k. Streaming:
-//                                the index L of the last sample with e > tol is tracked, and
-//                                settling_time = (L + 1)*dt (0 if no sample left the band).
-//                                If e(T) > tol the run has not settled: settled = false and
-//                                settling_time = T + T*(e(T) - tol)/tol (the objective value,
-//                                continuous and growing with the final error).
-//   overshoot              m     max(overshoot_axial, overshoot_radial).
-//   overshoot_axial        m     channel c = q_x; with c0 = c(t_0) != 0 the excursion is
-//                                max(0, max_k(-sign(c0)*c(t_k))). A channel starting exactly
-//                                at 0 has overshoot 0 by definition: it has no "opposite side".
-//   overshoot_radial       m     the same for the channel c = rho - Rr, rho = sqrt(q_y^2+q_z^2).
-//   saturation_duration    s     dt * #{k < N : |ud_i(t_k)| > ubar_i for some axis i}. Strict:
-//                                |ud_i| == ubar_i is not saturated. The sample k = N is not
-//                                counted (it starts no step).
-//   f2_oscillation_energy  m^4 s 0 if no sample index c qualifies below; otherwise c is the
-//                                first index with f2(t_{c-1})*f2(t_c) < 0 or f2(t_c) = 0, and
-//                                the energy is dt * sum_{k=c}^{N-1} f2(t_k)^2. Read literally:
-//                                  - f2 touching zero without crossing starts the count at the
-//                                    first zero sample;
-//                                  - f2(t_0) = 0 gives c = 0 (k = 0 has no predecessor, so only
-//                                    the "= 0" clause can select it);
-//                                  - a first qualifying index c = N gives an empty sum, 0.
-//                                The product's sign is evaluated as a comparison of signs
-//                                (prev < 0 < cur or prev > 0 > cur), which is the product rule
-//                                in exact arithmetic and cannot be lost to underflow.
-//   final_ring_error       m     e(T).
-//   control_effort         m^2/s^3  dt * sum_{k=0}^{N-1} |u(t_k)|^2: the same left-rectangle
-//                                rule as the f2 energy (not a trapezoid).
-//   peak_xi                m/s   max over k = 0..N of max_i |xi_i(t_k)|.
-//
-// All sums are in index order, then multiplied by dt once, so a rerun is bit-identical.
-//
-// Divergence penalty. A run with status.diverged() (non-finite state, or a SimSettings bound
-// left; the accumulator saw samples 0..status.steps only), and equally a completed run whose
-// samples or metrics contain a non-finite value, or whose sample stream was not exactly
-// k = 0..N in order, gets these finite values, with diverged = true and settled = false:
-//
-//   | metric                | penalty value                                    |
-//   |-----------------------|--------------------------------------------------|
-//   | settling_time         | T + T*(max_distance - tol)/tol                   |
-//   | true_settling_time    | same as settling_time                            |
-//   | overshoot             | max_distance                                     |
-//   | overshoot_axial       | max_distance                                     |
-//   | overshoot_radial      | max_distance                                     |
-//   | saturation_duration   | T                                                |
-//   | f2_oscillation_energy | T * max_distance^4                               |
-//   | final_ring_error      | max_distance                                     |
-//   | control_effort        | T * |ubar|^2                                     |
-//   | peak_xi               | max_internal                                     |
-//
-// settling_time's penalty is the non-settled formula evaluated at e(T) = max_distance. Should a
-// penalty overflow (a huge configured bound), it is replaced by the largest finite double, so
-// no metric is ever NaN or infinite.
+// The definitions, their edge cases and the divergence penalties are those of docs/model.md
+// ("Metrics"), stated there once. In short: a run with status.diverged() (non-finite state, or
+// a SimSettings bound left; the accumulator saw samples 0..status.steps only), and equally a
+// completed run whose samples or metrics contain a non-finite value, or whose sample stream was
+// not exactly k = 0..N in order, gets finite penalty values with diverged = true and
+// settled = false, so no metric is ever NaN or infinite. All sums are in index order, then
+// multiplied by dt once, so a rerun is bit-identical.
 #pragma once
 
 #include <algorithm>
