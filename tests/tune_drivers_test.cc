@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <glog/logging.h>
 
+#include <nlopt.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -501,6 +502,15 @@ TEST(TunerDriversCeres, TheLibraryLeavesGlogToTheHost) {
   QuietCeresLogging();
   EXPECT_TRUE(google::IsGoogleLoggingInitialized());
   EXPECT_EQ(FLAGS_minloglevel, google::GLOG_FATAL);
+}
+
+// The config validates tuner.nlopt names against its own table (it does not link NLopt): the
+// table is the linked NLopt's, name for name and in its order.
+TEST(TunerDriversNlopt, TheConfigsAlgorithmTableIsTheLinkedNlopts) {
+  std::vector<std::string> linked;
+  for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
+    linked.push_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
+  EXPECT_EQ(NloptAlgorithmNames(), linked);
 }
 
 }  // namespace

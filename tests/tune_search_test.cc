@@ -447,11 +447,13 @@ TEST(TuneSearch, TheSurrogateScreenBreedsBetterPointsThanUnscreenedDraws) {
     const Config config = TwoObjectiveConfig(80, 7);
     TuningProblem problem(config, TwoObjectives, 2, 2, nullptr);
     RunDesign(&problem, 40);
-    RunRefine(&problem, 40, 0, draws);
+    SearchOptions options;
+    options.screen_draws = draws;
+    RunRefine(&problem, 40, 0, options);
     EXPECT_EQ(problem.evaluations(), 80);
     return problem.Hypervolume();
   };
-  const double screened = run(kRefineScreenDraws);
+  const double screened = run(SearchOptions().screen_draws);
   const double unscreened = run(1);
   std::printf("[measured] hypervolume after 40 design points + 40 bred: screened %.4f, "
               "unscreened %.4f\n", screened, unscreened);

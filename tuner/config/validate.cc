@@ -1,8 +1,6 @@
 // The rules that span several fields: one validation boundary per spec struct, in the way of
 // Ceres's Solver::Options::IsValid(std::string*). Load() runs them on every config after its
 // sections were read; Resolve() runs them again after a typed edit.
-#include <nlopt.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -148,11 +146,7 @@ void CheckTuner(const TunerSpec& t) {
   }
   if (free == 0) throw ConfigError("tuner: every gain is fixed; nothing to tune");
   auto check_alg = [](const std::string& path, const std::string& name) {
-    // Looked up by name: nlopt_algorithm_from_string returns -1 for an unknown name, which is
-    // not a value of the enum (undefined behaviour to hold in an nlopt_algorithm).
-    std::vector<std::string> names;
-    for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
-      names.push_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
+    const std::vector<std::string>& names = NloptAlgorithmNames();
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       const std::string hint = DidYouMean(name, names);
       throw ConfigError(path + ": \"" + name + "\" is not an NLopt algorithm" +

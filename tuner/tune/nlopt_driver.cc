@@ -137,11 +137,8 @@ std::vector<std::vector<double>> SearchWeights(const TunerSpec& t) {
   return lattice;
 }
 
-/// Restarts of a converged run (RunNloptOnce).
-constexpr int kMaxRestarts = 3;
-
 NloptRun RunNloptOnce(TuningProblem* problem, const std::vector<double>& w, long start,
-                      long run_index, long share) {
+                      long run_index, long share, const SearchOptions& options) {
   const TunerSpec& t = problem->config().tuner;
   const SearchSpace& space = problem->space();
   const int n = space.dim();
@@ -223,7 +220,7 @@ NloptRun RunNloptOnce(TuningProblem* problem, const std::vector<double>& w, long
                          summary.termination == "ftol_reached" ||
                          summary.termination == "xtol_reached";
   if (!converged || ctx.stop != StopReason::kNone || summary.evaluations >= share ||
-      attempt >= kMaxRestarts || summary.evaluations == evaluations_before ||
+      attempt >= options.nlopt_max_restarts || summary.evaluations == evaluations_before ||
       (attempt > 0 && !(summary.best_value < best_before)) || summary.best_id < 0) {
     break;
   }
@@ -236,7 +233,7 @@ NloptRun RunNloptOnce(TuningProblem* problem, const std::vector<double>& w, long
   return out;
 }
 
-DriverResult RunNlopt(TuningProblem* problem, long budget) {
+DriverResult RunNlopt(TuningProblem* problem, long budget, const SearchOptions& options) {
   const TunerSpec& t = problem->config().tuner;
   const std::vector<std::vector<double>> lattice = SearchWeights(t);
   const long runs = static_cast<long>(lattice.size()) * t.nlopt.starts;
@@ -248,7 +245,7 @@ DriverResult RunNlopt(TuningProblem* problem, long budget) {
       // The budget left is shared by the runs left, so that what a run does not spend (its
       // optimiser converged, or asked for cached points) goes to the next ones.
       const long share = std::max(1L, (budget - spent) / (runs - run_index));
-      const NloptRun r = RunNloptOnce(problem, w, s, run_index, share);
+      const NloptRun r = RunNloptOnce(problem, w, s, run_index, share, options);
       spent += r.summary.evaluations;
       out.runs.push_back(r.summary);
       if (r.stop != StopReason::kNone) {

@@ -4,7 +4,7 @@
 // Parents. While some evaluated point is feasible, the parents are the front's points inside
 // the hypervolume's reference box, ranked by exclusive hypervolume contribution (the volume
 // only they dominate), largest first; with fewer than three in the box, every front point,
-// nearest the ideal point first. While no point is feasible, they are the kInfeasibleParents
+// nearest the ideal point first. While no point is feasible, they are the infeasible_parents
 // evaluations of the least total constraint violation: the refinement breeds towards
 // feasibility instead of waiting for a random point to be feasible.
 //
@@ -14,10 +14,11 @@
 // with a, b two other parents drawn at random and z a standard normal vector (a
 // differential-evolution step, whose length follows the spread of the front, plus a small
 // Gaussian one), clipped to the bounds. sigma falls linearly with the share of the budget
-// spent, from kSigmaStart to kSigmaEnd: wide steps while the front is young, fine ones at the
-// end. With fewer than three parents the step is 0.05 * range * z alone.
+// spent, from sigma_start to sigma_end: wide steps while the front is young, fine ones at the
+// end. With fewer than three parents the step is sigma_few_parents * range * z alone. The
+// names are SearchOptions' fields (ringtune/tune/search_options.h), which hold the defaults.
 //
-// Global slots. Up to kGlobalSlots slots of a batch draw kGlobalDraws uniform points over the
+// Global slots. Up to global_slots slots of a batch draw global_draws uniform points over the
 // whole box instead, and keep the best by an optimistic prediction (a lower confidence bound
 // that widens with the distance from the training points, Screen::Predict): a region no
 // parent is near still gets evaluated when the model cannot rule it out. The slots go to the
@@ -25,22 +26,22 @@
 // (Laplace's rule on both), with one global slot at least, and none once half the budget is
 // spent.
 //
-// The screen. Each local slot draws screen_draws children (8 by default) and keeps one. A
-// draw predicted feasible (predicted total violation <= kFeasibleSlack) comes first; of
+// The screen. Each local slot draws screen_draws children and keeps one. A
+// draw predicted feasible (predicted total violation <= feasible_slack) comes first; of
 // those, the one whose predicted objectives add the most hypervolume to the front, the
 // batch's earlier picks included as if their predictions were true (so that a batch spreads
 // out), else the one nearest to being non-dominated; of draws predicted infeasible, the one
 // of the least predicted violation. While nothing is feasible, the least predicted violation
-// decides. Each objective has its own cubic RBF (RbfSurrogate) of log(normalised objective +
-// 0.01), fitted to the kSurrogatePoints evaluations nearest the front (an infeasible one
+// decides. Each objective has its own cubic RBF (RbfSurrogate) of log(min(normalised objective,
+// surrogate_clip) + surrogate_floor), fitted to the surrogate_points evaluations nearest the front (an infeasible one
 // counting as farther by its violation), over the search coordinates scaled to [0, 1] and
 // stretched by that objective's own scale per coordinate, refitted once per batch. The scales
-// are relearned every kRelearnEvery batches by the leave-one-out error (LearnRbfScales) over
-// the kScaleProbes training points nearest the front: a gain an objective hardly depends on
+// are relearned every relearn_every batches by the leave-one-out error (LearnRbfScales) over
+// the scale_probes training points nearest the front: a gain an objective hardly depends on
 // is shrunk, one it is sharp in is stretched. One more RBF, over the unscaled coordinates,
 // models every constraint's relative excess.
 //
-// A batch is 8 candidates whatever the thread count, so the result is the same at every
+// A batch is refine_batch candidates whatever the thread count, so the result is the same at every
 // thread count. Every draw comes from UniformDraw(seed ^ tag, .,.): the candidates depend on
 // tuner.seed, the stream and the archive, and on nothing else.
 #include <algorithm>
@@ -53,26 +54,12 @@
 
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/tune/drivers.h"
+#include "ringtune/tune/search_options.h"
 #include "tuner/tune/surrogate.h"
 
 namespace ringtune {
 
 namespace {
-
-/// Candidates per batch.
-constexpr long kRefineBatch = 8;
-
-/// The Gaussian step's scale (a fraction of each coordinate's range) at the start and at the
-/// end of the budget.
-constexpr double kSigmaStart = 0.05;
-constexpr double kSigmaEnd = 0.01;
-
-/// Indices into the archive's entries of the feasible points inside the reference box, by
-/// exclusive hypervolume contribution (largest first; ties: lower index).
-/// The most front points the refinement works with: past it, every batch's ranking, training
-/// set and screen use a spread subset of the front (SpreadSubset), so that a batch costs the
-/// same however large the front grows.
-constexpr size_t kMaxFront = 256;
 
 /// Indices of at most k of the points spread over them: each objective's best point first
 /// (in objective order; ties: the lower index), then, one at a time, the point farthest
@@ -116,21 +103,24 @@ std::vector<size_t> SpreadSubset(const std::vector<std::vector<double>>& pts, si
 }
 
 /// The archive's entries the refinement works with (indices, in entry order): all of them, or
-/// a spread subset of kMaxFront in the normalised objective space.
-std::vector<size_t> WorkingFront(const TuningProblem& p) {
+/// a spread subset of SearchOptions::max_front in the normalised objective space, so that a
+/// batch costs the same however large the front grows.
+std::vector<size_t> WorkingFront(const TuningProblem& p, const SearchOptions& o) {
   const auto& entries = p.archive().entries();
   std::vector<std::vector<double>> pts;
   pts.reserve(entries.size());
   for (const ArchiveEntry& e : entries) pts.push_back(p.Normalized(e.f));
-  return SpreadSubset(pts, kMaxFront);
+  return SpreadSubset(pts, static_cast<size_t>(o.max_front));
 }
 
-std::vector<size_t> RankedParents(const TuningProblem& p) {
+/// Indices into the archive's entries of the feasible points inside the reference box, by
+/// exclusive hypervolume contribution (largest first; ties: lower index).
+std::vector<size_t> RankedParents(const TuningProblem& p, const SearchOptions& o) {
   const auto& entries = p.archive().entries();
   if (!p.archive().has_feasible()) return {};  // the infeasible phase: see LeastViolating
   std::vector<size_t> inside;
   std::vector<std::vector<double>> pts;
-  for (size_t i : WorkingFront(p)) {
+  for (size_t i : WorkingFront(p, o)) {
     if (!entries[i].feasible) continue;
     std::vector<double> f = p.Normalized(entries[i].f);
     if (!InReferenceBox(f)) continue;
@@ -163,23 +153,14 @@ std::vector<size_t> RankedParents(const TuningProblem& p) {
   return ranked;
 }
 
-/// Slots of a batch given to global candidates, the draws each screens, and the optimism of
-/// their prediction (Screen::Predict).
-constexpr long kGlobalSlots = 3;
-constexpr int kGlobalDraws = 64;
-/// Of a global slot's draws, those whose hypervolume gain is computed (by margin first).
-constexpr size_t kGlobalFinalists = 8;
-constexpr double kOptimism = 1.0;
-
-/// Parents while no point is feasible: ids of the kInfeasibleParents evaluations of the least
-/// total constraint violation (ties: the lower id), least first.
-constexpr size_t kInfeasibleParents = 16;
-std::vector<long> LeastViolating(const TuningProblem& p) {
+/// Parents while no point is feasible: ids of the SearchOptions::infeasible_parents evaluations
+/// of the least total constraint violation (ties: the lower id), least first.
+std::vector<long> LeastViolating(const TuningProblem& p, const SearchOptions& o) {
   std::vector<std::pair<double, long>> by_violation;
   for (const Evaluation& e : p.history()) {
     if (std::isfinite(e.violation)) by_violation.emplace_back(e.violation, e.id);
   }
-  const size_t k = std::min(kInfeasibleParents, by_violation.size());
+  const size_t k = std::min(static_cast<size_t>(o.infeasible_parents), by_violation.size());
   std::partial_sort(by_violation.begin(), by_violation.begin() + static_cast<long>(k),
                     by_violation.end());
   std::vector<long> ids;
@@ -187,27 +168,10 @@ std::vector<long> LeastViolating(const TuningProblem& p) {
   return ids;
 }
 
-/// Evaluations the surrogate is fitted to: those nearest the front.
-constexpr size_t kSurrogatePoints = 200;
-/// The surrogate models log(min(f, kClip) + kFloor) of each normalised objective f.
-constexpr double kFloor = 0.01;
-constexpr double kClip = 20.0;
-/// An infeasible training point lags the front by this much more per unit of violation.
-constexpr double kViolationLag = 1.0;
-/// The constraint model is fitted to each relative excess clipped to this magnitude.
-constexpr double kExcessClip = 4.0;
-/// A candidate whose predicted total violation is at most this is taken as feasible.
-constexpr double kFeasibleSlack = 0.02;
-/// Training points closer than this (in the scaled coordinates) to a better one are left out.
-constexpr double kMinSpacing = 1e-4;
-
-/// The coordinate search's steps (powers of 2) when the scales are relearned, and how often
-/// (in batches) they are.
+/// The coordinate search's steps (powers of 2) when the scales are relearned (every
+/// SearchOptions::relearn_every batches).
 const std::vector<double> kScaleSteps = {1.0, 0.5, 0.25};
 const std::vector<double> kRescaleSteps = {0.5, 0.25};  ///< from the last batch's scales
-constexpr long kRelearnEvery = 4;
-/// The scales' leave-one-out search fits only the first (nearest the front) training points.
-constexpr size_t kScaleProbes = 100;
 
 double SquaredDistance(const std::vector<double>& a, const std::vector<double>& b) {
   double d2 = 0.0;
@@ -215,22 +179,20 @@ double SquaredDistance(const std::vector<double>& a, const std::vector<double>& 
   return d2;
 }
 
-double ToModel(double f) { return std::log(std::clamp(f, 0.0, kClip) + kFloor); }
-double FromModel(double z) { return std::exp(z) - kFloor; }
-
 /// The surrogate screen: a cubic RBF over the search coordinates scaled to [0, 1], fitted to
-/// the kSurrogatePoints evaluations nearest the front (by how far, in the model's log space,
+/// the SearchOptions::surrogate_points evaluations nearest the front (by how far, in the model's log space,
 /// the front's nearest point leads them on their worst objective).
 class Screen {
  public:
   /// `scales`: each objective's coordinate scales, carried from batch to batch; relearned
   /// from them when `relearn`.
-  Screen(const TuningProblem& p, std::vector<std::vector<double>>* scales, bool relearn)
-      : p_(p) {
+  Screen(const TuningProblem& p, const SearchOptions& o, std::vector<std::vector<double>>* scales,
+         bool relearn)
+      : p_(p), o_(o) {
     const SearchSpace& space = p.space();
     const auto& entries = p.archive().entries();
     std::vector<std::vector<double>> front;
-    for (size_t i : WorkingFront(p)) {
+    for (size_t i : WorkingFront(p, o)) {
       std::vector<double> z = p.Normalized(entries[i].f);
       for (double& v : z) v = ToModel(v);
       front.push_back(std::move(z));
@@ -255,7 +217,7 @@ class Screen {
         lag = std::min(lag, worst);
       }
       // An infeasible point is as far behind as it is from feasibility, too.
-      if (!e.feasible) lag += kViolationLag * std::min(e.violation, kClip);
+      if (!e.feasible) lag += o.violation_lag * std::min(e.violation, o.surrogate_clip);
       behind.emplace_back(lag, k);
       modelled[k] = std::move(z);
     }
@@ -264,7 +226,7 @@ class Screen {
     std::vector<std::vector<double>> x, y, c;
     const size_t constraints = p.config().tuner.constraints.size();
     for (const auto& [lag, k] : behind) {
-      if (x.size() == kSurrogatePoints) break;
+      if (x.size() == static_cast<size_t>(o.surrogate_points)) break;
       // A point next to one already taken (an optimiser's last steps) would make the
       // system singular and tells the model nothing new.
       std::vector<double> s = Scaled(space.Encode(history[k].gains));
@@ -272,7 +234,7 @@ class Screen {
       for (const std::vector<double>& t : x) {
         double d2 = 0.0;
         for (size_t j = 0; j < s.size(); ++j) d2 += (s[j] - t[j]) * (s[j] - t[j]);
-        near = near || d2 < kMinSpacing * kMinSpacing;
+        near = near || d2 < o.min_spacing * o.min_spacing;
       }
       if (near) continue;
       x.push_back(std::move(s));
@@ -281,7 +243,7 @@ class Screen {
         std::vector<double> excess(constraints);
         for (size_t j = 0; j < constraints; ++j) {
           excess[j] = std::clamp(p.ConstraintExcess(j, history[k].constraints[j]),
-                                 -kExcessClip, kExcessClip);
+                                 -o.excess_clip, o.excess_clip);
         }
         c.push_back(std::move(excess));
       }
@@ -325,7 +287,7 @@ class Screen {
         // The first time from 1 with every step, after that from the last scales; over the
         // training points nearest the front only, so that a trial costs a small factorisation.
         const bool first = (*scales)[jj] == std::vector<double>(x.front().size(), 1.0);
-        const size_t probes = std::min(kScaleProbes, x.size());
+        const size_t probes = std::min(static_cast<size_t>(o.scale_probes), x.size());
         const std::vector<std::vector<double>> xp(x.begin(), x.begin() + static_cast<long>(probes));
         const std::vector<std::vector<double>> yp(yj.begin(),
                                                   yj.begin() + static_cast<long>(probes));
@@ -376,7 +338,14 @@ class Screen {
     return s;
   }
 
+  /// log(min(f, clip) + floor) and back: the model's space of a normalised objective f.
+  double ToModel(double f) const {
+    return std::log(std::clamp(f, 0.0, o_.surrogate_clip) + o_.surrogate_floor);
+  }
+  double FromModel(double z) const { return std::exp(z) - o_.surrogate_floor; }
+
   const TuningProblem& p_;
+  const SearchOptions& o_;
   std::vector<RbfSurrogate> models_;  ///< one per objective
   RbfSurrogate constraint_model_;     ///< every constraint's excess (empty: no constraints)
   std::vector<std::vector<double>> centers_;  ///< the training points, scaled to [0, 1]
@@ -399,7 +368,8 @@ double Margin(const std::vector<std::vector<double>>& front, const std::vector<d
 }  // namespace
 
 DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
-                       int screen_draws) {
+                       const SearchOptions& o) {
+  const int screen_draws = o.screen_draws;
   const TunerSpec& t = problem->config().tuner;
   const SearchSpace& space = problem->space();
   const int d = space.dim();
@@ -413,7 +383,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
       static_cast<std::uint64_t>(t.seed) ^ (0x726566696e65ULL + 0x9E3779B97F4A7C15ULL * stream);
   // A fixed batch, not one sized by the thread count: the archive each batch breeds from
   // must not depend on it.
-  const long batch = kRefineBatch;
+  const long batch = o.refine_batch;
   std::uint64_t draw = 0, global_draw = 0;
   double global_tried = 0.0, global_kept = 0.0, local_tried = 0.0, local_kept = 0.0;
   auto uniform = [&](std::uint64_t k) { return UniformDraw(seed, draw, k); };
@@ -428,11 +398,11 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     const auto& entries = problem->archive().entries();
     std::vector<std::vector<double>> ys;  // the ranked parents, in the search coordinates
     if (feasible_phase) {
-      for (size_t r : RankedParents(*problem)) {
+      for (size_t r : RankedParents(*problem, o)) {
         ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
       }
     } else {
-      for (long id : LeastViolating(*problem)) {
+      for (long id : LeastViolating(*problem, o)) {
         ys.push_back(space.Encode(problem->history()[static_cast<size_t>(id)].gains));
       }
     }
@@ -456,7 +426,8 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
       const double spent = static_cast<double>(problem->evaluations()) /
                            static_cast<double>(std::max(1L, problem->budget()));
       const double sigma =
-          differential ? kSigmaStart + (kSigmaEnd - kSigmaStart) * std::min(1.0, spent) : 0.05;
+          differential ? o.sigma_start + (o.sigma_end - o.sigma_start) * std::min(1.0, spent)
+                       : o.sigma_few_parents;
       std::vector<double> y(d);
       for (int j = 0; j < d; ++j) {
         // Box-Muller from two uniforms per coordinate.
@@ -473,11 +444,11 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     // The screen: of screen_draws draws per slot, the one whose predicted objectives add the
     // most hypervolume to the front (with the batch's earlier picks believed), else the one
     // nearest to not being dominated.
-    const Screen screen(*problem, &scales, batches++ % kRelearnEvery == 0);
+    const Screen screen(*problem, o, &scales, batches++ % o.relearn_every == 0);
     std::vector<std::vector<double>> believed;
     const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
     if (screen.fitted()) {
-      for (size_t k : WorkingFront(*problem)) believed.push_back(problem->Normalized(entries[k].f));
+      for (size_t k : WorkingFront(*problem, o)) believed.push_back(problem->Normalized(entries[k].f));
     }
     // A draw's predicted standing: predicted feasible first (with the feasible front's
     // hypervolume gain, then the margin), else the least predicted violation. While no point
@@ -497,7 +468,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
                        double optimism = 0.0, bool with_gain = true) {
       Standing st{};
       *f = screen.Predict(y, &st.violation, optimism);
-      st.feasible = st.violation <= kFeasibleSlack;
+      st.feasible = st.violation <= o.feasible_slack;
       st.margin = believed.empty() ? 0.0 : Margin(believed, *f);
       st.gain = with_gain ? gain_of(st, *f) : 0.0;
       return st;
@@ -516,25 +487,25 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
                                static_cast<double>(std::max(1L, problem->budget()));
     // Slots go to the global draws in proportion to how often each kind of slot's candidates
     // have joined the front (with one success and one failure assumed of each), at most
-    // kGlobalSlots, and at least one while less than half the budget is spent.
+    // SearchOptions::global_slots, and at least one while less than half the budget is spent.
     const double p_global = (global_kept + 1.0) / (global_tried + 2.0);
     const double p_local = (local_kept + 1.0) / (local_tried + 2.0);
     const long global_slots = std::clamp(
         std::lround(static_cast<double>(batch) * p_global / (p_global + p_local)),
-        spent_share < 0.5 ? 1L : 0L, spent_share < 0.5 ? kGlobalSlots : 0L);
+        spent_share < 0.5 ? 1L : 0L, spent_share < 0.5 ? o.global_slots : 0L);
     std::vector<Gains> candidates;
     std::vector<bool> is_global;
     for (long i = 0; i < size; ++i) {
       if (screen.fitted() && screen_draws > 1 && i >= batch - global_slots) {
-        // A global slot: of kGlobalDraws uniform points over the whole box, the best by its
+        // A global slot: of SearchOptions::global_draws uniform points over the whole box, the best by its
         // optimistic prediction, so that a region the front has not reached gets evaluated.
         // The draws are ranked by their standing without the hypervolume first (predicted
-        // feasible, then the margin); only the kGlobalFinalists best get it computed.
+        // feasible, then the margin); only the global_finalists best get it computed.
         struct Draw {
           std::vector<double> y, f;
           Standing st;
         };
-        std::vector<Draw> draws(static_cast<size_t>(kGlobalDraws));
+        std::vector<Draw> draws(static_cast<size_t>(o.global_draws));
         for (Draw& g : draws) {
           g.y.resize(static_cast<size_t>(d));
           for (int j = 0; j < d; ++j) {
@@ -543,12 +514,12 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
             g.y[j] = space.lower()[j] + (space.upper()[j] - space.lower()[j]) * u;
           }
           ++global_draw;
-          g.st = predict(g.y, &g.f, kOptimism, false);
+          g.st = predict(g.y, &g.f, o.optimism, false);
         }
         std::stable_sort(draws.begin(), draws.end(), [&](const Draw& a, const Draw& b) {
           return better(a.st, b.st);
         });
-        draws.resize(std::min(draws.size(), kGlobalFinalists));
+        draws.resize(std::min(draws.size(), static_cast<size_t>(o.global_finalists)));
         std::vector<double> best, best_f;
         Standing best_st{};
         for (Draw& g : draws) {
@@ -562,7 +533,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
         // Believed at its mean prediction, as the other picks are.
         double violation = 0.0;
         const std::vector<double> mean = screen.Predict(best, &violation);
-        if (violation <= kFeasibleSlack && HypervolumeImprovement(believed, mean, ref) > 0.0) {
+        if (violation <= o.feasible_slack && HypervolumeImprovement(believed, mean, ref) > 0.0) {
           believed.push_back(mean);
         }
         candidates.push_back(problem->Decode(best.data()));

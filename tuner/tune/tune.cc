@@ -49,7 +49,7 @@ std::vector<size_t> SpreadOrder(const std::vector<std::vector<double>>& w) {
 }
 
 /// The drivers in order (RunTune without the baseline and the final stop reason).
-TuneOutcome RunDrivers(TuningProblem* problem) {
+TuneOutcome RunDrivers(TuningProblem* problem, const SearchOptions& options) {
   const TunerSpec& t = problem->config().tuner;
   TuneOutcome out;
   const int n = problem->space().dim();
@@ -128,7 +128,8 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
     double hv = problem->Hypervolume();  // of the archive so far, updated after each run
     // Runs the NLopt run of `s` on `share` evaluations and sets s->gain to what it added.
     auto run_slot = [&](Slot* s, long share) {
-      const NloptRun r = RunNloptOnce(problem, weights[s->weight], s->start, s->run_index, share);
+      const NloptRun r =
+          RunNloptOnce(problem, weights[s->weight], s->start, s->run_index, share, options);
       const double after = problem->Hypervolume();
       s->gain = after - hv;
       hv = after;
@@ -165,7 +166,7 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
 
   // 4. The front refinement, less Ceres' share when it runs last.
   const long refine_count = problem->remaining() - std::min(ceres_later, problem->remaining());
-  if (refine_count > 0 && !take(RunRefine(problem, refine_count, 0))) return out;
+  if (refine_count > 0 && !take(RunRefine(problem, refine_count, 0, options))) return out;
 
   // 5. Ceres last (unless it ran first): a polish of the knee the refinement left.
   if (!ceres_first && !run_ceres()) return out;
@@ -174,7 +175,7 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
   //    points, then fresh design points.
   for (std::uint64_t stream = 1; stream < 4 && problem->remaining() > 0; ++stream) {
     const long before = problem->evaluations();
-    if (!take(RunRefine(problem, problem->remaining(), stream))) return out;
+    if (!take(RunRefine(problem, problem->remaining(), stream, options))) return out;
     if (problem->evaluations() == before) break;
   }
   for (std::uint64_t stream = 1; stream <= 8 && problem->remaining() > 0; ++stream) {
@@ -185,7 +186,9 @@ TuneOutcome RunDrivers(TuningProblem* problem) {
 
 }  // namespace
 
-TuneOutcome RunTune(TuningProblem* problem) {
+TuneOutcome RunTune(TuningProblem* problem, const SearchOptions& options) {
+  std::string invalid;
+  if (!options.IsValid(&invalid)) throw InvalidArgument("search options: " + invalid);
   // Evaluation 0: the baseline's own gains, when they are a point of the search space (their
   // simulation was made when the problem was built, so this costs one evaluation of the
   // budget and no simulation).
@@ -206,7 +209,7 @@ TuneOutcome RunTune(TuningProblem* problem) {
       return out;
     }
   }
-  TuneOutcome out = RunDrivers(problem);
+  TuneOutcome out = RunDrivers(problem, options);
   if (baseline.evaluations > 0) out.runs.insert(out.runs.begin(), baseline);
   if (out.stop == StopReason::kNone) {
     out.stop = problem->remaining() <= 0 ? StopReason::kBudget : StopReason::kConverged;
@@ -390,6 +393,8 @@ TuneSummary Summarize(const TuningProblem& p, const TuneOutcome& outcome, int th
 }
 
 TuneSummary Tune(const Config& config, const TuneOptions& options) {
+  std::string invalid;
+  if (!options.search.IsValid(&invalid)) throw InvalidArgument("search options: " + invalid);
   const int threads = options.threads > 0 ? options.threads : DefaultThreads();
   const Batch batch(config, options.simd);
   const auto t0 = std::chrono::steady_clock::now();
@@ -398,7 +403,7 @@ TuneSummary Tune(const Config& config, const TuneOptions& options) {
   problem.set_stop_token(options.stop);
   problem.on_evaluation = options.on_evaluation;
   if (options.on_start) options.on_start(problem, batch.size());
-  TuneOutcome outcome = RunTune(&problem);
+  TuneOutcome outcome = RunTune(&problem, options.search);
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   TuneSummary s = Summarize(problem, outcome, threads);

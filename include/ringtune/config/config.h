@@ -155,6 +155,9 @@ struct NloptSpec {
   long population = 0;     ///< for CRS2, ISRES, ESCH, MLSL; 0 = NLopt's default
 };
 
+/// The NLopt algorithm names tuner.nlopt accepts, in NLopt's enum order (NLopt 2.7).
+const std::vector<std::string>& NloptAlgorithmNames();
+
 /// tuner.scalarization: augmented weighted Chebyshev over a simplex lattice.
 struct ScalarizationSpec {
   long divisions = 2;   ///< h: weights are multiples of 1/h

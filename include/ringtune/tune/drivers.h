@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ringtune/tune/problem.h"
+#include "ringtune/tune/search_options.h"
 
 namespace ringtune {
 
@@ -49,11 +50,12 @@ struct NloptRun {
 /// evaluations. Start 0 begins at the evaluated point best for `w`; start s > 0 at a seeded
 /// uniform point (stream `run_index`).
 NloptRun RunNloptOnce(TuningProblem* problem, const std::vector<double>& w, long start,
-                      long run_index, long share);
+                      long run_index, long share, const SearchOptions& options = SearchOptions());
 
 /// One NLopt run per (weight vector, start), sharing `budget` evaluations equally. Stops early
 /// (returning the runs so far) when the problem's budget is spent or a stop was requested.
-DriverResult RunNlopt(TuningProblem* problem, long budget);
+DriverResult RunNlopt(TuningProblem* problem, long budget,
+                      const SearchOptions& options = SearchOptions());
 
 /// Evaluates `candidates` (TuningProblem::EvaluateMany), adding the new evaluations to
 /// summary->evaluations. On a StopRequest, records its reason in *summary and *out and returns
@@ -66,18 +68,15 @@ bool EvaluateCandidates(TuningProblem* problem, const std::vector<Gains>& candid
 /// same seed (0: the initial design; the top-up uses others).
 DriverResult RunDesign(TuningProblem* problem, long count, std::uint64_t stream = 0);
 
-/// Candidates the refinement draws per slot of a batch, of which its surrogate screen keeps one.
-constexpr int kRefineScreenDraws = 8;
-
 /// Front refinement: `count` new evaluations bred from the front points inside the
 /// hypervolume's reference box (or, while no point is feasible, from the least violating
 /// ones), in parallel batches, with global slots drawn over the whole box (see
 /// refine_driver.cc). Stream `stream` selects an independent sequence of draws of the same
-/// seed. Each local candidate is the one of `screen_draws` draws that cubic RBF surrogates
-/// (RbfSurrogate) of the objectives and the constraints rank best: predicted feasible, then
-/// the most hypervolume added; 1 turns the screen off.
+/// seed. Each local candidate is the one of options.screen_draws draws that cubic RBF
+/// surrogates of the objectives and the constraints rank best: predicted feasible, then the
+/// most hypervolume added; 1 turns the screen off. @pre options.IsValid().
 DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream = 0,
-                       int screen_draws = kRefineScreenDraws);
+                       const SearchOptions& options = SearchOptions());
 
 /// Ceres logs through glog. The library never sets glog up (Ceres runs with logging_type
 /// SILENT and no progress output, so it has nothing to say below a warning); a host program

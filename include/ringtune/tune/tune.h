@@ -39,6 +39,8 @@ struct TuneOptions {
   /// The SIMD width of the scenario batches (Batch::set_simd); the results are the same bits at
   /// every width.
   SimdWidth simd = SimdWidth::kAuto;
+  /// How the drivers work (validated by Tune(): an invalid field is an InvalidArgument).
+  SearchOptions search;
 };
 
 /// What the drivers did on a problem.
@@ -89,7 +91,7 @@ struct TuneSummary {
 /// right after the design when it is listed first; then the top-up. NLopt gets the budget less
 /// Ceres' share and the refinement's, Ceres min(budget/4, (2n+2)(max_iterations+1))
 /// evaluations. The outcome's stop is never kNone.
-TuneOutcome RunTune(TuningProblem* problem);
+TuneOutcome RunTune(TuningProblem* problem, const SearchOptions& options = SearchOptions());
 
 /// The seeded design's size for a budget of `budget` evaluations over n searched gains:
 /// initial_design · budget, but at least initial_design_per_gain · n points, up to a quarter
