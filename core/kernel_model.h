@@ -74,8 +74,14 @@ inline void RingChannels(const V q[3], V radius, V* radial, V* error) {
   *error = Traits<V>::Sqrt(q[0] * q[0] + *radial * *radial);
 }
 
-/// The reference velocity (11) in the ring's coordinates, by Sherman-Morrison (ring.h):
-///   v_q = -( q_x f1 / (mu1 + mu2 q_x^2),  g f2 / (mu1 + mu2 |g|^2) ),  g = (q_y, q_z).
+/// The reference velocity (11), v_ref = -(mu1 I + mu2 J^T J)^-1 J^T f, in the ring's
+/// coordinates. The 3x3 system is solved exactly, not inverted numerically: there J_q^T J_q is
+/// block-diagonal, an x block q_x^2 and a y-z block g g^T with g = (q_y, q_z), so
+/// M = mu1 I + mu2 J_q^T J_q is diagonal in x and a rank-one update of mu1 I in y-z, and
+/// Sherman-Morrison gives M^-1 g = g / (mu1 + mu2 |g|^2) with no loss of symmetry:
+///   v_q = -( q_x f1 / (mu1 + mu2 q_x^2),  g f2 / (mu1 + mu2 |g|^2) ).
+/// In the leader frame J = J_q R^T and M^-1 = R (mu1 I + mu2 J_q^T J_q)^-1 R^T, so
+/// v_ref = R v_q. Tests check this against a general symmetric solve. @pre mu1 > 0, mu2 >= 0.
 template <class V, class G>
 inline void ReferenceInRing(const V q[3], V f1, V f2, G mu1, G mu2, V v[3]) {
   const V ax = f1 / (mu1 + mu2 * q[0] * q[0]);
@@ -94,7 +100,11 @@ inline void CapNorm(V v[3], G vmax) {
   for (int i = 0; i < 3; ++i) v[i] = Select<V>(over, v[i] * scale, v[i]);
 }
 
-/// a x b.
+/// a x b. The feed-forward term of the reference is omega x b: the velocity, relative to the
+/// leader, at which the ring carries the point p_d along (dR/dt = [omega]_x R), so that
+/// v_ref + term makes q follow the flow of (11) whatever the leader's rotation:
+///   inertial frame, q = p_d - R c^L:    dq/dt = (v_f - v_l) - dR/dt c^L, so b = R c^L;
+///   leader frame,   q = R^T p_d - c^L:  dq/dt = R^T ((v_f - v_l) - omega x p_d), so b = p_d.
 template <class V>
 inline void Cross(const V a[3], const V b[3], V out[3]) {
   out[0] = a[1] * b[2] - a[2] * b[1];

@@ -66,9 +66,24 @@ State InitialState(const Plant& plant, const Gains& gains) {
   x.p = plant.follower.position;
   x.v = plant.follower.velocity;
   x.xi.setZero();
-  RingResidual r;
-  x.x1 = ReferenceAt(plant, gains, plant.leader.Eval(0.0), x.p, &r);
   x.x2.setZero();
+  // x1(0) = v_ref(0): the kernel's v_ref at p_f(0) and t = 0 (it depends on p and the leader
+  // only), with the feed-forward when the plant uses it.
+  LaneScenario lane;
+  internal::FillLaneForcing(plant, &lane);
+  const LaneScenario* ptr = &lane;
+  lane::LaneConst<double> c{};
+  lane::BuildConst<double>(&ptr, 1, &c);
+  GroupShared shared;
+  internal::FillShared(plant, gains, &shared);
+  lane::LeaderLanes<double> leader;
+  lane::EvalLeader<double>(c, 0.0, &leader);
+  const double w[3] = {0.0, 0.0, 0.0};
+  double xs[15] = {}, dx[15];
+  internal::ToArray(x.p, xs);
+  lane::SampleLanes<double> out;
+  lane::LaneDerivatives<double, true, true>(shared, c, leader, w, xs, dx, &out);
+  x.x1 = internal::ToVec3(out.vref);
   return x;
 }
 

@@ -25,6 +25,7 @@
 #include "ringtune/core/model.h"
 #include "ringtune/core/ring.h"
 #include "ringtune/core/types.h"
+#include "tests/core_scalar.h"
 
 namespace ringtune {
 namespace {

@@ -21,6 +21,7 @@
 #include "ringtune/core/model.h"
 #include "ringtune/core/simulate.h"
 #include "tests/core_paper_cases.h"
+#include "tests/core_scalar.h"
 
 namespace ringtune {
 namespace {

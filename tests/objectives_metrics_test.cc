@@ -9,6 +9,7 @@
 
 #include "ringtune/core/simulate.h"
 #include "ringtune/objectives/metrics.h"
+#include "tests/core_scalar.h"
 
 namespace ringtune {
 namespace {

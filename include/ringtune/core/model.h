@@ -4,9 +4,8 @@
 //   Plant  - the structure of one scenario, fixed for a run (leader, ring, limits, filter, ...);
 //   Gains  - what the tuner changes between evaluations (mu1, mu2, k, k2, k3, vref_max);
 //   State  - what RK4 integrates (p_f, v_f, xi, x1, x2).
-// Derivatives() receives all three explicitly and allocates nothing. The dynamics are compiled in
-// the library: Derivatives() is the model kernel (core/kernel_model.h) at width 1, the function
-// the simulator integrates.
+// The dynamics themselves are the model kernel's (core/kernel_model.h, in the source tree),
+// compiled in the library and run by Simulate().
 #pragma once
 
 #include <cmath>
@@ -54,8 +53,6 @@ struct Disturbance {
   Vec3 gust_phase = Vec3::Zero();      ///< rad
 
   bool HasGust() const { return gust_amplitude.cwiseAbs().maxCoeff() > 0.0; }
-  /// w(t).
-  Vec3 Eval(double t) const;
 };
 
 /// Follower initial condition, resolved to the inertial frame.
@@ -95,21 +92,7 @@ struct State {
   Vec3 xi = Vec3::Zero();  ///< anti-windup term, m/s
   Vec3 x1 = Vec3::Zero();  ///< filtered v_ref, m/s
   Vec3 x2 = Vec3::Zero();  ///< its derivative estimate dv_ref, m/s^2
-
-  State& operator+=(const State& o) {
-    p += o.p, v += o.v, xi += o.xi, x1 += o.x1, x2 += o.x2;
-    return *this;
-  }
 };
-
-/// Everything outside the state at one time: leader kinematics and the disturbance.
-struct Exogenous {
-  LeaderState leader;
-  Vec3 w = Vec3::Zero();
-};
-
-/// The leader and the disturbance at t.
-Exogenous EvalExogenous(const Plant& plant, double t);
 
 /// Algebraic outputs of the loop at one (t, x): what a sample reports.
 struct Outputs {
@@ -126,18 +109,5 @@ struct Outputs {
 inline bool UsesFeedForward(const Plant& plant) {
   return plant.reference.feedforward && plant.leader.Rotates();
 }
-
-/// Reference velocity at a state (no filter involved): used for x1(0) = v_ref(0). With the
-/// feed-forward (UsesFeedForward), v_ref + RingFeedForward(); the cap applies to (11) alone.
-/// *residual receives the ring residuals at p_f.
-Vec3 ReferenceAt(const Plant& plant, const Gains& g, const LeaderState& l, const Vec3& p_f,
-                 RingResidual* residual);
-
-/// dx/dt of the closed loop at (t, x), with the outputs at that point; ex holds the leader and
-/// the disturbance at t. feedforward: v_ref gains RingFeedForward() after the cap, and
-/// everything downstream of v_ref (filter, s, saturation, xi) is unchanged; false is the
-/// paper's loop. The simulator passes UsesFeedForward(plant).
-void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex, const State& x,
-                 State* dx, Outputs* out, bool feedforward = false);
 
 }  // namespace ringtune
