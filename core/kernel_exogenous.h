@@ -49,6 +49,13 @@ inline V RotatedCentre(const V* R, const V* center, int i) {
   return RotatedRow<V>(R, center, i);
 }
 
+/// R = Rz(chi) Ry(gamma) (6), row-major, from the cosines and sines of gamma and chi.
+template <class V>
+inline void Rotation(V cg, V sg, V cc, V sc, V* R) {
+  const V r[9] = {cc * cg, -sc, cc * sg, sc * cg, cc, sc * sg, -sg, Traits<V>::Splat(0.0), cg};
+  for (int i = 0; i < 9; ++i) R[i] = r[i];
+}
+
 /// The leader at one time (LeaderState): R row-major, chi the course angle, wz = dchi/dt (the
 /// frame's angular velocity is (0, 0, wz)).
 template <class V>
@@ -178,7 +185,8 @@ __attribute__((always_inline)) inline void EvalLeader(const LaneConst<V>& c, V t
     const bool only = c.all_turn;  // m all true: each blend is its first operand
     auto blend = [only, m](V a, V b) { return only ? a : Select<V>(m, a, b); };
     const V w = c.turn_rate;
-    const V R[9] = {cc * c.cg0, -sc, cc * c.sg0, sc * c.cg0, cc, sc * c.sg0, -c.sg0, zero, c.cg0};
+    V R[9];
+    Rotation<V>(c.cg0, c.sg0, cc, sc, R);
     for (int i = 0; i < 9; ++i) L->R[i] = blend(R[i], L->R[i]);
     const V v[3] = {c.speed * R[0], c.speed * R[3], c.speed * R[6]};
     const V vh = c.vh;
@@ -203,9 +211,8 @@ __attribute__((always_inline)) inline void EvalLeader(const LaneConst<V>& c, V t
     const MaskOf<V> m = c.is_sturn;
     const bool only = c.all_sturn;  // m all true: each blend is its first operand
     auto blend = [only, m](V a, V b) { return only ? a : Select<V>(m, a, b); };
-    const V one = Traits<V>::Splat(1.0);
-    // RotationFrom(1, 0, cc, sc): the same products, zeros included.
-    const V R[9] = {cc * 1.0, -sc, cc * 0.0, sc * 1.0, cc, sc * 0.0, -zero, zero, one};
+    V R[9];  // gamma = 0: the products with cos 0 = 1 and sin 0 = 0, zeros included
+    Rotation<V>(Traits<V>::Splat(1.0), zero, cc, sc, R);
     for (int i = 0; i < 9; ++i) L->R[i] = blend(R[i], L->R[i]);
     const V chidot = c.sturn_aw * c1;
     L->v[0] = blend(c.speed * cc, L->v[0]);

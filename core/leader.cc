@@ -20,14 +20,11 @@ const char* LeaderKindName(LeaderKind kind) {
 }
 
 Mat3 LeaderRotation(double gamma, double chi) {
-  double cg, sg, cc, sc;
+  double cg, sg, cc, sc, r[9];
   lane::SinCos(gamma, &sg, &cg);
   lane::SinCos(chi, &sc, &cc);
-  Mat3 r;
-  r << cc * cg, -sc, cc * sg,  //
-      sc * cg, cc, sc * sg,    //
-      -sg, 0.0, cg;
-  return r;
+  lane::Rotation<double>(cg, sg, cc, sc, r);
+  return internal::ToMat3(r);
 }
 
 LeaderModel::LeaderModel(const LeaderParams& params) : params_(params) {

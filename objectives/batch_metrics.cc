@@ -1,5 +1,6 @@
 #include "ringtune/objectives/batch_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -26,44 +27,40 @@ bool CpuHasAvx512() {
 #endif
 }
 
-/// The forcing table's size of one group (at the scalar width: of its lanes one after another).
-size_t GroupForcingSize(SimdWidth w, const GroupShared& s, const LaneScenario* const* lanes,
-                        int count) {
-  switch (w) {
+/// The per-target entry points of one width (objectives/batch_group_*.cc).
+struct WidthKernels {
+  int lanes;
+  decltype(&internal::SimulateGroupScalar) simulate;
+  decltype(&internal::ForcingSizeScalar) forcing_size;
+  decltype(&internal::BuildForcingScalar) build_forcing;
+};
+
+/// A resolved width's kernels.
+const WidthKernels& KernelsOf(SimdWidth w) {
+  static const WidthKernels scalar{1, &internal::SimulateGroupScalar,
+                                   &internal::ForcingSizeScalar, &internal::BuildForcingScalar};
 #if defined(RINGTUNE_X86_LANES)
-    case SimdWidth::kAvx2:
-      return internal::ForcingSizeAvx2(s, lanes, count);
-    case SimdWidth::kAvx512:
-      return internal::ForcingSizeAvx512(s, lanes, count);
+  static const WidthKernels avx2{4, &internal::SimulateGroupAvx2, &internal::ForcingSizeAvx2,
+                                 &internal::BuildForcingAvx2};
+  static const WidthKernels avx512{8, &internal::SimulateGroupAvx512,
+                                   &internal::ForcingSizeAvx512, &internal::BuildForcingAvx512};
+  if (w == SimdWidth::kAvx2) return avx2;
+  if (w == SimdWidth::kAvx512) return avx512;
 #endif
-    default: {
-      size_t n = 0;
-      for (int j = 0; j < count; ++j) n += internal::ForcingSizeScalar(s, lanes + j, 1);
-      return n;
-    }
-  }
+  (void)w;
+  return scalar;
 }
 
+/// Runs `count` lanes in groups of the width's lanes (at the scalar width one at a time), each
+/// group reading its part of the forcing table (the groups' tables one after another).
 void RunGroup(SimdWidth w, const GroupShared& s, const LaneScenario* const* lanes,
               const double* tol, int count, const double* forcing, LaneStatus* status,
               MetricTotals* totals) {
-  using internal::CheckLane;
-  switch (w) {
-#if defined(RINGTUNE_X86_LANES)
-    case SimdWidth::kAvx2:
-      internal::SimulateGroupAvx2(s, lanes, tol, count, &CheckLane, forcing, status, totals);
-      return;
-    case SimdWidth::kAvx512:
-      internal::SimulateGroupAvx512(s, lanes, tol, count, &CheckLane, forcing, status, totals);
-      return;
-#endif
-    default:
-      for (int j = 0; j < count; ++j) {
-        internal::SimulateGroupScalar(s, lanes + j, tol + j, 1, &CheckLane, forcing, status + j,
-                                      totals + j);
-        if (forcing != nullptr) forcing += internal::ForcingSizeScalar(s, lanes + j, 1);
-      }
-      return;
+  const WidthKernels& k = KernelsOf(w);
+  for (int j = 0; j < count; j += k.lanes) {
+    const int n = std::min(k.lanes, count - j);
+    k.simulate(s, lanes + j, tol + j, n, &internal::CheckLane, forcing, status + j, totals + j);
+    if (forcing != nullptr) forcing += k.forcing_size(s, lanes + j, n);
   }
 }
 
@@ -86,22 +83,19 @@ void ForcingLanes(const Plant* const* plants, int count, LaneScenario* lanes,
 
 }  // namespace
 
+namespace {
+constexpr SimdWidth kWidths[] = {SimdWidth::kAuto, SimdWidth::kScalar, SimdWidth::kAvx2,
+                                 SimdWidth::kAvx512};
+constexpr const char* kWidthNames[] = {"auto", "scalar", "avx2", "avx512"};
+}  // namespace
+
 const char* SimdWidthName(SimdWidth w) {
-  switch (w) {
-    case SimdWidth::kAuto:
-      return "auto";
-    case SimdWidth::kScalar:
-      return "scalar";
-    case SimdWidth::kAvx2:
-      return "avx2";
-    case SimdWidth::kAvx512:
-      return "avx512";
-  }
-  return "?";
+  const int i = static_cast<int>(w);
+  return i >= 0 && i < 4 ? kWidthNames[i] : "?";
 }
 
 bool ParseSimdWidth(std::string_view name, SimdWidth* out) {
-  for (SimdWidth w : {SimdWidth::kAuto, SimdWidth::kScalar, SimdWidth::kAvx2, SimdWidth::kAvx512}) {
+  for (SimdWidth w : kWidths) {
     if (name == SimdWidthName(w)) {
       *out = w;
       return true;
@@ -130,16 +124,7 @@ SimdWidth ResolveSimdWidth(SimdWidth w) {
   return SimdWidth::kScalar;
 }
 
-int SimdLanes(SimdWidth w) {
-  switch (ResolveSimdWidth(w)) {
-    case SimdWidth::kAvx2:
-      return 4;
-    case SimdWidth::kAvx512:
-      return 8;
-    default:
-      return 1;
-  }
-}
+int SimdLanes(SimdWidth w) { return KernelsOf(ResolveSimdWidth(w)).lanes; }
 
 std::string SupportedSimdWidths() {
   std::string s = "scalar";
@@ -154,7 +139,10 @@ size_t ForcingTableSize(SimdWidth width, const Plant* const* plants, int count) 
   const LaneScenario* ptr[8];
   GroupShared shared;
   ForcingLanes(plants, count, lanes, ptr, &shared);
-  return GroupForcingSize(ResolveSimdWidth(width), shared, ptr, count);
+  const WidthKernels& k = KernelsOf(ResolveSimdWidth(width));
+  size_t n = 0;
+  for (int j = 0; j < count; j += k.lanes) n += k.forcing_size(shared, ptr + j, std::min(k.lanes, count - j));
+  return n;
 }
 
 void BuildForcingTable(SimdWidth width, const Plant* const* plants, int count, double* out) {
@@ -163,21 +151,11 @@ void BuildForcingTable(SimdWidth width, const Plant* const* plants, int count, d
   const LaneScenario* ptr[8];
   GroupShared shared;
   ForcingLanes(plants, count, lanes, ptr, &shared);
-  switch (ResolveSimdWidth(width)) {
-#if defined(RINGTUNE_X86_LANES)
-    case SimdWidth::kAvx2:
-      internal::BuildForcingAvx2(shared, ptr, count, out);
-      return;
-    case SimdWidth::kAvx512:
-      internal::BuildForcingAvx512(shared, ptr, count, out);
-      return;
-#endif
-    default:
-      for (int j = 0; j < count; ++j) {
-        internal::BuildForcingScalar(shared, ptr + j, 1, out);
-        out += internal::ForcingSizeScalar(shared, ptr + j, 1);
-      }
-      return;
+  const WidthKernels& k = KernelsOf(ResolveSimdWidth(width));
+  for (int j = 0; j < count; j += k.lanes) {
+    const int n = std::min(k.lanes, count - j);
+    k.build_forcing(shared, ptr + j, n, out);
+    out += k.forcing_size(shared, ptr + j, n);
   }
 }
 

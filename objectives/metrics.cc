@@ -24,8 +24,23 @@ bool AllFinite(const Metrics& m) {
          std::isfinite(m.control_effort) && std::isfinite(m.peak_xi) && std::isfinite(m.t_end);
 }
 
-const char* const kMetricUnits[kNumMetrics] = {"s",     "m", "m",       "m",  "s",
-                                               "m^4 s", "m", "m^2/s^3", "m/s"};
+/// The registry: each metric's name, unit and field, in index order.
+struct MetricEntry {
+  const char* name;
+  const char* unit;
+  double Metrics::*field;
+};
+const MetricEntry kRegistry[kNumMetrics] = {
+    {"settling_time", "s", &Metrics::settling_time},
+    {"overshoot", "m", &Metrics::overshoot},
+    {"overshoot_axial", "m", &Metrics::overshoot_axial},
+    {"overshoot_radial", "m", &Metrics::overshoot_radial},
+    {"saturation_duration", "s", &Metrics::saturation_duration},
+    {"f2_oscillation_energy", "m^4 s", &Metrics::f2_oscillation_energy},
+    {"final_ring_error", "m", &Metrics::final_ring_error},
+    {"control_effort", "m^2/s^3", &Metrics::control_effort},
+    {"peak_xi", "m/s", &Metrics::peak_xi},
+};
 
 }  // namespace
 
@@ -161,10 +176,11 @@ Metrics SimulateMetrics(const Plant& plant, const Gains& gains, double settle_to
 }
 
 const std::vector<std::string>& MetricNames() {
-  static const std::vector<std::string> names = {
-      "settling_time",    "overshoot",           "overshoot_axial",
-      "overshoot_radial", "saturation_duration", "f2_oscillation_energy",
-      "final_ring_error", "control_effort",      "peak_xi"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const MetricEntry& e : kRegistry) n.push_back(e.name);
+    return n;
+  }();
   return names;
 }
 
@@ -182,29 +198,8 @@ int TunerMetricIndex(std::string_view name) {
 }
 
 double MetricAt(const Metrics& m, int index) {
-  switch (index) {
-    case 0:
-      return m.settling_time;
-    case 1:
-      return m.overshoot;
-    case 2:
-      return m.overshoot_axial;
-    case 3:
-      return m.overshoot_radial;
-    case 4:
-      return m.saturation_duration;
-    case 5:
-      return m.f2_oscillation_energy;
-    case 6:
-      return m.final_ring_error;
-    case 7:
-      return m.control_effort;
-    case 8:
-      return m.peak_xi;
-    default:
-      assert(false && "metric index out of range");
-      return 0.0;
-  }
+  assert(index >= 0 && index < kNumMetrics && "metric index out of range");
+  return index >= 0 && index < kNumMetrics ? m.*kRegistry[index].field : 0.0;
 }
 
 bool MetricValue(const Metrics& m, std::string_view name, double* out) {
@@ -223,7 +218,7 @@ std::vector<double> MetricVector(const Metrics& m, const std::vector<int>& indic
 
 const char* MetricUnit(std::string_view name) {
   const int i = MetricIndex(name);
-  return i < 0 ? nullptr : kMetricUnits[i];
+  return i < 0 ? nullptr : kRegistry[i].unit;
 }
 
 }  // namespace ringtune
