@@ -1,0 +1,188 @@
+// The text tables the CLI prints: points, the front, the compare table and an evaluation's
+// aggregated metrics.
+#include "ringtune/report/report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace ringtune {
+
+namespace {
+
+std::string Num(double v, int digits) {
+  if (std::isinf(v)) return v > 0 ? "-" : "-inf";
+  return digits > 0 ? fmt::format("{:.{}g}", v, digits) : fmt::format("{}", v);
+}
+
+std::string ObjectiveHeader(const std::string& name) {
+  const char* unit = MetricUnit(name);
+  return name + " [" + (unit != nullptr ? unit : "-") + "]";
+}
+
+}  // namespace
+
+std::string PointsTable(const std::vector<std::string>& names, const std::vector<PointRow>& rows,
+                        int digits) {
+  std::vector<std::vector<std::string>> cells;
+  std::vector<std::string> header = {"", "id"};
+  for (int g = 0; g < kNumGains; ++g) header.push_back(GainName(g));
+  for (const std::string& n : names) header.push_back(ObjectiveHeader(n));
+  header.push_back("settled");
+  cells.push_back(header);
+  for (const PointRow& r : rows) {
+    std::vector<std::string> c = {r.label, r.id >= 0 ? std::to_string(r.id) : "-"};
+    for (int g = 0; g < kNumGains; ++g) c.push_back(Num(GainAt(r.gains, g), digits));
+    for (double v : r.objectives) c.push_back(digits > 0 ? Num(v, digits) : fmt::format("{:.6g}", v));
+    c.push_back(std::to_string(r.settled) + "/" + std::to_string(r.scenarios));
+    cells.push_back(c);
+  }
+  std::vector<size_t> width(header.size(), 0);
+  for (const auto& row : cells) {
+    for (size_t i = 0; i < row.size() && i < width.size(); ++i) width[i] = std::max(width[i], row[i].size());
+  }
+  std::string t;
+  for (size_t k = 0; k < cells.size(); ++k) {
+    std::string line;
+    for (size_t i = 0; i < cells[k].size(); ++i) {
+      line += (i == 0 ? "" : i == 2 ? "  " : " ") + fmt::format("{:>{}}", cells[k][i], width[i]);
+    }
+    const std::string flags = k == 0 ? "flags" : rows[k - 1].flags;
+    line += "  " + flags;
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    t += line + "\n";
+  }
+  return t;
+}
+
+std::string FrontTable(const TuneSummary& s, int digits) {
+  const std::vector<std::string>& names = s.config.tuner.objectives;
+  auto row = [&](const std::string& label, const Evaluation& e, bool counted,
+                 const std::string& flags) {
+    PointRow r;
+    r.label = label;
+    r.id = counted ? e.id : -1;
+    r.gains = e.gains;
+    for (size_t i = 0; i < e.objectives.size(); ++i) {
+      r.objectives.push_back(ReportedObjective(names[i], e.objectives[i]));
+    }
+    r.settled = e.settled;
+    r.scenarios = e.scenarios;
+    r.flags = flags;
+    return r;
+  };
+  std::vector<PointRow> rows;
+  rows.push_back(row("base", s.baseline, false, "baseline gains"));
+  const size_t shown = std::min<size_t>(s.front.size(), 30);
+  for (size_t i = 0; i < s.front.size(); ++i) {
+    const FrontPoint& p = s.front[i];
+    const bool is_knee = static_cast<int>(i) == s.knee;
+    if (i >= shown && !is_knee) continue;
+    std::string flags;
+    if (is_knee) flags += "knee ";
+    if (p.dominates_baseline) flags += "dominates-baseline ";
+    if (!p.record.feasible) flags += "infeasible ";
+    for (const std::string& f : p.flags) flags += f + " ";
+    rows.push_back(row(std::to_string(i), p.record, true, flags));
+  }
+  std::string t = PointsTable(names, rows, digits);
+  if (s.front.size() > shown) {
+    t += fmt::format("({} of {} front points shown; all are in the report)\n", shown,
+                     s.front.size());
+  }
+  return t;
+}
+
+namespace {
+
+/// "gradient (mu2 = 0, capped)", "damped", "damped_ff (feed-forward)", ...
+std::string FamilyLabel(const FamilySummary& f) {
+  switch (f.family) {
+    case CompareFamily::kGradient: return f.name + " (mu2 = 0, capped)";
+    case CompareFamily::kGradientFf: return f.name + " (mu2 = 0, capped, feed-forward)";
+    case CompareFamily::kDampedFf: return f.name + " (feed-forward)";
+    case CompareFamily::kDamped: break;
+  }
+  return f.name;
+}
+
+}  // namespace
+
+std::string CompareTable(const CompareSummary& s) {
+  const std::vector<std::string>& names = s.config.tuner.objectives;
+  const size_t n = s.families.size();
+  std::string t = fmt::format("{} ({} scenarios):", s.config.name, s.scenarios);
+  for (size_t k = 0; k < n; ++k) t += (k ? " vs " : " ") + FamilyLabel(s.families[k]);
+  t += "\n";
+  auto num = [](double v) { return std::isnan(v) ? std::string("-") : fmt::format("{:.5g}", v); };
+  auto header = [&](const std::string& title) {
+    std::string h = fmt::format("  -- {} --\n  {:<32}", title, "objective [unit]");
+    for (const FamilySummary& f : s.families) h += fmt::format(" {:>22}", f.name);
+    return h + fmt::format("   {}\n", "verdict");
+  };
+  // 1. The configured gains: one gains vector per family, so each column is one design.
+  t += header("configured gains");
+  for (size_t i = 0; i < names.size(); ++i) {
+    t += fmt::format("  {:<32}", ObjectiveHeader(names[i]));
+    for (const FamilySummary& f : s.families)
+      t += fmt::format(" {:>22}", num(ReportedObjective(names[i], f.configured.objectives[i])));
+    t += fmt::format("   {}\n", s.VerdictText(s.configured_verdict[i]));
+  }
+  // 2. The tuned fronts: per objective, the family's best front value and the evaluation id
+  // of the point it comes from. A column joins several points, not one design.
+  t += header("best on each tuned front, (id N) = the front point of that value");
+  for (size_t i = 0; i < names.size(); ++i) {
+    t += fmt::format("  {:<32}", ObjectiveHeader(names[i]));
+    for (const FamilySummary& f : s.families) {
+      const int k = i < f.best_index.size() ? f.best_index[i] : -1;
+      const double b = i < f.best.size() ? f.best[i] : std::nan("");
+      std::string cell = num(std::isnan(b) ? b : ReportedObjective(names[i], b));
+      if (k >= 0 && !std::isnan(b)) cell += fmt::format(" (id {})", f.tuned.front[k].record.id);
+      t += fmt::format(" {:>22}", cell);
+    }
+    t += fmt::format("   {}\n", s.VerdictText(s.tuned_verdict[i]));
+  }
+  t += fmt::format("  {:<32}", "hypervolume [-]");
+  for (const FamilySummary& f : s.families) t += fmt::format(" {:>22.5g}", f.tuned.hypervolume);
+  t += fmt::format("   {}\n", s.VerdictText(s.hypervolume_verdict));
+  // 3. One line: the family whose front is best as a whole (the hypervolume, the only
+  // measure above that rates a front rather than joined points), and its objective wins.
+  auto wins = [&](const std::vector<int>& v, int family) {
+    long c = 0;
+    for (int w : v) c += w == family ? 1 : 0;
+    return c;
+  };
+  std::string others;
+  for (size_t k = 0; k < n; ++k) {
+    if (static_cast<int>(k) == s.hypervolume_verdict) continue;
+    others += fmt::format("{}{} {:.4g}", others.empty() ? "" : ", ", s.families[k].name,
+                          s.families[k].tuned.hypervolume);
+  }
+  if (s.hypervolume_verdict >= 0) {
+    const FamilySummary& w = s.families[s.hypervolume_verdict];
+    t += fmt::format(
+        "overall: {} (the largest hypervolume, {:.4g}, against {}; best value on {} of {} "
+        "objectives after tuning, {} of {} at the configured gains)\n",
+        w.name, w.tuned.hypervolume, others, wins(s.tuned_verdict, s.hypervolume_verdict),
+        names.size(), wins(s.configured_verdict, s.hypervolume_verdict), names.size());
+  } else {
+    t += fmt::format("overall: no single family: the largest hypervolumes tie ({})\n", others);
+  }
+  return t;
+}
+
+std::string AggregateTable(const Evaluation& e, const AggregationSpec& agg) {
+  std::string t = fmt::format("  {:<22} {:<10} {:>14}  {}\n", "metric", "over batch", "value",
+                              "unit");
+  for (int i = 0; i < kNumMetrics; ++i) {
+    const std::string& name = MetricNames()[i];
+    t += fmt::format("  {:<22} {:<10} {:>14.6g}  {}\n", name, AggregationName(agg.For(i)),
+                     e.aggregate[i], MetricUnit(name));
+  }
+  return t;
+}
+
+}  // namespace ringtune
