@@ -1,0 +1,258 @@
+// Exact hypervolume (1 to 4 objectives), the hypervolume improvement of one point and every
+// point's exclusive contribution.
+#include "ringtune/tune/pareto.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <iterator>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "ringtune/config/errors.h"
+
+namespace ringtune {
+
+namespace {
+
+using P4 = std::array<double, 4>;
+
+// Total order used for every sort: the key coordinate first, then all coordinates in order.
+// Equal keys are equal values, so the sorted sequence is independent of the input order.
+struct KeyLess {
+  int key;
+  int d;
+  bool operator()(const P4& a, const P4& b) const {
+    if (a[key] != b[key]) return a[key] < b[key];
+    for (int i = 0; i < d; ++i) {
+      if (a[i] != b[i]) return a[i] < b[i];
+    }
+    return false;
+  }
+};
+
+double Hv1(const std::vector<P4>& pts, const double* ref) {
+  double lo = ref[0];
+  for (const P4& p : pts) lo = std::min(lo, p[0]);
+  return ref[0] - lo;
+}
+
+// pts sorted by (f1, f2).
+double Hv2Sorted(const std::vector<P4>& pts, const double* ref) {
+  double area = 0.0;
+  double floor = ref[1];
+  for (const P4& p : pts) {
+    if (p[1] < floor) {
+      area += (ref[0] - p[0]) * (floor - p[1]);
+      floor = p[1];
+    }
+  }
+  return area;
+}
+
+// The non-dominated (f1, f2) staircase of a growing point set and the area it dominates up to
+// (rx, ry). Keys f1 increase, values f2 strictly decrease.
+class Staircase {
+ public:
+  Staircase(double rx, double ry) : rx_(rx), ry_(ry) {}
+
+  double area() const { return area_; }
+
+  // Adds (x, y), x < rx, y < ry, updating the area. Amortised O(log n).
+  void Add(double x, double y) {
+    auto it = front_.upper_bound(x);
+    if (it != front_.begin() && std::prev(it)->second <= y) return;  // weakly dominated
+    it = front_.lower_bound(x);
+    double floor = (it == front_.begin()) ? ry_ : std::prev(it)->second;  // > y
+    double cur_x = x;
+    double added = 0.0;
+    while (it != front_.end() && it->second >= y) {  // points dominated by (x, y)
+      added += (it->first - cur_x) * (floor - y);
+      cur_x = it->first;
+      floor = it->second;
+      it = front_.erase(it);
+    }
+    const double next_x = (it == front_.end()) ? rx_ : it->first;
+    added += (next_x - cur_x) * (floor - y);
+    front_.emplace_hint(it, x, y);
+    area_ += added;
+  }
+
+ private:
+  double rx_, ry_;
+  double area_ = 0.0;
+  std::map<double, double> front_;
+};
+
+// pts sorted by f3 (KeyLess{2, ...}).
+double Hv3Sorted(const std::vector<P4>& pts, const double* ref) {
+  Staircase stairs(ref[0], ref[1]);
+  double volume = 0.0;
+  double z_prev = 0.0;
+  for (const P4& p : pts) {
+    if (stairs.area() > 0.0) volume += stairs.area() * (p[2] - z_prev);
+    z_prev = p[2];
+    stairs.Add(p[0], p[1]);
+  }
+  if (!pts.empty()) volume += stairs.area() * (ref[2] - z_prev);
+  return volume;
+}
+
+bool WeaklyDominates3(const P4& a, const P4& b) {
+  return a[0] <= b[0] && a[1] <= b[1] && a[2] <= b[2];
+}
+
+// pts sorted by f4 (KeyLess{3, ...}).
+double Hv4Sorted(const std::vector<P4>& pts, const double* ref) {
+  const KeyLess by_f3{2, 4};
+  std::vector<P4> front;  // 3D-non-dominated projections of the prefix, sorted by_f3
+  double vol3 = 0.0;      // 3D volume of front
+  double volume = 0.0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const P4& p = pts[k];
+    bool dominated = false;
+    for (const P4& q : front) {
+      if (WeaklyDominates3(q, p)) {
+        dominated = true;
+        break;
+      }
+    }
+    if (!dominated) {
+      front.erase(std::remove_if(front.begin(), front.end(),
+                                 [&p](const P4& q) { return WeaklyDominates3(p, q); }),
+                  front.end());
+      front.insert(std::upper_bound(front.begin(), front.end(), p, by_f3), p);
+      vol3 = Hv3Sorted(front, ref);
+    }
+    const double next_w = (k + 1 < pts.size()) ? pts[k + 1][3] : ref[3];
+    volume += vol3 * (next_w - p[3]);
+  }
+  return volume;
+}
+
+}  // namespace
+
+double Hypervolume(const std::vector<std::vector<double>>& points,
+                   const std::vector<double>& ref) {
+  const std::size_t d = ref.size();
+  if (d == 0 || d > static_cast<std::size_t>(kMaxHypervolumeDimension)) {
+    throw InvalidArgument("Hypervolume: exact computation supports 1 to " +
+                                std::to_string(kMaxHypervolumeDimension) +
+                                " objectives, got " + std::to_string(d));
+  }
+  for (double r : ref) {
+    if (!std::isfinite(r)) throw InvalidArgument("Hypervolume: reference point not finite");
+  }
+  std::vector<P4> pts;
+  pts.reserve(points.size());
+  for (const std::vector<double>& p : points) {
+    if (p.size() != d) {
+      throw InvalidArgument("Hypervolume: point of size " + std::to_string(p.size()) +
+                                  " with a reference point of size " + std::to_string(d));
+    }
+    bool used = true;
+    for (std::size_t i = 0; i < d; ++i) used = used && p[i] < ref[i];  // false on NaN
+    if (!used) continue;
+    P4 q{0.0, 0.0, 0.0, 0.0};
+    for (std::size_t i = 0; i < d; ++i) {
+      if (std::isinf(p[i])) {
+        throw InvalidArgument("Hypervolume: point with a -inf coordinate (unbounded)");
+      }
+      q[i] = p[i];
+    }
+    pts.push_back(q);
+  }
+  if (pts.empty()) return 0.0;
+
+  // Sweep key: f1 for the 2D staircase, the last objective for the 3D and 4D sweeps.
+  const int di = static_cast<int>(d);
+  std::sort(pts.begin(), pts.end(), KeyLess{di == 2 ? 0 : di - 1, di});
+  switch (di) {
+    case 1:
+      return Hv1(pts, ref.data());
+    case 2:
+      return Hv2Sorted(pts, ref.data());
+    case 3:
+      return Hv3Sorted(pts, ref.data());
+    default:
+      return Hv4Sorted(pts, ref.data());
+  }
+}
+
+double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
+                              const std::vector<double>& p, const std::vector<double>& ref) {
+  const std::size_t d = ref.size();
+  if (p.size() != d) {
+    throw InvalidArgument("HypervolumeImprovement: point of size " +
+                                std::to_string(p.size()) + " with a reference point of size " +
+                                std::to_string(d));
+  }
+  bool used = true;
+  for (std::size_t i = 0; i < d; ++i) used = used && p[i] < ref[i];
+  if (!used) return 0.0;
+  // The used points projected onto [p, ref]; a point that weakly dominates p leaves nothing.
+  std::vector<std::vector<double>> projected;
+  for (const std::vector<double>& q : points) {
+    if (q.size() != d) {
+      throw InvalidArgument("HypervolumeImprovement: point of size " +
+                                  std::to_string(q.size()) + " with a reference point of size " +
+                                  std::to_string(d));
+    }
+    bool q_used = true, covers = true;
+    std::vector<double> m(d);
+    for (std::size_t i = 0; i < d; ++i) {
+      q_used = q_used && q[i] < ref[i];
+      covers = covers && q[i] <= p[i];
+      m[i] = std::max(p[i], q[i]);
+    }
+    if (!q_used) continue;
+    if (covers) return 0.0;
+    projected.push_back(std::move(m));
+  }
+  // Keep the non-dominated projections (a dominated one adds nothing to the volume). In the
+  // order of their sums (then lexicographic), a dominator comes before what it dominates, so
+  // a projection is dominated iff one already kept weakly dominates it.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t a = 0; a < projected.size(); ++a) {
+    double s = 0.0;
+    for (double v : projected[a]) s += v;
+    order.emplace_back(s, a);
+  }
+  std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
+    if (x.first != y.first) return x.first < y.first;
+    return projected[x.second] < projected[y.second];
+  });
+  std::vector<std::vector<double>> kept;
+  for (const auto& [s, a] : order) {
+    bool dominated = false;
+    for (const std::vector<double>& k : kept) {
+      bool le = true;
+      for (std::size_t i = 0; i < d && le; ++i) le = k[i] <= projected[a][i];
+      if (le) {
+        dominated = true;
+        break;
+      }
+    }
+    if (!dominated) kept.push_back(projected[a]);
+  }
+  double box = 1.0;
+  for (std::size_t i = 0; i < d; ++i) box *= ref[i] - p[i];
+  return std::max(0.0, box - Hypervolume(kept, ref));
+}
+
+std::vector<double> ExclusiveContributions(const std::vector<std::vector<double>>& points,
+                                           const std::vector<double>& ref) {
+  std::vector<double> out(points.size(), 0.0);
+  std::vector<std::vector<double>> others;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    others.clear();
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (j != k) others.push_back(points[j]);
+    }
+    out[k] = HypervolumeImprovement(others, points[k], ref);
+  }
+  return out;
+}
+
+}  // namespace ringtune
