@@ -5,7 +5,7 @@
 set(RINGTUNE_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/ringtune)
 
 # NO_EXTRAS: no link-time optimisation (the libraries are not built with it; a quicker link).
-pybind11_add_module(ringtune_python MODULE NO_EXTRAS ringtune_module.cc)
+pybind11_add_module(ringtune_python MODULE NO_EXTRAS ringtune_module.cc convert.cc py_config.cc)
 set_target_properties(ringtune_python PROPERTIES
   OUTPUT_NAME _ringtune
   LIBRARY_OUTPUT_DIRECTORY ${RINGTUNE_PYTHON_PACKAGE_DIR})

@@ -1,0 +1,281 @@
+// The Config class's methods (simulate, evaluate, tune; py_config.h), each releasing the GIL
+// around its simulations, and load_config()'s Config from a path, JSON text or a dict.
+#include "python/py_config.h"
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "python/convert.h"
+
+namespace ringtune {
+namespace python {
+
+size_t PyConfig::ScenarioIndex(py::handle h) const {
+  const size_t n = batch_->size();
+  if (py::isinstance<py::str>(h)) {
+    const std::string name = h.cast<std::string>();
+    for (size_t i = 0; i < n; ++i) {
+      if (batch_->scenarios()[i].name == name) return i;
+    }
+    ThrowValue("scenario: no scenario named '" + name + "' in " + config_.name + "'s batch");
+  }
+  return static_cast<size_t>(IntArgument(h, "scenario", 0, static_cast<long>(n) - 1));
+}
+
+namespace {
+
+/// The simulate command's series, one row every `every` steps and the last step (the CSV's
+/// rule), written into arrays allocated before the run.
+struct Series {
+  static constexpr int kVectors = 9;  // pl pf vf q vref s xi ud u
+  long rows = 0;
+  long written = 0;
+  py::array_t<double> t, f1, f2, ring_error;
+  py::array_t<double> vec[kVectors];
+  double* t_data = nullptr;
+  double* f1_data = nullptr;
+  double* f2_data = nullptr;
+  double* ring_error_data = nullptr;
+  double* vec_data[kVectors] = {};
+
+  explicit Series(long n) : rows(n), t(n), f1(n), f2(n), ring_error(n) {
+    t_data = t.mutable_data();
+    f1_data = f1.mutable_data();
+    f2_data = f2.mutable_data();
+    ring_error_data = ring_error.mutable_data();
+    for (int i = 0; i < kVectors; ++i) {
+      vec[i] = py::array_t<double>({static_cast<py::ssize_t>(n), py::ssize_t{3}});
+      vec_data[i] = vec[i].mutable_data();
+    }
+  }
+
+  /// Called without the GIL: raw pointers only.
+  void Record(const Sample& s) {
+    if (written >= rows) return;
+    const long r = written++;
+    t_data[r] = s.t;
+    f1_data[r] = s.out.ring.f1;
+    f2_data[r] = s.out.ring.f2;
+    ring_error_data[r] = s.ring_error;
+    const Vec3* v[kVectors] = {&s.leader.p, &s.x.p,  &s.x.v,  &s.out.ring.q, &s.out.vref,
+                               &s.out.s,    &s.x.xi, &s.out.ud, &s.out.u};
+    for (int i = 0; i < kVectors; ++i) {
+      for (int a = 0; a < 3; ++a) vec_data[i][r * 3 + a] = (*v[i])[a];
+    }
+  }
+};
+
+py::object Head(const py::array& a, long n) {
+  return a[py::slice(0, static_cast<py::ssize_t>(n), 1)];
+}
+
+}  // namespace
+
+py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handle every_arg) const {
+  const GainsList gl = GainsArgument(gains_arg, config_.gains, true);
+  if (!gl.single) ThrowValue("gains: simulate takes one gains vector, not " +
+                             std::to_string(gl.list.size()));
+  const Gains gains = gl.list[0];
+  const size_t index = ScenarioIndex(scenario);
+  const long every = IntArgument(every_arg, "every", 1, 1000000000L);
+
+  const Plant& plant = batch_->plant(index);
+  const long steps = plant.sim.Steps();
+  Series series(steps / every + 1 + (steps % every != 0 ? 1 : 0));
+  MetricsAccumulator metrics(
+      MakeMetricSettings(plant, SettleTolerance(config_, plant.ring.radius)), plant.ring);
+  SeriesExtremes extremes;
+  SimStatus status;
+  {
+    py::gil_scoped_release release;
+    status = ringtune::Simulate(plant, gains, [&](const Sample& s) {
+      metrics(s);
+      extremes(s);
+      if (s.k % every == 0 || s.k == steps) series.Record(s);
+    });
+  }
+  const Metrics m = metrics.Finish(status);
+  const nlohmann::json report = SimulateReportJson(config_, status, m, extremes);
+
+  static const char* kVectorNames[Series::kVectors] = {"pl",   "pf", "vf", "q", "vref",
+                                                       "s",    "xi", "ud", "u"};
+  const long n = series.written;
+  py::dict out;
+  out["t"] = Head(series.t, n);
+  for (int i = 0; i < 4; ++i) out[kVectorNames[i]] = Head(series.vec[i], n);
+  out["f1"] = Head(series.f1, n);
+  out["f2"] = Head(series.f2, n);
+  out["ring_error"] = Head(series.ring_error, n);
+  for (int i = 4; i < Series::kVectors; ++i) out[kVectorNames[i]] = Head(series.vec[i], n);
+  out["metrics"] = ToPython(report["metrics"]);
+  out["extremes"] = ToPython(report["extremes"]);
+  out["settled"] = py::bool_(m.settled);
+  out["diverged"] = py::bool_(m.diverged);
+  out["termination"] = py::str(TerminationName(status.termination));
+  out["scenario"] = py::str(batch_->scenarios()[index].name);
+  out["gains"] = ToPython(GainsJson(gains));
+  return out;
+}
+
+py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const {
+  const GainsList gl = GainsArgument(gains_arg, config_.gains, false);
+  const int threads = ThreadsArgument(threads_arg);
+  std::vector<Evaluation> results;
+  {
+    py::gil_scoped_release release;
+    results = EvaluateEach(*batch_, config_.aggregation, gl.list, threads);
+  }
+  const py::ssize_t n = static_cast<py::ssize_t>(results.size());
+  const py::ssize_t s = static_cast<py::ssize_t>(batch_->size());
+  // Arrays of shape (n,) and (n, S); a single gains vector drops the leading axis.
+  auto shaped = [&](std::vector<py::ssize_t> tail) {
+    std::vector<py::ssize_t> shape;
+    if (!gl.single) shape.push_back(n);
+    shape.insert(shape.end(), tail.begin(), tail.end());
+    return shape;
+  };
+  py::dict aggregate, per_scenario;
+  for (int m = 0; m < kNumMetrics; ++m) {
+    py::array_t<double> a(shaped({}));
+    py::array_t<double> p(shaped({s}));
+    double* ad = a.mutable_data();
+    double* pd = p.mutable_data();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      ad[i] = results[i].aggregate[m];
+      for (py::ssize_t j = 0; j < s; ++j) pd[i * s + j] = MetricAt(results[i].per_scenario[j], m);
+    }
+    aggregate[py::str(MetricNames()[m])] = gl.single ? py::object(py::float_(ad[0])) : a;
+    per_scenario[py::str(MetricNames()[m])] = p;
+  }
+  py::array_t<bool> settled_s(shaped({s})), diverged_s(shaped({s}));
+  py::array_t<double> t_end(shaped({s}));
+  py::array_t<long long> settled(shaped({})), diverged(shaped({}));
+  for (py::ssize_t i = 0; i < n; ++i) {
+    settled.mutable_data()[i] = results[i].settled;
+    diverged.mutable_data()[i] = results[i].diverged;
+    for (py::ssize_t j = 0; j < s; ++j) {
+      const Metrics& m = results[i].per_scenario[j];
+      settled_s.mutable_data()[i * s + j] = m.settled;
+      diverged_s.mutable_data()[i * s + j] = m.diverged;
+      t_end.mutable_data()[i * s + j] = m.t_end;
+    }
+  }
+  per_scenario["settled"] = settled_s;
+  per_scenario["diverged"] = diverged_s;
+  per_scenario["t_end"] = t_end;
+  py::list names;
+  for (const ScenarioSpec& spec : batch_->scenarios()) names.append(py::str(spec.name));
+
+  py::dict out;
+  if (gl.single) {
+    out["gains"] = ToPython(GainsJson(gl.list[0]));
+    out["aggregate"] = aggregate;
+    out["settled"] = py::int_(results[0].settled);
+    out["diverged"] = py::int_(results[0].diverged);
+  } else {
+    out["gains"] = GainsArray(gl.list);
+    out["aggregate"] = aggregate;
+    out["settled"] = settled;
+    out["diverged"] = diverged;
+  }
+  out["per_scenario"] = per_scenario;
+  out["scenarios"] = names;
+  out["threads"] = py::int_(threads);
+  return out;
+}
+
+namespace {
+
+/// What the progress callable receives after every evaluation.
+py::dict ProgressInfo(const TuningProblem& p, const Evaluation& r) {
+  py::dict info;
+  info["evaluations"] = py::int_(p.evaluations());
+  info["budget"] = py::int_(p.budget());
+  info["replayed"] = py::int_(p.replayed());
+  info["front"] = py::int_(p.archive().size());
+  info["id"] = py::int_(r.id);
+  info["gains"] = ToPython(GainsJson(r.gains));
+  py::dict objectives;
+  const std::vector<std::string>& names = p.config().tuner.objectives;
+  for (size_t i = 0; i < names.size() && i < r.objectives.size(); ++i) {
+    objectives[py::str(names[i])] = py::float_(ReportedObjective(names[i], r.objectives[i]));
+  }
+  info["objectives"] = objectives;
+  info["feasible"] = py::bool_(r.feasible);
+  return info;
+}
+
+}  // namespace
+
+py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads_arg,
+                          py::handle progress) const {
+  Config config = config_;
+  if (!budget.is_none()) config.tuner.budget = IntArgument(budget, "budget", 1, 1000000000L);
+  if (!seed.is_none()) config.tuner.seed = IntArgument(seed, "seed", 0, 9007199254740992L);
+  if (!budget.is_none() || !seed.is_none()) Resolve(&config);
+  const int threads = ThreadsArgument(threads_arg);
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr())) {
+    ThrowType("progress must be callable or None, not " + TypeName(progress));
+  }
+
+  // Python runs only in the callbacks, on the thread that called tune(), with the GIL
+  // re-acquired: a pending signal (KeyboardInterrupt) or an exception from `progress` sets the
+  // stop flag, and the search ends with a partial summary at its next evaluation.
+  std::atomic<bool> stop{false};
+  std::optional<py::error_already_set> error;
+  const py::object callback = py::reinterpret_borrow<py::object>(progress);
+  auto poll = [&](const TuningProblem* p, const Evaluation* r) {
+    py::gil_scoped_acquire gil;
+    if (error) return;
+    try {
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (p != nullptr && !callback.is_none()) callback(ProgressInfo(*p, *r));
+    } catch (py::error_already_set& e) {
+      error.emplace(std::move(e));
+      stop.store(true);
+    }
+  };
+  TuneOptions options;
+  options.threads = threads;
+  options.stop = StopToken(&stop);
+  options.on_start = [&](const TuningProblem&, size_t) { poll(nullptr, nullptr); };
+  options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { poll(&p, &r); };
+  TuneSummary summary;
+  {
+    py::gil_scoped_release release;
+    summary = ringtune::Tune(config, options);
+  }
+  if (error && !error->matches(PyExc_KeyboardInterrupt)) throw std::move(*error);
+  // A KeyboardInterrupt ends the search cleanly: the partial report ("partial": true).
+  return ToPython(TuneReportJson(summary));
+}
+
+// --- load_config ----------------------------------------------------------------------------
+
+PyConfig LoadConfigArgument(py::handle source, py::handle overrides_arg) {
+  const std::vector<std::string> overrides = OverridesArgument(overrides_arg);
+  py::module_ os = py::module_::import("os");
+  if (py::isinstance<py::dict>(source)) {
+    nlohmann::json doc = FromPython(source, "source");
+    for (const std::string& o : overrides) ApplyOverride(o, &doc);
+    return PyConfig(ConfigFromJson(doc, "<dict>"));
+  }
+  if (py::isinstance<py::str>(source) || py::isinstance(source, os.attr("PathLike"))) {
+    const bool is_str = py::isinstance<py::str>(source);
+    const std::string text = is_str ? source.cast<std::string>()
+                                    : py::str(os.attr("fspath")(source)).cast<std::string>();
+    const size_t first = text.find_first_not_of(" \t\r\n");
+    if (is_str && first != std::string::npos && text[first] == '{') {
+      return PyConfig(ParseConfig(text, "<json text>", overrides));
+    }
+    return PyConfig(LoadConfig(text, overrides));
+  }
+  ThrowType("source must be a path, 'builtin:NAME', JSON text or a dict, not " +
+            TypeName(source));
+}
+
+}  // namespace python
+}  // namespace ringtune
