@@ -2,7 +2,7 @@
 #   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release
 #   cmake --build build-bench --target ringtune_bench -j2
 #   build-bench/bin/ringtune_bench
-add_executable(ringtune_bench bench_main.cc floor.cc)
+add_executable(ringtune_bench bench_main.cc bench_batch.cc bench_step.cc floor.cc setup.cc)
 target_link_libraries(ringtune_bench PRIVATE ringtune::eval benchmark::benchmark)
 target_include_directories(ringtune_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(ringtune_bench PRIVATE ${RINGTUNE_WARNINGS})

@@ -1,7 +1,7 @@
 // The floor: the paper's case 2 exactly (straight leader p_l = p0 + V t e1, inertial ring frame,
 // so R = I and the ring centre is c^L), classical RK4, plain doubles, one function: no metrics,
 // no Eigen, no divergence checks, no abstraction. It computes the same trajectory as ringtune
-// (bench_main.cc checks p_f(T) before measuring).
+// (setup.cc checks p_f(T) before measuring).
 //
 // Per axis i, with q = p_f - p_l - c:
 //   f1 = qx^2, f2 = qy^2 + qz^2 - Rr^2
