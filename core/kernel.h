@@ -17,8 +17,7 @@
 // bits, without the trigonometry and the Bessel series in the loop. Only in the inertial frame
 // (the leader frame needs the whole rotation).
 //
-// Internal linkage throughout (see lane_math.h): include only from the per-target translation
-// units (objectives/batch_group_*.cc) and from generic library code (core/*.cc).
+// Internal linkage throughout (see lane_math.h).
 #pragma once
 
 #include <cstring>
@@ -90,60 +89,54 @@ void BuildForcingT(const GroupShared& s, const LaneConst<V>& c, int fields, doub
   }
 }
 
-/// The loop's leader and wind, computed at each stage time (any frame).
-template <class V>
-class ComputedForcing {
+/// The leader and the wind at the stage times of one step: now (t_k), half (t_k + dt/2) and next
+/// (t_{k+1}), which becomes now at Advance() (the buffers swap roles instead of being copied).
+template <class L>
+class StageForcing {
  public:
-  using Leader = LeaderLanes<V>;
-  explicit ComputedForcing(const LaneConst<V>& c) : c_(c) {
-    EvalLeader<V>(c_, Traits<V>::Splat(0.0), &ex_[0]);
-    EvalWind<V>(c_, Traits<V>::Splat(0.0), wind_[0]);
-  }
-  /// The half step and the next step of step k (t = k dt).
-  __attribute__((always_inline)) void Step(long k, double t, double half, double dt) {
-    const V th = Traits<V>::Splat(t + half);
-    const V t1 = Traits<V>::Splat(static_cast<double>(k + 1) * dt);
-    EvalLeader<V>(c_, th, &exh_);
-    EvalWind<V>(c_, th, windh_);
-    EvalLeader<V>(c_, t1, &ex_[1 - cur_]);
-    EvalWind<V>(c_, t1, wind_[1 - cur_]);
-  }
-  const Leader& now() const { return ex_[cur_]; }
-  const V* wind_now() const { return wind_[cur_]; }
-  const Leader& half() const { return exh_; }
-  const V* wind_half() const { return windh_; }
-  const Leader& next() const { return ex_[1 - cur_]; }
-  const V* wind_next() const { return wind_[1 - cur_]; }
+  const L& now() const { return f_[cur_]; }
+  const L& half() const { return fh_; }
+  const L& next() const { return f_[1 - cur_]; }
   void Advance() { cur_ = 1 - cur_; }
 
- private:
-  const LaneConst<V>& c_;
-  Leader ex_[2], exh_;
-  V wind_[2][3], windh_[3];
+ protected:
+  L f_[2], fh_;
   int cur_ = 0;
+};
+
+/// The loop's leader and wind, computed at each stage time (any frame).
+template <class V>
+class ComputedForcing : public StageForcing<LeaderLanes<V>> {
+ public:
+  explicit ComputedForcing(const LaneConst<V>& c) : c_(c) { Eval(Traits<V>::Splat(0.0), &this->f_[0]); }
+  /// The half step and the next step of step k (t = k dt).
+  __attribute__((always_inline)) void Step(long k, double t, double half, double dt) {
+    Eval(Traits<V>::Splat(t + half), &this->fh_);
+    Eval(Traits<V>::Splat(static_cast<double>(k + 1) * dt), &this->f_[1 - this->cur_]);
+  }
+
+ private:
+  __attribute__((always_inline)) void Eval(V t, LeaderLanes<V>* L) const {
+    EvalLeader<V>(c_, t, L);
+    EvalWind<V>(c_, t, L->w);
+  }
+  const LaneConst<V>& c_;
 };
 
 /// The loop's leader and wind read from the group's forcing table (BuildForcingT): the same
 /// values. kFull: the whole leader is tabulated; else the leaders are straight (computed here
 /// as EvalLeader() does) and only the wind is tabulated.
 template <class V, bool kFull>
-class TabulatedForcing {
+class TabulatedForcing : public StageForcing<ForcingLanes<V>> {
  public:
   using Leader = ForcingLanes<V>;
   TabulatedForcing(const LaneConst<V>& c, const double* table) : c_(c), table_(table) {
-    Load(0, Traits<V>::Splat(0.0), &f_[0]);
+    Load(0, Traits<V>::Splat(0.0), &this->f_[0]);
   }
   __attribute__((always_inline)) void Step(long k, double t, double half, double dt) {
-    Load(2 * k + 1, Traits<V>::Splat(t + half), &fh_);
-    Load(2 * k + 2, Traits<V>::Splat(static_cast<double>(k + 1) * dt), &f_[1 - cur_]);
+    Load(2 * k + 1, Traits<V>::Splat(t + half), &this->fh_);
+    Load(2 * k + 2, Traits<V>::Splat(static_cast<double>(k + 1) * dt), &this->f_[1 - this->cur_]);
   }
-  const Leader& now() const { return f_[cur_]; }
-  const V* wind_now() const { return f_[cur_].w; }
-  const Leader& half() const { return fh_; }
-  const V* wind_half() const { return fh_.w; }
-  const Leader& next() const { return f_[1 - cur_]; }
-  const V* wind_next() const { return f_[1 - cur_].w; }
-  void Advance() { cur_ = 1 - cur_; }
 
  private:
   static constexpr int kW = Traits<V>::kWidth;
@@ -180,8 +173,6 @@ class TabulatedForcing {
   }
   const LaneConst<V>& c_;
   const double* table_;
-  Leader f_[2], fh_;
-  int cur_ = 0;
 };
 
 /// The fixed-step RK4 simulation of up to W lanes (count <= W; unused lanes repeat lane 0 and are
@@ -216,18 +207,18 @@ void SimulateLanesT(const GroupShared& s, const LaneConst<V>& c, const LaneScena
   const double h6 = dt / 6.0;
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
-    LaneDerivatives<V, kGeneral, true>(s, c, forcing.now(), forcing.wind_now(), x.x, k1, &sample);
+    LaneDerivatives<V, kGeneral, true>(s, c, forcing.now(), x.x, k1, &sample);
     obs.Observe(k, sample, forcing.now());
     if (k == n) break;
     forcing.Step(k, t, half, dt);
     const auto& lh = forcing.half();
     const auto& l1 = forcing.next();
     for (int i = 0; i < 15; ++i) y[i] = x.x[i] + half * k1[i];
-    LaneDerivatives<V, kGeneral, false>(s, c, lh, forcing.wind_half(), y, k2, nullptr);
+    LaneDerivatives<V, kGeneral, false>(s, c, lh, y, k2, nullptr);
     for (int i = 0; i < 15; ++i) y[i] = x.x[i] + half * k2[i];
-    LaneDerivatives<V, kGeneral, false>(s, c, lh, forcing.wind_half(), y, k3, nullptr);
+    LaneDerivatives<V, kGeneral, false>(s, c, lh, y, k3, nullptr);
     for (int i = 0; i < 15; ++i) y[i] = x.x[i] + dt * k3[i];
-    LaneDerivatives<V, kGeneral, false>(s, c, l1, forcing.wind_next(), y, k4, nullptr);
+    LaneDerivatives<V, kGeneral, false>(s, c, l1, y, k4, nullptr);
     for (int i = 0; i < 15; ++i) x.x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 
     // StateBoundsFastCheck, in every lane at once; CheckState() decides where it fails.

@@ -56,11 +56,11 @@ inline void Rotation(V cg, V sg, V cc, V sc, V* R) {
   for (int i = 0; i < 9; ++i) R[i] = r[i];
 }
 
-/// The leader at one time (LeaderState): R row-major, chi the course angle, wz = dchi/dt (the
-/// frame's angular velocity is (0, 0, wz)).
+/// The exogenous inputs at one time: the leader (LeaderState; R row-major, chi the course angle,
+/// wz = dchi/dt, the frame's angular velocity being (0, 0, wz)) and the disturbance w.
 template <class V>
 struct LeaderLanes {
-  V p[3], v[3], a[3], R[9], wz, chi;
+  V p[3], v[3], a[3], R[9], wz, chi, w[3];
 };
 
 template <class V>

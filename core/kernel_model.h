@@ -1,21 +1,10 @@
 // The closed loop's equations, each written once over a lane type V (a double, or a SIMD vector
-// of doubles from core/lanes_x86.h), in the Drake DoCalcTimeDerivatives<T> spirit: the public
-// scalar functions of ring.h and model.h are these at width 1, and the simulator (core/kernel.h)
-// runs them at every width. So a lane's trajectory is the scalar one by construction.
-//
-//   RingOffset*, RingResiduals   q and the residuals f1, f2 of (7)-(8)
-//   RingChannels                 the ring error e and the radial channel rho - Rr
-//   ReferenceInRing              the reference velocity (11) in the ring's coordinates
-//   CapNorm                      the optional norm cap |v_ref| <= vref_max
-//   Cross                        the feed-forward term omega x b (ring.h, RingFeedForward)
-//   FilterRate                   the command filter's dx2 (Farrell et al.)
-//   SwitchTanh, SwitchSign       the switching term of (20)
-//   Control                      the controller (20), saturation (16) and anti-windup (15)
-//   LaneDerivatives              dx/dt of the loop, composed from the above
-//
-// Elementwise IEEE operations in one fixed order, selects in place of branches, and the lane
-// math of lane_math.h: every width computes the same bits. Internal linkage throughout (see
-// lane_math.h).
+// of doubles from core/lanes_x86.h), in the Drake DoCalcTimeDerivatives<T> spirit, and
+// LaneDerivatives() composed from them. The simulator (core/kernel.h) runs them at every width,
+// so a lane's trajectory is the width-1 one by construction; docs/model.md maps each equation
+// of the paper to its function here. Elementwise IEEE operations in one fixed order, selects in
+// place of branches and the lane math of lane_math.h: every width computes the same bits.
+// Internal linkage throughout (see lane_math.h).
 #pragma once
 
 #include <type_traits>
@@ -161,12 +150,11 @@ inline void Control(double k, double k2, double k3, V a_l, V x2, V xi, V s, V sw
 /// dx/dt of the closed loop in every lane. kGeneral: the frame, the switching law and the filter
 /// limits are read from `s`; otherwise they are the paper's (inertial, tanh, no limits).
 /// kObserve: also fill the sample for the observer. LL is LeaderLanes (computed) or ForcingLanes
-/// (tabulated, inertial frame only).
+/// (tabulated, inertial frame only), with the disturbance w at the same time.
 template <class V, bool kGeneral, bool kObserve, class LL>
 __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
                                                            const LaneConst<V>& c, const LL& l,
-                                                           const V w[3], const V* x, V* dx,
-                                                           SampleLanes<V>* out) {
+                                                           const V* x, V* dx, SampleLanes<V>* out) {
   const V zero = Traits<V>::Splat(0.0);
   constexpr bool kForcing = std::is_same<LL, ForcingLanes<V>>::value;
   const bool leader_frame = !kForcing && kGeneral && s.leader_frame;
@@ -231,7 +219,7 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
                &u[i], &dxi[i]);
   for (int i = 0; i < 3; ++i) {
     dx[i] = x[3 + i];
-    dx[3 + i] = u[i] + w[i];
+    dx[3 + i] = u[i] + l.w[i];
     dx[6 + i] = dxi[i];
     dx[9 + i] = x[12 + i];
     dx[12 + i] = dx2[i];

@@ -78,11 +78,11 @@ State InitialState(const Plant& plant, const Gains& gains) {
   internal::FillShared(plant, gains, &shared);
   lane::LeaderLanes<double> leader;
   lane::EvalLeader<double>(c, 0.0, &leader);
-  const double w[3] = {0.0, 0.0, 0.0};
+  leader.w[0] = leader.w[1] = leader.w[2] = 0.0;
   double xs[15] = {}, dx[15];
   internal::ToArray(x.p, xs);
   lane::SampleLanes<double> out;
-  lane::LaneDerivatives<double, true, true>(shared, c, leader, w, xs, dx, &out);
+  lane::LaneDerivatives<double, true, true>(shared, c, leader, xs, dx, &out);
   x.x1 = internal::ToVec3(out.vref);
   return x;
 }

@@ -11,19 +11,15 @@
 namespace ringtune {
 namespace {
 
-bool CpuHasAvx2() {
+/// Whether the CPU runs the width's kernels (scalar and auto: always).
+bool CpuHas(SimdWidth w) {
 #if defined(RINGTUNE_X86_LANES)
-  return __builtin_cpu_supports("avx2");
+  if (w == SimdWidth::kAvx2) return __builtin_cpu_supports("avx2");
+  if (w == SimdWidth::kAvx512)
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  return true;
 #else
-  return false;
-#endif
-}
-
-bool CpuHasAvx512() {
-#if defined(RINGTUNE_X86_LANES)
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-#else
-  return false;
+  return w == SimdWidth::kAuto || w == SimdWidth::kScalar;
 #endif
 }
 
@@ -104,32 +100,20 @@ bool ParseSimdWidth(std::string_view name, SimdWidth* out) {
   return false;
 }
 
-bool SimdWidthSupported(SimdWidth w) {
-  switch (w) {
-    case SimdWidth::kAuto:
-    case SimdWidth::kScalar:
-      return true;
-    case SimdWidth::kAvx2:
-      return CpuHasAvx2();
-    case SimdWidth::kAvx512:
-      return CpuHasAvx512();
-  }
-  return false;
-}
+bool SimdWidthSupported(SimdWidth w) { return CpuHas(w); }
 
 SimdWidth ResolveSimdWidth(SimdWidth w) {
   if (w != SimdWidth::kAuto) return w;
-  if (CpuHasAvx512()) return SimdWidth::kAvx512;
-  if (CpuHasAvx2()) return SimdWidth::kAvx2;
-  return SimdWidth::kScalar;
+  if (CpuHas(SimdWidth::kAvx512)) return SimdWidth::kAvx512;
+  return CpuHas(SimdWidth::kAvx2) ? SimdWidth::kAvx2 : SimdWidth::kScalar;
 }
 
 int SimdLanes(SimdWidth w) { return KernelsOf(ResolveSimdWidth(w)).lanes; }
 
 std::string SupportedSimdWidths() {
   std::string s = "scalar";
-  if (CpuHasAvx2()) s += ", avx2";
-  if (CpuHasAvx512()) s += ", avx512";
+  if (CpuHas(SimdWidth::kAvx2)) s += ", avx2";
+  if (CpuHas(SimdWidth::kAvx512)) s += ", avx512";
   return s;
 }
 

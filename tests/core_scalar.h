@@ -131,11 +131,11 @@ inline void Derivatives(const Plant& plant, const Gains& g, const Exogenous& ex,
   ToArray(ex.leader.R, l.R);
   l.wz = ex.leader.omega[2];
   l.chi = ex.leader.chi;
-  double w[3], xs[15], d[15];
-  ToArray(ex.w, w);
+  double xs[15], d[15];
+  ToArray(ex.w, l.w);
   ToArray(x, xs);
   lane::SampleLanes<double> o;
-  lane::LaneDerivatives<double, true, true>(s, c, l, w, xs, d, &o);
+  lane::LaneDerivatives<double, true, true>(s, c, l, xs, d, &o);
   *dx = internal::ToState(d);
   out->ring.q = ToVec3(o.q);
   out->ring.f1 = o.f1;

@@ -1,13 +1,7 @@
-// Metrics of several scenarios at once, in SIMD lanes: the batched simulator
-// (core/batch_kernel.h) with the per-lane metrics (objectives/lane_metrics.h), compiled for
-// three widths and chosen at run time.
-//
-//   scalar   W = 1, any CPU (and the only width off x86-64);
-//   avx2     W = 4, where the CPU has AVX2;
-//   avx512   W = 8, where the CPU has AVX-512 F and DQ.
-//
-// Every width computes, for each scenario, exactly the Metrics of SimulateMetrics(): the same
-// IEEE operations in the same order, whatever the width and the other lanes of the group.
+// Metrics of several scenarios at once, in SIMD lanes, chosen at run time: scalar (W = 1, any
+// CPU, the only width off x86-64), avx2 (W = 4) and avx512 (W = 8, AVX-512 F and DQ). Every
+// width computes, for each scenario, exactly the Metrics of SimulateMetrics(): the model kernel
+// runs the same IEEE operations in the same order whatever the width and the other lanes.
 #pragma once
 
 #include <cstddef>
