@@ -190,7 +190,7 @@ py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const 
 namespace {
 
 /// What the progress callable receives after every evaluation.
-py::dict ProgressInfo(const TuningProblem& p, const Evaluation& r) {
+py::dict ProgressInfo(const TuningProblem& p, const ScoredEvaluation& r) {
   py::dict info;
   info["evaluations"] = py::int_(p.evaluations());
   info["budget"] = py::int_(p.budget());
@@ -227,7 +227,7 @@ py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> error;
   const py::object callback = py::reinterpret_borrow<py::object>(progress);
-  auto poll = [&](const TuningProblem* p, const Evaluation* r) {
+  auto poll = [&](const TuningProblem* p, const ScoredEvaluation* r) {
     py::gil_scoped_acquire gil;
     if (error) return;
     try {
@@ -242,7 +242,7 @@ py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads
   options.threads = threads;
   options.stop = StopToken(&stop);
   options.on_start = [&](const TuningProblem&, size_t) { poll(nullptr, nullptr); };
-  options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) { poll(&p, &r); };
+  options.on_evaluation = [&](const TuningProblem& p, const ScoredEvaluation& r) { poll(&p, &r); };
   TuneSummary summary;
   {
     py::gil_scoped_release release;

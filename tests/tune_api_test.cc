@@ -37,7 +37,7 @@ TEST(TuneApi, StopTokenStopsMidRun) {
   TuningProblem problem(config, Quadratic, 2, 1, nullptr);
   std::atomic<bool> stop{false};
   problem.set_stop_token(StopToken(&stop));
-  problem.on_evaluation = [&stop](const TuningProblem& p, const Evaluation&) {
+  problem.on_evaluation = [&stop](const TuningProblem& p, const ScoredEvaluation&) {
     if (p.evaluations() == 7) stop.store(true);
   };
   const TuneOutcome outcome = RunTune(&problem);

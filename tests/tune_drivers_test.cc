@@ -422,7 +422,7 @@ TEST_F(TunerDriversJournal, PartialJournalResumesToTheSameResult) {
     TuningProblem problem(config_, Front, 2, 1, &journal);
     std::atomic<bool> interrupt{false};
     problem.set_stop_token(StopToken(&interrupt));
-    problem.on_evaluation = [&interrupt](const TuningProblem& p, const Evaluation&) {
+    problem.on_evaluation = [&interrupt](const TuningProblem& p, const ScoredEvaluation&) {
       if (p.evaluations() == 25) interrupt.store(true);
     };
     const std::string stopped = StopReasonName(RunNlopt(&problem, 120).stop);
@@ -460,7 +460,7 @@ TEST_F(TunerDriversJournal, TornLastLineIsDropped) {
     TuningProblem problem(config_, Front, 2, 1, &journal);
     std::atomic<bool> interrupt{false};
     problem.set_stop_token(StopToken(&interrupt));
-    problem.on_evaluation = [&interrupt](const TuningProblem& p, const Evaluation&) {
+    problem.on_evaluation = [&interrupt](const TuningProblem& p, const ScoredEvaluation&) {
       if (p.evaluations() == 10) interrupt.store(true);
     };
     RunNlopt(&problem, 120);

@@ -102,7 +102,7 @@ TEST(TuneExactness, ABaselineOutsideTheBoxIsNotEvaluation0) {
   RunTune(&problem);
   ASSERT_FALSE(problem.history().empty());
   EXPECT_NE(problem.history()[0].gains.mu1, 500.0);
-  for (const Evaluation& e : problem.history()) EXPECT_TRUE(problem.space().Contains(e.gains));
+  for (const ScoredEvaluation& e : problem.history()) EXPECT_TRUE(problem.space().Contains(e.gains));
 }
 
 TEST(TuneExactness, BudgetNIsNDistinctGainVectorsWithCeresToo) {
@@ -118,14 +118,14 @@ TEST(TuneExactness, BudgetNIsNDistinctGainVectorsWithCeresToo) {
     const TuneOutcome out = RunTune(&problem);
     EXPECT_EQ(problem.evaluations(), budget);
     std::set<Bits> distinct;
-    for (const Evaluation& e : problem.history()) distinct.insert(BitsOf(e.gains));
+    for (const ScoredEvaluation& e : problem.history()) distinct.insert(BitsOf(e.gains));
     EXPECT_EQ(static_cast<long>(distinct.size()), budget) << budget;
     bool ceres_ran = false;
     for (const RunSummary& r : out.runs) ceres_ran = ceres_ran || r.driver == DriverKind::kCeres;
     EXPECT_TRUE(ceres_ran) << budget;
     EXPECT_GT(residual_calls, 0) << budget;
     // Every gain of every evaluation inside its bounds.
-    for (const Evaluation& e : problem.history()) {
+    for (const ScoredEvaluation& e : problem.history()) {
       EXPECT_TRUE(problem.space().Contains(e.gains)) << "evaluation " << e.id;
     }
   }
@@ -141,14 +141,14 @@ TEST(TuneExactness, AResidualRequestForAKnownPointIsNoEvaluation) {
   Gains g = problem.space().base();
   g.mu1 = 3.0;
   g.k2 = 4.0;
-  const Evaluation a = problem.Evaluate(g);
+  const ScoredEvaluation a = problem.Evaluate(g);
   EXPECT_TRUE(a.residuals.empty());
-  const Evaluation b = problem.Evaluate(g, true);
+  const ScoredEvaluation b = problem.Evaluate(g, true);
   EXPECT_EQ(b.id, a.id);
   EXPECT_EQ(problem.evaluations(), 1);
   EXPECT_EQ(b.residuals, (std::vector<double>{-4.0, 1.0}));
   EXPECT_EQ(calls, 3);  // the baseline, a, and b's residuals
-  const Evaluation c = problem.Evaluate(g, true);  // now cached with its residuals
+  const ScoredEvaluation c = problem.Evaluate(g, true);  // now cached with its residuals
   EXPECT_EQ(c.residuals, b.residuals);
   EXPECT_EQ(calls, 3);
 }
@@ -186,7 +186,7 @@ TEST(TuneConstraints, ARunWithNoFeasiblePointNamesEachConstraintAndTheClosestPoi
   // The closest point is the one of the least mu1: the search pushes mu1 to its bound, 1.
   long closest = -1;
   double least = 1e300;
-  for (const Evaluation& e : problem.history()) {
+  for (const ScoredEvaluation& e : problem.history()) {
     if (e.violation < least) {
       least = e.violation;
       closest = e.id;
@@ -235,7 +235,7 @@ TEST(TuneConstraints, TheRefinementBreedsTowardsFeasibilityAndThenAlongIt) {
     RunTune(&problem);
     ASSERT_TRUE(problem.archive().has_feasible()) << seed;
     long feasible = 0;
-    for (const Evaluation& e : problem.history()) feasible += e.feasible ? 1 : 0;
+    for (const ScoredEvaluation& e : problem.history()) feasible += e.feasible ? 1 : 0;
     // The front of the disc is its lower-left arc; the refinement fills it.
     EXPECT_GE(static_cast<long>(problem.archive().size()), 10) << seed;
     EXPECT_GE(feasible, 40) << seed;

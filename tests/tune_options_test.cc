@@ -77,7 +77,7 @@ TEST(SearchOptions, TheFieldsReachTheRefinement) {
     TuningProblem problem(config, Quadratic, 2, 1, nullptr);
     RunTune(&problem, o);
     std::vector<std::vector<std::uint64_t>> out;
-    for (const Evaluation& e : problem.history()) out.push_back(BitsOf(e.gains));
+    for (const ScoredEvaluation& e : problem.history()) out.push_back(BitsOf(e.gains));
     return out;
   };
   const auto base = gains_of(SearchOptions());

@@ -57,8 +57,8 @@ TEST(TuneSearch, TheCacheNeverSimulatesTheSameBitsTwice) {
   EXPECT_EQ(calls, 1);  // the baseline
   Gains g = problem.space().base();
   g.mu1 = 0.25;
-  const Evaluation a = problem.Evaluate(g);
-  const Evaluation b = problem.Evaluate(g);
+  const ScoredEvaluation a = problem.Evaluate(g);
+  const ScoredEvaluation b = problem.Evaluate(g);
   EXPECT_EQ(calls, 2);
   EXPECT_EQ(problem.evaluations(), 1);
   EXPECT_EQ(problem.cache_hits(), 1);
@@ -78,7 +78,7 @@ TEST(TuneSearch, BudgetNMeansNDistinctEvaluations) {
     EXPECT_EQ(problem.evaluations(), budget) << budget;
     EXPECT_EQ(static_cast<long>(problem.history().size()), budget);
     std::set<Key> distinct;
-    for (const Evaluation& e : problem.history()) distinct.insert(BitsOf(e.gains));
+    for (const ScoredEvaluation& e : problem.history()) distinct.insert(BitsOf(e.gains));
     EXPECT_EQ(static_cast<long>(distinct.size()), budget) << budget;
     EXPECT_FALSE(out.partial);
     long counted = 0;
@@ -98,7 +98,7 @@ TEST(TuneSearch, TheLatinHypercubePutsOnePointInEverySlice) {
   const SearchSpace& space = problem.space();
   for (int j = 0; j < space.dim(); ++j) {
     std::vector<int> hits(n, 0);
-    for (const Evaluation& e : problem.history()) {
+    for (const ScoredEvaluation& e : problem.history()) {
       const double y = space.Encode(e.gains)[j];
       const double frac = (y - space.lower()[j]) / (space.upper()[j] - space.lower()[j]);
       ++hits[std::min<long>(n - 1, static_cast<long>(frac * n))];
@@ -112,7 +112,7 @@ std::vector<Key> DesignOf(long seed, std::uint64_t stream) {
   TuningProblem problem(config, TwoObjectives, 2, 1, nullptr);
   RunDesign(&problem, 20, stream);
   std::vector<Key> keys;
-  for (const Evaluation& e : problem.history()) keys.push_back(BitsOf(e.gains));
+  for (const ScoredEvaluation& e : problem.history()) keys.push_back(BitsOf(e.gains));
   return keys;
 }
 
@@ -255,8 +255,8 @@ TEST(TuneSearch, ParallelCandidatesGiveTheSequentialResultsBitForBit) {
   EXPECT_EQ(par.cache_hits(), seq.cache_hits());
   ASSERT_EQ(par.history().size(), seq.history().size());
   for (size_t i = 0; i < seq.history().size(); ++i) {
-    const Evaluation& a = seq.history()[i];
-    const Evaluation& b = par.history()[i];
+    const ScoredEvaluation& a = seq.history()[i];
+    const ScoredEvaluation& b = par.history()[i];
     EXPECT_EQ(BitsOf(a.gains), BitsOf(b.gains)) << i;
     ASSERT_EQ(a.aggregate.size(), b.aggregate.size());
     EXPECT_EQ(0, std::memcmp(a.aggregate.data(), b.aggregate.data(),
@@ -287,7 +287,7 @@ TEST(TuneSearch, SettledFractionIsMaximisedAsAnObjective) {
   EXPECT_EQ(problem.scales()[1], 0.75);
   Gains g = problem.space().base();
   g.mu1 = 12.0;
-  const Evaluation e = problem.Evaluate(g);
+  const ScoredEvaluation e = problem.Evaluate(g);
   EXPECT_EQ(e.objectives[1], 0.25);
   EXPECT_EQ(ReportedObjective("settled_fraction", e.objectives[1]), 0.75);
   EXPECT_EQ(ReportedObjective("settling_time", 3.5), 3.5);
@@ -313,7 +313,7 @@ TEST(TuneSearch, SettledFractionMinIsAConstraint) {
       2, 1, nullptr);
   Gains g = problem.space().base();
   g.mu1 = 7.0;
-  const Evaluation low = problem.Evaluate(g);
+  const ScoredEvaluation low = problem.Evaluate(g);
   EXPECT_FALSE(low.feasible);
   EXPECT_EQ(low.constraints[0], 0.75);
   EXPECT_DOUBLE_EQ(low.violation, 0.25);  // (1 - 0.75) / 1
@@ -420,7 +420,7 @@ TEST(TuneSearch, RefinementBreedsBetterPointsThanMoreDesign) {
     const DriverResult r = refine ? RunRefine(&problem, 40) : RunDesign(&problem, 40, 1);
     EXPECT_EQ(problem.evaluations(), 80);
     EXPECT_EQ(r.runs.at(0).evaluations, 40);
-    for (const Evaluation& e : problem.history()) {
+    for (const ScoredEvaluation& e : problem.history()) {
       EXPECT_GE(e.gains.mu1, 0.01);
       EXPECT_LE(e.gains.mu1, 1.0);
       EXPECT_GE(e.gains.k2, 0.5);

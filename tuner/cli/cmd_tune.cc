@@ -120,7 +120,7 @@ class Progress {
   explicit Progress(double every) : tty_(isatty(fileno(stderr)) != 0), every_(every) {
     start_ = last_ = std::chrono::steady_clock::now();
   }
-  void Update(const TuningProblem& p, const Evaluation& r) {
+  void Update(const TuningProblem& p, const ScoredEvaluation& r) {
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     const bool done = p.evaluations() >= p.budget();
@@ -211,7 +211,7 @@ int Run(const TuneCommandOptions& o) {
   options.distributor = distributor;
   const long hold_after = TestHoldAfter();
   if (IsWriter()) {
-    options.on_evaluation = [&](const TuningProblem& p, const Evaluation& r) {
+    options.on_evaluation = [&](const TuningProblem& p, const ScoredEvaluation& r) {
       progress.Update(p, r);
       if (hold_after > 0 && p.evaluations() == hold_after) HoldForASignal();
     };

@@ -36,7 +36,7 @@ nlohmann::json ReportedJson(const std::vector<std::string>& names, const std::ve
 }
 
 nlohmann::json BaselineJson(const TuneSummary& s) {
-  const Evaluation& b = s.baseline;
+  const ScoredEvaluation& b = s.baseline;
   return {{"gains", GainsJson(b.gains)},
           {"objectives", ReportedJson(s.config.tuner.objectives, b.objectives)},
           {"settled", b.settled},

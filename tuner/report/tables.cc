@@ -60,7 +60,7 @@ std::string PointsTable(const std::vector<std::string>& names, const std::vector
 
 std::string FrontTable(const TuneSummary& s, int digits) {
   const std::vector<std::string>& names = s.config.tuner.objectives;
-  auto row = [&](const std::string& label, const Evaluation& e, bool counted,
+  auto row = [&](const std::string& label, const ScoredEvaluation& e, bool counted,
                  const std::string& flags) {
     PointRow r;
     r.label = label;

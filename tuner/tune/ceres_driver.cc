@@ -41,7 +41,7 @@ class BatchResiduals {
       ctx_->stop = StopReason::kBudget;
       return false;
     }
-    Evaluation r;
+    ScoredEvaluation r;
     const long before = ctx_->problem->evaluations();
     try {
       r = ctx_->problem->Evaluate(ctx_->problem->Decode(parameters[0]), true);

@@ -85,14 +85,13 @@ namespace {
 
 ConfiguredPoint Configured(const Config& config, const Batch& batch, const Gains& g, int threads,
                            Distributor* d) {
-  const Evaluation e = EvaluateOn(d, batch, config.aggregation, g, threads);
+  ScoredEvaluation scored(EvaluateOn(d, batch, config.aggregation, g, threads));
   ConfiguredPoint p;
   p.gains = g;
-  Evaluation scored = e;
   Scoring(config.tuner).Score(&scored);
   p.objectives = scored.objectives;
-  p.settled = e.settled;
-  p.diverged = e.diverged;
+  p.settled = scored.settled;
+  p.diverged = scored.diverged;
   return p;
 }
 
@@ -158,8 +157,8 @@ CompareSummary Compare(
   if (any_feedforward) {
     const Config paper = FamilyConfig(config, CompareFamily::kDamped);
     const Batch batch(paper, options.simd);
-    Evaluation b = EvaluateOn(options.distributor, batch, paper.aggregation, paper.tuner.baseline,
-                              s.threads);
+    ScoredEvaluation b(EvaluateOn(options.distributor, batch, paper.aggregation,
+                                  paper.tuner.baseline, s.threads));
     Scoring scoring(paper.tuner);
     scoring.Score(&b);
     scoring.SetScales(b);

@@ -29,7 +29,7 @@ struct RunContext {
   double rho;
   bool penalize;
   std::vector<double> last_y;  // the cache: the last evaluated point and its record
-  Evaluation last;
+  ScoredEvaluation last;
   bool have_last = false;
   StopReason stop = StopReason::kNone;  // set once a StopRequest (or an error) was seen
   std::exception_ptr error;    // any other exception out of Evaluate (I/O, journal mismatch)
@@ -37,7 +37,7 @@ struct RunContext {
   long share = 0;              // new evaluations this run may make
   bool share_spent = false;    // the run ended because its share was spent (not the search)
 
-  const Evaluation& At(const std::vector<double>& y) {
+  const ScoredEvaluation& At(const std::vector<double>& y) {
     if (have_last && y.size() == last_y.size() &&
         std::memcmp(y.data(), last_y.data(), y.size() * sizeof(double)) == 0) {
       return last;
@@ -73,7 +73,7 @@ struct RunContext {
 
 double Objective(const std::vector<double>& y, std::vector<double>& /*grad*/, void* data) {
   auto* ctx = static_cast<RunContext*>(data);
-  const Evaluation& r = ctx->At(y);
+  const ScoredEvaluation& r = ctx->At(y);
   return ctx->problem->Scalarize(r, ctx->weights, ctx->rho, ctx->penalize);
 }
 
@@ -84,7 +84,7 @@ struct ConstraintData {
 
 double Constraint(const std::vector<double>& y, std::vector<double>& /*grad*/, void* data) {
   auto* cd = static_cast<ConstraintData*>(data);
-  const Evaluation& r = cd->ctx->At(y);
+  const ScoredEvaluation& r = cd->ctx->At(y);
   return cd->ctx->problem->ConstraintExcess(cd->index, r.constraints[cd->index]);
 }
 
@@ -93,10 +93,10 @@ double Constraint(const std::vector<double>& y, std::vector<double>& /*grad*/, v
 Gains BestFor(const TuningProblem& p, const std::vector<double>& w, double rho, bool penalize,
               const Gains& fallback) {
   // Points inside the hypervolume's reference box first: a start outside it grows nothing.
-  const Evaluation* best = nullptr;
+  const ScoredEvaluation* best = nullptr;
   double best_value = 0.0;
   bool best_inside = false;
-  for (const Evaluation& e : p.history()) {
+  for (const ScoredEvaluation& e : p.history()) {
     const double g = p.Scalarize(e, w, rho, penalize);
     const bool inside = InReferenceBox(p.Normalized(e.objectives));
     if (best == nullptr || (inside && !best_inside) ||

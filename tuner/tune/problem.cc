@@ -39,7 +39,7 @@ double Scoring::Excess(size_t j, double v) const {
   return excess;
 }
 
-void Scoring::Score(Evaluation* e) const {
+void Scoring::Score(ScoredEvaluation* e) const {
   e->objectives.clear();
   e->constraints.clear();
   e->violation = 0.0;
@@ -56,7 +56,7 @@ void Scoring::Score(Evaluation* e) const {
   e->feasible = e->violation == 0.0;
 }
 
-void Scoring::SetScales(const Evaluation& baseline) {
+void Scoring::SetScales(const ScoredEvaluation& baseline) {
   for (size_t i = 0; i < scales_.size(); ++i) {
     scales_[i] = baseline.objectives[i] > 0.0 ? baseline.objectives[i] : 1.0;
   }
@@ -123,7 +123,7 @@ TuningProblem::TuningProblem(const Config& config, Evaluator evaluator, long res
       scoring_(config.tuner),
       residual_settings_(ResidualSettingsOf(config.tuner.ceres)) {
   // The baseline: scored once, not counted, not archived; its objectives set the scales.
-  baseline_ = evaluator_(config.tuner.baseline, false);
+  baseline_ = ScoredEvaluation(evaluator_(config.tuner.baseline, false));
   baseline_.gains = config.tuner.baseline;
   scoring_.Score(&baseline_);
   scoring_.SetScales(baseline_);
@@ -153,11 +153,11 @@ TuningProblem::GainsKey TuningProblem::KeyOf(const Gains& gains) {
   return key;
 }
 
-Evaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
+ScoredEvaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
   return EvaluateWith(gains, want_residuals, nullptr);
 }
 
-std::vector<Evaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& list) {
+std::vector<ScoredEvaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& list) {
   // The candidates that need a simulation: new bits, within the budget, not in the journal.
   std::vector<size_t> todo;
   std::set<GainsKey> seen;
@@ -182,7 +182,7 @@ std::vector<Evaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& li
   } else {
     todo.clear();  // one at a time, through Evaluate()
   }
-  std::vector<Evaluation> out;
+  std::vector<ScoredEvaluation> out;
   out.reserve(list.size());
   size_t next = 0;
   for (size_t i = 0; i < list.size(); ++i) {
@@ -197,7 +197,7 @@ bool TuningProblem::StopRequested() {
   return distributor_ != nullptr ? distributor_->Any(local) : local;
 }
 
-Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
+ScoredEvaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
                                        Evaluation* computed) {
   if (StopRequested()) throw StopRequest{StopReason::kInterrupted};
   if (next_id_ >= budget()) throw StopRequest{StopReason::kBudget};
@@ -207,7 +207,7 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
   const auto hit = index_.find(key);
   if (hit != index_.end()) {
     ++cache_hits_;
-    Evaluation cached = history_[hit->second];
+    ScoredEvaluation cached = history_[hit->second];
     if (want_residuals) {
       // Residuals of gains first evaluated without them: simulated again (the same bits, so
       // the evaluation is unchanged), but neither counted nor journaled: budget N stays N
@@ -223,7 +223,7 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
   }
   const long id = next_id_;
 
-  Evaluation r;
+  ScoredEvaluation r;
   bool replayed = false;
   if (journal_ != nullptr && static_cast<size_t>(id) < journal_->replay().size()) {
     const Evaluation& rec = journal_->replay()[id];
@@ -242,11 +242,11 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
     replayed = true;
     ++replayed_;
   } else if (computed != nullptr) {
-    r = std::move(*computed);
+    r = ScoredEvaluation(std::move(*computed));
   } else if (!want_residuals && SameBits(gains, baseline_.gains)) {
     r = baseline_;  // simulated once, when the problem was built
   } else {
-    r = evaluator_(gains, want_residuals);
+    r = ScoredEvaluation(evaluator_(gains, want_residuals));
   }
   r.id = id;
   r.gains = gains;
@@ -255,7 +255,7 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
   if (journal_ != nullptr && !replayed) journal_->Append(JournalRecordJson(r));
   ++next_id_;
   {
-    Evaluation compact = r;
+    ScoredEvaluation compact = r;
     compact.per_scenario.clear();
     compact.residuals.clear();
     history_.push_back(std::move(compact));
@@ -274,10 +274,10 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
   if (!r.feasible) entry.flags.push_back("infeasible");
   if (archive_.Insert(entry)) {
     // Keep the full evaluation of every archived entry (without its residuals), and only those.
-    std::map<long, Evaluation> kept;
+    std::map<long, ScoredEvaluation> kept;
     for (const ArchiveEntry& e : archive_.entries()) {
       if (e.id == id) {
-        Evaluation stored = r;
+        ScoredEvaluation stored = r;
         stored.residuals.clear();
         kept.emplace(id, std::move(stored));
       } else {
@@ -290,7 +290,7 @@ Evaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_residuals,
   return r;
 }
 
-double TuningProblem::Scalarize(const Evaluation& r, const std::vector<double>& w, double rho,
+double TuningProblem::Scalarize(const ScoredEvaluation& r, const std::vector<double>& w, double rho,
                                 bool penalize) const {
   double g = AugmentedChebyshev(Normalized(r.objectives), w, rho);
   if (penalize) g += 100.0 * r.violation;

@@ -157,7 +157,7 @@ std::vector<size_t> RankedParents(const TuningProblem& p, const SearchOptions& o
 /// of the least total constraint violation (ties: the lower id), least first.
 std::vector<long> LeastViolating(const TuningProblem& p, const SearchOptions& o) {
   std::vector<std::pair<double, long>> by_violation;
-  for (const Evaluation& e : p.history()) {
+  for (const ScoredEvaluation& e : p.history()) {
     if (std::isfinite(e.violation)) by_violation.emplace_back(e.violation, e.id);
   }
   const size_t k = std::min(static_cast<size_t>(o.infeasible_parents), by_violation.size());
@@ -201,7 +201,7 @@ class Screen {
     std::vector<std::vector<double>> modelled(p.history().size());  // by history index
     const auto& history = p.history();
     for (size_t k = 0; k < history.size(); ++k) {
-      const Evaluation& e = history[k];
+      const ScoredEvaluation& e = history[k];
       if (e.objectives.empty()) continue;
       std::vector<double> z = p.Normalized(e.objectives);
       bool finite = true;

@@ -189,7 +189,7 @@ TuneOutcome RunDrivers(TuningProblem* problem, const SearchOptions& options) {
 TuneOutcome RunTune(TuningProblem* problem, const SearchOptions& options) {
   std::string invalid;
   if (!options.IsValid(&invalid)) throw InvalidArgument("search options: " + invalid);
-  // Evaluation 0: the baseline's own gains, when they are a point of the search space (their
+  // ScoredEvaluation 0: the baseline's own gains, when they are a point of the search space (their
   // simulation was made when the problem was built, so this costs one evaluation of the
   // budget and no simulation).
   RunSummary baseline;
@@ -197,7 +197,7 @@ TuneOutcome RunTune(TuningProblem* problem, const SearchOptions& options) {
     baseline.driver = DriverKind::kDesign;
     baseline.algorithm = "baseline";
     try {
-      const Evaluation e = problem->Evaluate(problem->config().tuner.baseline);
+      const ScoredEvaluation e = problem->Evaluate(problem->config().tuner.baseline);
       baseline.evaluations = 1;
       baseline.best_id = e.id;
       baseline.best_gains = e.gains;
@@ -324,8 +324,8 @@ std::vector<std::string> InfeasibleWarnings(const TuningProblem& p) {
   // Each constraint's least excess reached, and the point of the least total violation.
   std::vector<double> best_excess(cs.size(), std::numeric_limits<double>::infinity());
   std::vector<double> best_value(cs.size(), 0.0);
-  const Evaluation* closest = nullptr;
-  for (const Evaluation& e : p.history()) {
+  const ScoredEvaluation* closest = nullptr;
+  for (const ScoredEvaluation& e : p.history()) {
     if (e.constraints.size() != cs.size()) continue;
     for (size_t j = 0; j < cs.size(); ++j) {
       const double x = p.ConstraintExcess(j, e.constraints[j]);

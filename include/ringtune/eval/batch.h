@@ -95,9 +95,8 @@ class Batch {
   std::shared_ptr<ForcingCache> forcing_;
 };
 
-/// One gains vector scored over a batch: the one in-memory shape of an evaluation, from the
-/// batch loop to a tuning problem's archive and the report. Evaluate() fills the batch part;
-/// a TuningProblem (ringtune/tune/problem.h) fills id and the scored part.
+/// One gains vector evaluated over a batch, as Evaluate() fills it. A tuning problem scores it
+/// against its tuner section into a ScoredEvaluation (ringtune/tune/problem.h), and numbers it.
 struct Evaluation {
   long id = -1;                       ///< evaluation index in a tuning run (-1: not counted)
   Gains gains;                        ///< the gains evaluated
@@ -107,12 +106,6 @@ struct Evaluation {
   long settled = 0;                   ///< scenarios that settled
   long diverged = 0;                  ///< scenarios that diverged (penalised)
   std::vector<double> residuals;      ///< least-squares residuals, if requested
-
-  // Scored by a tuning problem:
-  std::vector<double> objectives;     ///< tuner.objectives order
-  std::vector<double> constraints;    ///< tuner.constraints order: the constrained metric
-  double violation = 0.0;             ///< sum of relative constraint excesses
-  bool feasible = true;
 };
 
 /// The value of tuner metric `index` (TunerMetricIndex) for e: aggregate[index], or

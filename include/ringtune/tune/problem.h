@@ -43,7 +43,20 @@ class StopRequest : public Error {
   StopReason reason;
 };
 
-/// What the problem evaluates: gains -> an Evaluation (aggregate, counts and, when asked,
+/// An evaluation scored against a tuner section (Scoring::Score): what a tuning run archives
+/// and reports (its journal keeps the unscored Evaluation, scored again on resume).
+struct ScoredEvaluation : Evaluation {
+  ScoredEvaluation() = default;
+  /// The evaluation, not scored yet.
+  explicit ScoredEvaluation(Evaluation e) : Evaluation(std::move(e)) {}
+
+  std::vector<double> objectives;   ///< tuner.objectives order
+  std::vector<double> constraints;  ///< tuner.constraints order: the constrained metric
+  double violation = 0.0;           ///< sum of relative constraint excesses
+  bool feasible = true;
+};
+
+/// What the problem evaluates: gains -> an ScoredEvaluation (aggregate, counts and, when asked,
 /// residuals). The default is the scenario batch; tests substitute analytic functions.
 using Evaluator = std::function<Evaluation(const Gains& gains, bool want_residuals)>;
 
@@ -54,12 +67,12 @@ class Scoring {
 
   /// Fills e->objectives, constraints, violation and feasible from e->aggregate (and the
   /// settled count, for settled_fraction).
-  void Score(Evaluation* e) const;
+  void Score(ScoredEvaluation* e) const;
   /// Constraint j's relative excess at value v: > 0 outside its bounds (by the largest of
   /// (v - max)/max(max, 1e-9) and (min - v)/max(min, 1e-9)), <= 0 inside.
   double Excess(size_t j, double v) const;
   /// Sets the scales from the baseline's (scored) objectives.
-  void SetScales(const Evaluation& baseline);
+  void SetScales(const ScoredEvaluation& baseline);
   /// Sets the scales directly (one per objective, each > 0).
   void SetScales(const std::vector<double>& scales) { scales_ = scales; }
   const std::vector<double>& scales() const { return scales_; }
@@ -87,9 +100,9 @@ class TuningProblem {
   const SearchSpace& space() const { return space_; }
   const ParetoArchive& archive() const { return archive_; }
   /// The full evaluation behind an archive entry (by its id).
-  const Evaluation& front_record(long id) const { return front_.at(id); }
+  const ScoredEvaluation& front_record(long id) const { return front_.at(id); }
   const std::vector<double>& scales() const { return scoring_.scales(); }
-  const Evaluation& baseline() const { return baseline_; }
+  const ScoredEvaluation& baseline() const { return baseline_; }
   long evaluations() const { return next_id_; }
   long budget() const { return config_.tuner.budget; }
   long remaining() const { return budget() - next_id_; }
@@ -115,14 +128,14 @@ class TuningProblem {
   /// answered from the simulation the constructor made. Throws StopRequest when the budget is
   /// spent or a stop was requested; ResumeError when a replayed journal does not match this
   /// run.
-  Evaluation Evaluate(const Gains& gains, bool want_residuals = false);
+  ScoredEvaluation Evaluate(const Gains& gains, bool want_residuals = false);
 
   /// Evaluate() of each gains vector in order, with the same results, counts and journal, but
   /// the new ones simulated in parallel by EvaluateEach (one candidate per thread, each on one
   /// thread; the batch's own loop is used instead when there is one candidate). So a driver that proposes
   /// several candidates at once keeps every core busy whatever the batch size. Throws
   /// StopRequest, as Evaluate() does, at the first candidate past the budget or a stop.
-  std::vector<Evaluation> EvaluateMany(const std::vector<Gains>& gains);
+  std::vector<ScoredEvaluation> EvaluateMany(const std::vector<Gains>& gains);
 
   /// The gains of search coordinates y: the exact gains of an evaluated point (or of the
   /// baseline) whose SearchSpace::Encode() y is, bit for bit, else SearchSpace::Decode(y). So a
@@ -141,14 +154,14 @@ class TuningProblem {
   /// Calls of Evaluate() answered from the cache.
   long cache_hits() const { return cache_hits_; }
   /// Every evaluation so far, by id (without per-scenario metrics and residuals).
-  const std::vector<Evaluation>& history() const { return history_; }
+  const std::vector<ScoredEvaluation>& history() const { return history_; }
 
   /// Objectives divided by the scales (see the header comment).
   std::vector<double> Normalized(const std::vector<double>& objectives) const {
     return scoring_.Normalized(objectives);
   }
   /// g(x) for weights w; with `penalize`, plus the constraint penalty.
-  double Scalarize(const Evaluation& r, const std::vector<double>& w, double rho,
+  double Scalarize(const ScoredEvaluation& r, const std::vector<double>& w, double rho,
                    bool penalize) const;
   /// Constraint j's relative excess (Scoring::Excess).
   double ConstraintExcess(size_t j, double v) const { return scoring_.Excess(j, v); }
@@ -156,14 +169,14 @@ class TuningProblem {
   double Hypervolume() const;
 
   /// Called after each evaluation (progress display).
-  std::function<void(const TuningProblem&, const Evaluation&)> on_evaluation;
+  std::function<void(const TuningProblem&, const ScoredEvaluation&)> on_evaluation;
 
  private:
   using GainsKey = std::array<std::uint64_t, 6>;
   static GainsKey KeyOf(const Gains& gains);
   std::vector<std::uint64_t> EncodedKey(const double* y) const;
   /// Evaluate(), with the simulation already done when `computed` is not null.
-  Evaluation EvaluateWith(const Gains& gains, bool want_residuals, Evaluation* computed);
+  ScoredEvaluation EvaluateWith(const Gains& gains, bool want_residuals, Evaluation* computed);
   /// The stop token, agreed over the distributor's ranks when there is one.
   bool StopRequested();
 
@@ -179,15 +192,15 @@ class TuningProblem {
   StopToken stop_;
   long next_id_ = 0;
   long replayed_ = 0;
-  Evaluation baseline_;
+  ScoredEvaluation baseline_;
   ParetoArchive archive_;
-  std::map<long, Evaluation> front_;  ///< the evaluations in the archive, by id
+  std::map<long, ScoredEvaluation> front_;  ///< the evaluations in the archive, by id
   std::map<GainsKey, long> index_;             ///< gains bits -> id, for the cache
   std::map<std::vector<std::uint64_t>, long> encoded_;  ///< Encode(gains) bits -> id (Decode)
   bool baseline_in_space_ = false;
   std::vector<std::uint64_t> baseline_encoded_;
   std::map<long, std::vector<double>> residuals_;  ///< the residuals of evaluations that have them
-  std::vector<Evaluation> history_;
+  std::vector<ScoredEvaluation> history_;
   long cache_hits_ = 0;
   ResidualSettings residual_settings_;
 };

@@ -31,7 +31,7 @@ struct TuneOptions {
   /// search: the batch size and the problem, e.g. for a start line.
   std::function<void(const TuningProblem&, size_t scenarios)> on_start;
   /// Called after every evaluation (e.g. a progress line).
-  std::function<void(const TuningProblem&, const Evaluation&)> on_evaluation;
+  std::function<void(const TuningProblem&, const ScoredEvaluation&)> on_evaluation;
   /// With a distributor (ringtune-mpi), every rank runs the search in lockstep and each
   /// evaluation is shared out over the ranks (ringtune/eval/distributor.h); the summary is the
   /// same on every rank and, but for wall_time_s and ranks, the same as without.
@@ -55,7 +55,7 @@ struct TuneOutcome {
 
 /// One point of a tuned front.
 struct FrontPoint {
-  Evaluation record;               ///< the evaluation (gains, aggregate, objectives, ...)
+  ScoredEvaluation record;               ///< the evaluation (gains, aggregate, objectives, ...)
   std::vector<double> normalized;  ///< objectives / scales
   bool dominates_baseline = false;
   std::vector<std::string> flags;  ///< "diverged:N", "infeasible"
@@ -71,7 +71,7 @@ struct TuneSummary {
   int ranks = 0;                   ///< MPI ranks of a distributed run (0: not one; not reported)
   bool partial = false;
   StopReason stop = StopReason::kNone;
-  Evaluation baseline;             ///< tuner.baseline on the batch (not counted)
+  ScoredEvaluation baseline;             ///< tuner.baseline on the batch (not counted)
   std::vector<double> scales;      ///< the normalisation: objective i is divided by scales[i]
   std::vector<FrontPoint> front;   ///< the archive, sorted by objectives then id
   int knee = -1;                   ///< index into front, or -1 if no point is feasible
