@@ -8,7 +8,7 @@
 #include "bench/benchmarks.h"
 #include "bench/setup.h"
 #include "ringtune/eval/batch.h"
-#include "ringtune/objectives/batch_metrics.h"
+#include "objectives/batch_metrics.h"
 #include "ringtune/objectives/metrics.h"
 
 namespace ringtune_bench {

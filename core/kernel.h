@@ -108,7 +108,9 @@ class StageForcing {
 template <class V>
 class ComputedForcing : public StageForcing<LeaderLanes<V>> {
  public:
-  explicit ComputedForcing(const LaneConst<V>& c) : c_(c) { Eval(Traits<V>::Splat(0.0), &this->f_[0]); }
+  explicit ComputedForcing(const LaneConst<V>& c) : c_(c) {
+    Eval(Traits<V>::Splat(0.0), &this->f_[0]);
+  }
   /// The half step and the next step of step k (t = k dt).
   __attribute__((always_inline)) void Step(long k, double t, double half, double dt) {
     Eval(Traits<V>::Splat(t + half), &this->fh_);
@@ -301,22 +303,16 @@ void SimulateLanesComputed(const GroupShared& s, const LaneScenario* const* lane
   SimulateWith<V>(s, c, lanes, count, check, f, obs, result);
 }
 
-/// The size (doubles) of the group's forcing table, 0 if nothing is tabulated for it.
+/// The size (doubles) of the group's forcing table, 0 if nothing is tabulated for it; with `out`
+/// (room for that many), the table is filled too.
 template <class V>
-size_t ForcingSize(const GroupShared& s, const LaneScenario* const* lanes, int count) {
-  LaneConst<V> c{};
-  BuildConst<V>(lanes, count, &c);
-  return static_cast<size_t>(ForcingFields<V>(s, c)) * Traits<V>::kWidth *
-         static_cast<size_t>(2 * s.steps + 1);
-}
-
-/// Fills the group's forcing table (ForcingSize() doubles).
-template <class V>
-void BuildForcing(const GroupShared& s, const LaneScenario* const* lanes, int count, double* out) {
+size_t BuildForcing(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                    double* out) {
   LaneConst<V> c{};
   BuildConst<V>(lanes, count, &c);
   const int fields = ForcingFields<V>(s, c);
-  if (fields > 0) BuildForcingT<V>(s, c, fields, out);
+  if (fields > 0 && out != nullptr) BuildForcingT<V>(s, c, fields, out);
+  return static_cast<size_t>(fields) * Traits<V>::kWidth * static_cast<size_t>(2 * s.steps + 1);
 }
 
 }  // namespace

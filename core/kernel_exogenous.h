@@ -34,7 +34,7 @@ struct LaneConst {
   V w_const[3], gust_amp[3], gust_w[3], gust_phase[3];
   M gust[3];
   bool all_gust[3];  // every lane has the gust on the axis (no select)
-  V Rc0[3];  // R0 * c, for an all-straight group in the inertial frame
+  V Rc0[3];          // R0 * c, for an all-straight group in the inertial frame
 };
 
 /// Row i of R b, R row-major (9 entries), each row summed left to right: (r0 b0 + r1 b1) + r2 b2.
@@ -66,7 +66,8 @@ struct LeaderLanes {
 template <class V>
 V FromLanes(const LaneScenario* const* lanes, int count, double LaneScenario::*field) {
   V v = Traits<V>::Splat(0.0);
-  for (int j = 0; j < Traits<V>::kWidth; ++j) Traits<V>::Set(&v, j, lanes[j < count ? j : 0]->*field);
+  for (int j = 0; j < Traits<V>::kWidth; ++j)
+    Traits<V>::Set(&v, j, lanes[j < count ? j : 0]->*field);
   return v;
 }
 
@@ -117,10 +118,10 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
     c->gust_w[i] = (2.0 * M_PI) * FromLanesAt<V>(lanes, count, &LaneScenario::gust_freq, i);
     c->gust_phase[i] = FromLanesAt<V>(lanes, count, &LaneScenario::gust_phase, i);
     const int axis = i;
-    c->gust[i] =
-        MaskFrom<V>(lanes, count, [axis](const LaneScenario& l) { return l.gust[axis]; });
+    c->gust[i] = MaskFrom<V>(lanes, count, [axis](const LaneScenario& l) { return l.gust[axis]; });
     c->all_gust[i] = true;
-    for (int j = 0; j < W; ++j) c->all_gust[i] = c->all_gust[i] && lanes[j < count ? j : 0]->gust[axis];
+    for (int j = 0; j < W; ++j)
+      c->all_gust[i] = c->all_gust[i] && lanes[j < count ? j : 0]->gust[axis];
   }
   for (int i = 0; i < 9; ++i) c->R0[i] = FromLanesAt<V>(lanes, count, &LaneScenario::R0, i);
   c->speed = FromLanes<V>(lanes, count, &LaneScenario::speed);
@@ -138,8 +139,8 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
   for (int n = 0; n < c->max_terms; ++n) {
     c->series[n] = FromLanesAt<V>(lanes, count, &LaneScenario::series, n);
     const int nn = n;
-    c->term_on[n] =
-        MaskFrom<V>(lanes, count, [nn](const LaneScenario& l) { return l.kind == 1 && nn < l.terms; });
+    c->term_on[n] = MaskFrom<V>(
+        lanes, count, [nn](const LaneScenario& l) { return l.kind == 1 && nn < l.terms; });
     c->term_all[n] = true;
     for (int j = 0; j < W; ++j) {
       const LaneScenario& l = *lanes[j < count ? j : 0];
@@ -156,7 +157,8 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
 /// The leader's kinematics at t in every lane, each by its own kind (core/leader.h states the
 /// formulas; LeaderModel::Eval() is this function at width 1).
 template <class V>
-__attribute__((always_inline)) inline void EvalLeader(const LaneConst<V>& c, V t, LeaderLanes<V>* L) {
+__attribute__((always_inline)) inline void EvalLeader(const LaneConst<V>& c, V t,
+                                                      LeaderLanes<V>* L) {
   const V zero = Traits<V>::Splat(0.0);
   // Straight.
   for (int i = 0; i < 9; ++i) L->R[i] = c.R0[i];

@@ -31,8 +31,7 @@ struct ForcingLanes {
 template <class V>
 struct SampleLanes {
   V q[3], f1, f2, vref[3], s[3], ud[3], u[3];
-  const V* x;   // p, v, xi, x1, x2
-  const V* xi;  // x + 6
+  const V* x;  // p, v, xi, x1, x2 (xi at x + 6)
 };
 
 /// (7)-(8), inertial frame: q = p_d - R c^L, from R c^L (rc).
@@ -44,7 +43,8 @@ inline void RingOffsetInertial(const V pd[3], const V rc[3], V q[3]) {
 /// (7)-(8), leader frame: q = R^T p_d - c^L.
 template <class V>
 inline void RingOffsetLeader(const V* R, const V pd[3], const V* center, V q[3]) {
-  for (int i = 0; i < 3; ++i) q[i] = (R[i] * pd[0] + R[3 + i] * pd[1] + R[6 + i] * pd[2]) - center[i];
+  for (int i = 0; i < 3; ++i)
+    q[i] = (R[i] * pd[0] + R[3 + i] * pd[1] + R[6 + i] * pd[2]) - center[i];
 }
 
 /// The residuals f1 = q_x^2 and f2 = q_y^2 + q_z^2 - Rr^2 (rr = Rr^2).
@@ -165,7 +165,8 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
     for (int i = 0; i < 3; ++i) rc[i] = l.rc[i];
   } else {
     if (!leader_frame) {
-      for (int i = 0; i < 3; ++i) rc[i] = c.all_straight ? c.Rc0[i] : RotatedCentre<V>(l.R, c.center, i);
+      for (int i = 0; i < 3; ++i)
+        rc[i] = c.all_straight ? c.Rc0[i] : RotatedCentre<V>(l.R, c.center, i);
     }
   }
   if constexpr (!kForcing) {
@@ -200,8 +201,8 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
   V dx2[3];
   if (kGeneral && s.limits) {
     for (int i = 0; i < 3; ++i)
-      dx2[i] = FilterRate<V, true>(two_zw, gain, s.magnitude_limit, s.rate_limit, vref[i],
-                                   x[9 + i], x[12 + i]);
+      dx2[i] = FilterRate<V, true>(two_zw, gain, s.magnitude_limit, s.rate_limit, vref[i], x[9 + i],
+                                   x[12 + i]);
   } else {
     for (int i = 0; i < 3; ++i)
       dx2[i] = FilterRate<V, false>(two_zw, gain, 0.0, 0.0, vref[i], x[9 + i], x[12 + i]);
@@ -215,8 +216,8 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
   }
   V ud[3], u[3], dxi[3];
   for (int i = 0; i < 3; ++i)
-    Control<V>(s.k, s.k2, s.k3, l.a[i], x[12 + i], x[6 + i], sv[i], sw[i], c.ubar[i], &ud[i],
-               &u[i], &dxi[i]);
+    Control<V>(s.k, s.k2, s.k3, l.a[i], x[12 + i], x[6 + i], sv[i], sw[i], c.ubar[i], &ud[i], &u[i],
+               &dxi[i]);
   for (int i = 0; i < 3; ++i) {
     dx[i] = x[3 + i];
     dx[3 + i] = u[i] + l.w[i];
@@ -235,7 +236,6 @@ __attribute__((always_inline)) inline void LaneDerivatives(const GroupShared& s,
     out->f1 = f1;
     out->f2 = f2;
     out->x = x;
-    out->xi = x + 6;
   }
 }
 

@@ -18,7 +18,7 @@ class SampleForwarder {
         dt_(plant.sim.dt),
         radius_(plant.ring.radius),
         gamma_(plant.leader.params().kind == LeaderKind::kSturn ? 0.0
-                                                               : plant.leader.params().gamma0) {}
+                                                                : plant.leader.params().gamma0) {}
 
   void Observe(long k, const lane::SampleLanes<double>& s, const lane::LeaderLanes<double>& L) {
     using internal::ToVec3;
@@ -88,13 +88,13 @@ State InitialState(const Plant& plant, const Gains& gains) {
 }
 
 Termination CheckState(const SimSettings& sim, const LeaderState& leader, const State& x) {
-  const bool finite = x.p.allFinite() && x.v.allFinite() && x.xi.allFinite() &&
-                      x.x1.allFinite() && x.x2.allFinite();
+  const bool finite = x.p.allFinite() && x.v.allFinite() && x.xi.allFinite() && x.x1.allFinite() &&
+                      x.x2.allFinite();
   if (!finite) return Termination::kNonFinite;
   if ((x.p - leader.p).norm() > sim.max_distance) return Termination::kDistance;
   if ((x.v - leader.v).norm() > sim.max_speed) return Termination::kSpeed;
-  const double internal = std::max({x.xi.cwiseAbs().maxCoeff(), x.x1.cwiseAbs().maxCoeff(),
-                                    x.x2.cwiseAbs().maxCoeff()});
+  const double internal = std::max(
+      {x.xi.cwiseAbs().maxCoeff(), x.x1.cwiseAbs().maxCoeff(), x.x2.cwiseAbs().maxCoeff()});
   if (internal > sim.max_internal) return Termination::kInternal;
   return Termination::kCompleted;
 }

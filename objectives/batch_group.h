@@ -1,5 +1,5 @@
 // The per-target entry points of the batched metrics (objectives/batch_group_*.cc). Private to
-// objectives; see ringtune/objectives/batch_metrics.h.
+// objectives; see objectives/batch_metrics.h.
 #pragma once
 
 #include <cstddef>
@@ -14,22 +14,23 @@ namespace internal {
 /// lanes, tol[j] is lane j's settling band.
 /// forcing: the group's table (BuildForcing* of the same width and lanes) or nullptr.
 void SimulateGroupScalar(const GroupShared& s, const LaneScenario* const* lanes, const double* tol,
-    int count, LaneCheckFn check, const double* forcing, LaneStatus* status, MetricTotals* totals);
+                         int count, LaneCheckFn check, const double* forcing, LaneStatus* status,
+                         MetricTotals* totals);
 void SimulateGroupAvx2(const GroupShared& s, const LaneScenario* const* lanes, const double* tol,
-    int count, LaneCheckFn check, const double* forcing, LaneStatus* status, MetricTotals* totals);
+                       int count, LaneCheckFn check, const double* forcing, LaneStatus* status,
+                       MetricTotals* totals);
 void SimulateGroupAvx512(const GroupShared& s, const LaneScenario* const* lanes, const double* tol,
-    int count, LaneCheckFn check, const double* forcing, LaneStatus* status, MetricTotals* totals);
+                         int count, LaneCheckFn check, const double* forcing, LaneStatus* status,
+                         MetricTotals* totals);
 
-/// lane::ForcingSize and lane::BuildForcing at width 1, 4 and 8.
-size_t ForcingSizeScalar(const GroupShared& s, const LaneScenario* const* lanes, int count);
-size_t ForcingSizeAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count);
-size_t ForcingSizeAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count);
-void BuildForcingScalar(const GroupShared& s, const LaneScenario* const* lanes, int count,
+/// lane::BuildForcing at width 1, 4 and 8: the group's table size, and the table into `out`
+/// unless it is nullptr.
+size_t BuildForcingScalar(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                          double* out);
+size_t BuildForcingAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
                         double* out);
-void BuildForcingAvx2(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                      double* out);
-void BuildForcingAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
-                        double* out);
+size_t BuildForcingAvx512(const GroupShared& s, const LaneScenario* const* lanes, int count,
+                          double* out);
 
 }  // namespace internal
 }  // namespace ringtune

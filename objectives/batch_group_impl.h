@@ -20,15 +20,10 @@ void RINGTUNE_CAT(SimulateGroup, RINGTUNE_LANE_NAME)(const GroupShared& s,
                                                  totals);
 }
 
-size_t RINGTUNE_CAT(ForcingSize, RINGTUNE_LANE_NAME)(const GroupShared& s,
-                                                     const LaneScenario* const* lanes, int count) {
-  return lane::ForcingSize<RINGTUNE_LANE_TYPE>(s, lanes, count);
-}
-
-void RINGTUNE_CAT(BuildForcing, RINGTUNE_LANE_NAME)(const GroupShared& s,
-                                                    const LaneScenario* const* lanes, int count,
-                                                    double* out) {
-  lane::BuildForcing<RINGTUNE_LANE_TYPE>(s, lanes, count, out);
+size_t RINGTUNE_CAT(BuildForcing, RINGTUNE_LANE_NAME)(const GroupShared& s,
+                                                      const LaneScenario* const* lanes, int count,
+                                                      double* out) {
+  return lane::BuildForcing<RINGTUNE_LANE_TYPE>(s, lanes, count, out);
 }
 
 }  // namespace internal

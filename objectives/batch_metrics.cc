@@ -1,4 +1,4 @@
-#include "ringtune/objectives/batch_metrics.h"
+#include "objectives/batch_metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,19 +27,17 @@ bool CpuHas(SimdWidth w) {
 struct WidthKernels {
   int lanes;
   decltype(&internal::SimulateGroupScalar) simulate;
-  decltype(&internal::ForcingSizeScalar) forcing_size;
-  decltype(&internal::BuildForcingScalar) build_forcing;
+  decltype(&internal::BuildForcingScalar) forcing;  ///< the table's size; filled given `out`
 };
 
 /// A resolved width's kernels.
 const WidthKernels& KernelsOf(SimdWidth w) {
   static const WidthKernels scalar{1, &internal::SimulateGroupScalar,
-                                   &internal::ForcingSizeScalar, &internal::BuildForcingScalar};
+                                   &internal::BuildForcingScalar};
 #if defined(RINGTUNE_X86_LANES)
-  static const WidthKernels avx2{4, &internal::SimulateGroupAvx2, &internal::ForcingSizeAvx2,
-                                 &internal::BuildForcingAvx2};
+  static const WidthKernels avx2{4, &internal::SimulateGroupAvx2, &internal::BuildForcingAvx2};
   static const WidthKernels avx512{8, &internal::SimulateGroupAvx512,
-                                   &internal::ForcingSizeAvx512, &internal::BuildForcingAvx512};
+                                   &internal::BuildForcingAvx512};
   if (w == SimdWidth::kAvx2) return avx2;
   if (w == SimdWidth::kAvx512) return avx512;
 #endif
@@ -56,7 +54,7 @@ void RunGroup(SimdWidth w, const GroupShared& s, const LaneScenario* const* lane
   for (int j = 0; j < count; j += k.lanes) {
     const int n = std::min(k.lanes, count - j);
     k.simulate(s, lanes + j, tol + j, n, &internal::CheckLane, forcing, status + j, totals + j);
-    if (forcing != nullptr) forcing += k.forcing_size(s, lanes + j, n);
+    if (forcing != nullptr) forcing += k.forcing(s, lanes + j, n, nullptr);
   }
 }
 
@@ -125,7 +123,8 @@ size_t ForcingTableSize(SimdWidth width, const Plant* const* plants, int count) 
   ForcingLanes(plants, count, lanes, ptr, &shared);
   const WidthKernels& k = KernelsOf(ResolveSimdWidth(width));
   size_t n = 0;
-  for (int j = 0; j < count; j += k.lanes) n += k.forcing_size(shared, ptr + j, std::min(k.lanes, count - j));
+  for (int j = 0; j < count; j += k.lanes)
+    n += k.forcing(shared, ptr + j, std::min(k.lanes, count - j), nullptr);
   return n;
 }
 
@@ -138,8 +137,7 @@ void BuildForcingTable(SimdWidth width, const Plant* const* plants, int count, d
   const WidthKernels& k = KernelsOf(ResolveSimdWidth(width));
   for (int j = 0; j < count; j += k.lanes) {
     const int n = std::min(k.lanes, count - j);
-    k.build_forcing(shared, ptr + j, n, out);
-    out += k.forcing_size(shared, ptr + j, n);
+    out += k.forcing(shared, ptr + j, n, out);
   }
 }
 

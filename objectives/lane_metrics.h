@@ -117,7 +117,7 @@ class LaneMetrics {
   inline void Observe(long k, const SampleLanes<V>& s, const Leader&) {
     V radial, e;
     RingChannels<V>(s.q, radius_, &radial, &e);
-    Accumulate<V>(&totals_, k, n_, tol_, ubar_, s.q[0], radial, s.f2, e, s.ud, s.u, s.xi);
+    Accumulate<V>(&totals_, k, n_, tol_, ubar_, s.q[0], radial, s.f2, e, s.ud, s.u, s.x + 6);
   }
 
   /// Lane j's totals.

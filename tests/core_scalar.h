@@ -58,8 +58,8 @@ inline double RingError(const RingParams& ring, const Vec3& q) {
   return e;
 }
 
-inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingResidual& r, double mu1,
-                       double mu2, double vref_max) {
+inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingResidual& r,
+                              double mu1, double mu2, double vref_max) {
   double q[3], v[3];
   ToArray(r.q, q);
   lane::ReferenceInRing<double>(q, r.f1, r.f2, mu1, mu2, v);
@@ -73,7 +73,8 @@ inline Vec3 ReferenceVelocity(const RingParams& ring, const Mat3& R, const RingR
   return ToVec3(v);
 }
 
-inline Vec3 RingFeedForward(const RingParams& ring, const Mat3& R, const Vec3& omega, const Vec3& p_d) {
+inline Vec3 RingFeedForward(const RingParams& ring, const Mat3& R, const Vec3& omega,
+                            const Vec3& p_d) {
   double w[3], b[3], ff[3];
   ToArray(omega, w);
   ToArray(p_d, b);

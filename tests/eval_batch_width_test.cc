@@ -13,7 +13,7 @@
 #include "metrics_bits.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/scenarios.h"
-#include "ringtune/objectives/batch_metrics.h"
+#include "objectives/batch_metrics.h"
 
 namespace ringtune {
 namespace {

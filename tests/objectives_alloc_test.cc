@@ -19,7 +19,7 @@
 
 #include "ringtune/core/model.h"
 #include "ringtune/core/simulate.h"
-#include "ringtune/objectives/batch_metrics.h"
+#include "objectives/batch_metrics.h"
 #include "ringtune/objectives/metrics.h"
 #include "tests/alloc_counter.h"
 #include "tests/core_paper_cases.h"

@@ -30,13 +30,15 @@ TEST(SearchOptions, IsValidNamesTheFieldTheValueAndTheRule) {
   const std::vector<Case> cases = {
       {[](SearchOptions* o) { o->refine_batch = 0; }, "refine_batch: 0 must be >= 1"},
       {[](SearchOptions* o) { o->sigma_start = -1; }, "sigma_start: -1 must be finite and > 0"},
-      {[](SearchOptions* o) { o->sigma_end = 0.1; }, "sigma_end: 0.1 must be <= sigma_start (0.05)"},
+      {[](SearchOptions* o) { o->sigma_end = 0.1; },
+       "sigma_end: 0.1 must be <= sigma_start (0.05)"},
       {[](SearchOptions* o) { o->screen_draws = 0; }, "screen_draws: 0 must be >= 1"},
       {[](SearchOptions* o) { o->global_slots = 8; }, "global_slots: 8 must be < refine_batch (8)"},
       {[](SearchOptions* o) { o->global_draws = 0; }, "global_draws: 0 must be >= 1"},
       {[](SearchOptions* o) { o->optimism = -0.5; }, "optimism: -0.5 must be >= 0"},
       {[](SearchOptions* o) { o->surrogate_clip = 0; }, "surrogate_clip: 0 must be finite and > 0"},
-      {[](SearchOptions* o) { o->feasible_slack = 1.0 / 0.0; }, "feasible_slack: inf must be finite"},
+      {[](SearchOptions* o) { o->feasible_slack = 1.0 / 0.0; },
+       "feasible_slack: inf must be finite"},
       {[](SearchOptions* o) { o->relearn_every = 0; }, "relearn_every: 0 must be >= 1"},
       {[](SearchOptions* o) { o->nlopt_max_restarts = -1; }, "nlopt_max_restarts: -1 must be >= 0"},
   };
@@ -50,8 +52,8 @@ TEST(SearchOptions, IsValidNamesTheFieldTheValueAndTheRule) {
 }
 
 TEST(SearchOptions, TuneAndRunTuneRefuseInvalidOptions) {
-  const Config config = ParseConfig(TunerJson("LN_BOBYQA", 30, ""), "test",
-                                    {"tuner.objectives=[\"settling_time\"]"});
+  const Config config =
+      ParseConfig(TunerJson("LN_BOBYQA", 30, ""), "test", {"tuner.objectives=[\"settling_time\"]"});
   TuningProblem problem(config, Quadratic, 2, 1, nullptr);
   SearchOptions bad;
   bad.refine_batch = 0;
@@ -70,9 +72,9 @@ TEST(SearchOptions, TuneAndRunTuneRefuseInvalidOptions) {
 TEST(SearchOptions, TheFieldsReachTheRefinement) {
   // The same config and seed with another batch width and step scale: the refinement's
   // candidates differ, the design's (before it) do not.
-  const Config config = ParseConfig(
-      TunerJson("LN_BOBYQA", 80, ""), "test",
-      {"tuner.objectives=[\"settling_time\", \"saturation_duration\"]"});
+  const Config config =
+      ParseConfig(TunerJson("LN_BOBYQA", 80, ""), "test",
+                  {"tuner.objectives=[\"settling_time\", \"saturation_duration\"]"});
   auto gains_of = [&config](const SearchOptions& o) {
     TuningProblem problem(config, Quadratic, 2, 1, nullptr);
     RunTune(&problem, o);

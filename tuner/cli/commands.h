@@ -12,7 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "ringtune/objectives/batch_metrics.h"
+#include "ringtune/objectives/simd.h"
 #include "ringtune/objectives/metrics.h"
 
 namespace ringtune {

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <vector>
 
+#include "objectives/batch_metrics.h"
 #include "ringtune/eval/scenarios.h"
 
 namespace ringtune {

@@ -10,7 +10,8 @@ namespace ringtune {
 bool SearchOptions::IsValid(std::string* error) const {
   std::string e;
   auto at_least = [&e](const char* name, double v, double min) {
-    if (e.empty() && !(v >= min)) e = std::string(name) + ": " + ShowNumber(v) + " must be >= " + ShowNumber(min);
+    if (e.empty() && !(v >= min))
+      e = std::string(name) + ": " + ShowNumber(v) + " must be >= " + ShowNumber(min);
   };
   auto positive = [&e](const char* name, double v) {
     if (e.empty() && !(v > 0.0 && std::isfinite(v)))
@@ -20,7 +21,8 @@ bool SearchOptions::IsValid(std::string* error) const {
   positive("sigma_start", sigma_start);
   positive("sigma_end", sigma_end);
   if (e.empty() && sigma_end > sigma_start)
-    e = "sigma_end: " + ShowNumber(sigma_end) + " must be <= sigma_start (" + ShowNumber(sigma_start) + ")";
+    e = "sigma_end: " + ShowNumber(sigma_end) + " must be <= sigma_start (" +
+        ShowNumber(sigma_start) + ")";
   positive("sigma_few_parents", sigma_few_parents);
   at_least("screen_draws", screen_draws, 1);
   at_least("max_front", max_front, 1);
@@ -31,18 +33,22 @@ bool SearchOptions::IsValid(std::string* error) const {
   at_least("global_draws", global_draws, 1);
   at_least("global_finalists", global_finalists, 1);
   at_least("optimism", optimism, 0.0);
-  if (e.empty() && !std::isfinite(optimism)) e = "optimism: " + ShowNumber(optimism) + " must be finite";
+  if (e.empty() && !std::isfinite(optimism))
+    e = "optimism: " + ShowNumber(optimism) + " must be finite";
   at_least("infeasible_parents", infeasible_parents, 1);
   at_least("surrogate_points", surrogate_points, 1);
   positive("surrogate_floor", surrogate_floor);
   positive("surrogate_clip", surrogate_clip);
   at_least("violation_lag", violation_lag, 0.0);
-  if (e.empty() && !std::isfinite(violation_lag)) e = "violation_lag: " + ShowNumber(violation_lag) + " must be finite";
+  if (e.empty() && !std::isfinite(violation_lag))
+    e = "violation_lag: " + ShowNumber(violation_lag) + " must be finite";
   positive("excess_clip", excess_clip);
   at_least("feasible_slack", feasible_slack, 0.0);
-  if (e.empty() && !std::isfinite(feasible_slack)) e = "feasible_slack: " + ShowNumber(feasible_slack) + " must be finite";
+  if (e.empty() && !std::isfinite(feasible_slack))
+    e = "feasible_slack: " + ShowNumber(feasible_slack) + " must be finite";
   at_least("min_spacing", min_spacing, 0.0);
-  if (e.empty() && !std::isfinite(min_spacing)) e = "min_spacing: " + ShowNumber(min_spacing) + " must be finite";
+  if (e.empty() && !std::isfinite(min_spacing))
+    e = "min_spacing: " + ShowNumber(min_spacing) + " must be finite";
   at_least("relearn_every", relearn_every, 1);
   at_least("scale_probes", scale_probes, 1);
   at_least("nlopt_max_restarts", nlopt_max_restarts, 0);

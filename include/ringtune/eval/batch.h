@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "ringtune/objectives/aggregate.h"
-#include "ringtune/objectives/batch_metrics.h"
+#include "ringtune/objectives/simd.h"
 #include "ringtune/objectives/metrics.h"
 #include "ringtune/objectives/residuals.h"
 #include "ringtune/config/config.h"

@@ -1,37 +1,14 @@
-// Metrics of several scenarios at once, in SIMD lanes, chosen at run time: scalar (W = 1, any
-// CPU, the only width off x86-64), avx2 (W = 4) and avx512 (W = 8, AVX-512 F and DQ). Every
-// width computes, for each scenario, exactly the Metrics of SimulateMetrics(): the model kernel
-// runs the same IEEE operations in the same order whatever the width and the other lanes.
+// Metrics of several scenarios at once, in SIMD lanes (objectives/batch_group_*.cc): the entry
+// points Batch runs. Every width computes, for each scenario, exactly SimulateMetrics().
 #pragma once
 
 #include <cstddef>
-#include <string>
-#include <string_view>
 
 #include "ringtune/core/model.h"
 #include "ringtune/objectives/metrics.h"
+#include "ringtune/objectives/simd.h"
 
 namespace ringtune {
-
-enum class SimdWidth { kAuto, kScalar, kAvx2, kAvx512 };
-
-/// "auto", "scalar", "avx2", "avx512".
-const char* SimdWidthName(SimdWidth w);
-
-/// Parses one of the names above; false (and *out untouched) otherwise.
-bool ParseSimdWidth(std::string_view name, SimdWidth* out);
-
-/// Whether this binary has the width compiled in and the CPU supports it (kAuto: true).
-bool SimdWidthSupported(SimdWidth w);
-
-/// kAuto -> the widest supported width; any other width unchanged.
-SimdWidth ResolveSimdWidth(SimdWidth w);
-
-/// Scenarios per group: 1, 4 or 8 (kAuto: of ResolveSimdWidth(kAuto)).
-int SimdLanes(SimdWidth w);
-
-/// The supported widths, e.g. "scalar, avx2, avx512", for messages.
-std::string SupportedSimdWidths();
 
 /// The Metrics of plants[j] with gains, for j < count, into out[j]. 1 <= count <=
 /// SimdLanes(width); settings[j] as for plants[j] (MakeMetricSettings). Plants whose shared

@@ -1,0 +1,31 @@
+// The SIMD widths of the scenario batches, chosen at run time: scalar (W = 1, any CPU, the only
+// width off x86-64), avx2 (W = 4) and avx512 (W = 8, AVX-512 F and DQ). Every width computes
+// the same bits (the model kernel runs the same IEEE operations in the same order).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace ringtune {
+
+enum class SimdWidth { kAuto, kScalar, kAvx2, kAvx512 };
+
+/// "auto", "scalar", "avx2", "avx512".
+const char* SimdWidthName(SimdWidth w);
+
+/// Parses one of the names above; false (and *out untouched) otherwise.
+bool ParseSimdWidth(std::string_view name, SimdWidth* out);
+
+/// Whether this binary has the width compiled in and the CPU supports it (kAuto: true).
+bool SimdWidthSupported(SimdWidth w);
+
+/// kAuto -> the widest supported width; any other width unchanged.
+SimdWidth ResolveSimdWidth(SimdWidth w);
+
+/// Scenarios per group: 1, 4 or 8 (kAuto: of ResolveSimdWidth(kAuto)).
+int SimdLanes(SimdWidth w);
+
+/// The supported widths, e.g. "scalar, avx2, avx512", for messages.
+std::string SupportedSimdWidths();
+
+}  // namespace ringtune
