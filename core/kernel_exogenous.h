@@ -1,6 +1,6 @@
 // The leader's kinematics and the disturbance, written once over a lane type V (a double, or a
-// SIMD vector of doubles from core/lanes_x86.h): LeaderModel::Eval() and Disturbance::Eval() are
-// these functions at width 1, and the batched simulator runs them at every width.
+// SIMD vector of doubles from core/lanes_x86.h): LeaderModel::Eval() is EvalLeader() at width 1,
+// and the simulator runs both at every width.
 //
 // Per lane there is no branch: the leader kind and the gusts are blends under per-lane masks (a
 // kind no lane of the group has is not computed). Internal linkage throughout (see
@@ -114,7 +114,7 @@ void BuildConst(const LaneScenario* const* lanes, int count, LaneConst<V>* c) {
     c->ubar[i] = FromLanesAt<V>(lanes, count, &LaneScenario::ubar, i);
     c->w_const[i] = FromLanesAt<V>(lanes, count, &LaneScenario::w_const, i);
     c->gust_amp[i] = FromLanesAt<V>(lanes, count, &LaneScenario::gust_amp, i);
-    // 2.0 * M_PI * f: as Disturbance::Eval() groups it, (2 pi) f.
+    // w(t) = constant + amplitude sin((2 pi f) t + phase): (2 pi) f once, here.
     c->gust_w[i] = (2.0 * M_PI) * FromLanesAt<V>(lanes, count, &LaneScenario::gust_freq, i);
     c->gust_phase[i] = FromLanesAt<V>(lanes, count, &LaneScenario::gust_phase, i);
     const int axis = i;
@@ -245,8 +245,7 @@ __attribute__((always_inline)) inline void EvalLeader(const LaneConst<V>& c, V t
   }
 }
 
-/// The disturbance w(t) = constant + amplitude .* sin(2 pi f .* t + phase) in every lane
-/// (Disturbance::Eval() is this function at width 1).
+/// The disturbance w(t) = constant + amplitude .* sin(2 pi f .* t + phase) in every lane.
 template <class V>
 inline void EvalWind(const LaneConst<V>& c, V t, V w[3]) {
   for (int i = 0; i < 3; ++i) {
