@@ -16,6 +16,7 @@ option(RINGTUNE_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(RINGTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RINGTUNE_PEERS "Require pagmo2 for bench/peer_pagmo and its smoke test" OFF)
 option(RINGTUNE_FUZZ "Build the libFuzzer config target (clang only, see tests/fuzz/)" OFF)
+option(RINGTUNE_DOCS "Require Doxygen for the docs target (the C++ API reference) and its test" OFF)
 
 # The Python package (python/): on by default when pybind11 and NumPy are found for Debian's
 # python3 (/usr/bin/python3 is preferred to any other python3 on PATH; -DPython_EXECUTABLE=...
@@ -138,6 +139,24 @@ if(RINGTUNE_PYTHON)
       "Install directory of the Python package, relative to the prefix")
   endif()
   message(STATUS "Python package: ${Python_EXECUTABLE}, installs to <prefix>/${RINGTUNE_PYTHON_INSTALL_DIR}")
+endif()
+
+# The C++ API reference from the public headers' /// comments: `cmake --build build --target
+# docs` writes build/docs/api/html/index.html. Without RINGTUNE_DOCS a missing Doxygen only
+# leaves the target out; with it, the configure fails instead.
+if(RINGTUNE_DOCS)
+  find_package(Doxygen REQUIRED)
+else()
+  find_package(Doxygen QUIET)
+endif()
+if(DOXYGEN_FOUND)
+  set(RINGTUNE_DOCS_DIR ${PROJECT_BINARY_DIR}/docs/api)
+  configure_file(docs/Doxyfile.in ${PROJECT_BINARY_DIR}/docs/Doxyfile @ONLY)
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${RINGTUNE_DOCS_DIR}
+    COMMAND Doxygen::doxygen ${PROJECT_BINARY_DIR}/docs/Doxyfile
+    COMMENT "C++ API reference: ${RINGTUNE_DOCS_DIR}/html/index.html"
+    VERBATIM)
 endif()
 
 if(RINGTUNE_BUILD_TESTS)

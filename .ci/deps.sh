@@ -20,6 +20,7 @@ PACKAGES=(
   python3-dev pybind11-dev python3-pytest  # python/: the ringtune Python package and its tests
   clang libclang-rt-14-dev libomp-dev  # fuzz: clang, libFuzzer, LLVM OpenMP (tests/fuzz)
   libopenmpi-dev openmpi-bin  # ringtune-mpi (tuner/mpi/) and its tests, mpirun
+  doxygen                # docs target: the C++ API reference (docs/Doxyfile.in)
 )
 
 export DEBIAN_FRONTEND=noninteractive

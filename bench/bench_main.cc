@@ -2,7 +2,7 @@
 //
 //   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release
 //   cmake --build build-bench --target ringtune_bench -j2
-//   build-bench/bin/ringtune_bench            # about 20 s; ends with the summary block
+//   build-bench/bin/ringtune_bench            # ends with the summary block
 //
 // What it measures, all in one run:
 //   BM_Floor          a minimal hand-written scalar RK4 of the paper's case 2 (bench/floor.cc:

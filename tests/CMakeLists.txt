@@ -99,6 +99,22 @@ add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
 set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900
                      LABELS release)
 
+# The README and the manual: relative links resolve (files and headings), the README stays at
+# most 300 lines, no page names a tracker letter.
+add_test(NAME Docs.LinksResolve
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.LinksResolve PROPERTIES LABELS docs)
+
+# The C++ API reference builds with no Doxygen warning: every public class, function and member
+# documented, no broken reference.
+if(DOXYGEN_FOUND)
+  add_test(NAME Docs.ApiReferenceHasNoWarnings
+    COMMAND ${CMAKE_COMMAND} -DDOXYGEN=$<TARGET_FILE:Doxygen::doxygen>
+            -DDOXYFILE=${PROJECT_BINARY_DIR}/docs/Doxyfile -DDOCS_DIR=${RINGTUNE_DOCS_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.cmake)
+  set_tests_properties(Docs.ApiReferenceHasNoWarnings PROPERTIES TIMEOUT 300 LABELS docs)
+endif()
+
 # The peer benchmark (bench/peer_hv.py) at a tiny budget: it runs ringtune, Optuna's NSGA-II
 # and random search through the real binary, and fails if its hypervolume of ringtune's front
 # differs from the report's (one normalisation for all). Debian's python3, which has optuna.

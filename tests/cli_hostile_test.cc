@@ -1,6 +1,6 @@
-// Inputs a hostile user can type, end to end (the real binary). Each test names the item of
-// issue H it pins; each failed on the build before the fix (crash, wrong status, a value out
-// of nowhere, or an unbounded resource). The command that reproduces an item is in its test.
+// Inputs a hostile user can type, end to end (the real binary). Each test pins one way such an
+// input could go wrong (a crash, a wrong status, a value out of nowhere, or an unbounded
+// resource); the command that reproduces it is in the test.
 #include <gtest/gtest.h>
 
 #include <sched.h>

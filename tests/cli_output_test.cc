@@ -33,7 +33,7 @@ using ringtune_test::RunRingtune;
 using ringtune_test::ScratchDir;
 using ringtune_test::WriteText;
 
-// 5 scenarios of 20 s: a tune of 10 evaluations takes well under a second.
+// 5 scenarios of 20 s: a tune of 10 evaluations.
 const std::string kSmallSets =
     " --set sim.T=20 --set scenarios.generators.0.count=3 --set tuner.ceres.max_iterations=2";
 const std::string kSmall = "builtin:paper_tune" + kSmallSets;

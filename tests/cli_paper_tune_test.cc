@@ -1,7 +1,7 @@
-// The shipped paper_tune, end to end at its default budget (issue G): exactly that many
+// The shipped paper_tune, end to end at its default budget: exactly that many
 // distinct evaluations, a knee that settles everywhere, is on no bound, and dominates the
 // baseline on the batch it was tuned on and on a batch of 64 scenarios it never saw.
-// The one slow test of the suite (about 40 s on 2 threads); excluded from the ASan stage.
+// Labelled slow: excluded from the ASan stage.
 #include <gtest/gtest.h>
 
 #include <cstdio>

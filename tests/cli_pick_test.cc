@@ -25,7 +25,7 @@ using ringtune_test::ScratchDir;
 using ringtune_test::ValidateJson;
 using ringtune_test::WriteText;
 
-// ci_sanity at a 20 s horizon and 30 evaluations: 6 scenarios, well under a second (Release).
+// ci_sanity at a 20 s horizon and 30 evaluations: 6 scenarios.
 const std::string kConfig = "builtin:ci_sanity --set sim.T=20";
 
 /// One small tune shared by the tests of this file (written once per test binary run).

@@ -73,7 +73,7 @@ TEST(CliSanityGate, ASearchThatCannotImproveFailsTheShippedGate) {
 }
 
 // Without the improvement demand, the same one-evaluation run passes through the baseline
-// itself: what the gate used to accept.
+// itself: a gate that cannot fail when the search does not improve.
 TEST(CliSanityGate, WithoutMinImprovementTheBaselineAlonePasses) {
   const std::string dir = ScratchDir("gate0");
   const auto r = RunRingtune("sanity builtin:ci_sanity --threads 2 --set tuner.budget=1 "

@@ -1,7 +1,7 @@
 // Regressions from fuzzing config loading (tests/fuzz/config_fuzzer.cc) and from reviewing the
-// validation boundary for what a fuzzer would reach: each input used to crash, raise something
-// other than ConfigError, trigger undefined behaviour (seen under -fsanitize=undefined), or
-// produce a message that cannot be embedded in JSON. Each must now be a ConfigError with a
+// validation boundary for what a fuzzer would reach: inputs that can crash a loader, raise
+// something other than ConfigError, trigger undefined behaviour (-fsanitize=undefined), or
+// produce a message that cannot be embedded in JSON. Each must be a ConfigError with a
 // message that is valid UTF-8.
 #include <gtest/gtest.h>
 

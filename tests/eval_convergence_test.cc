@@ -19,7 +19,7 @@
 //   peak_xi                1e-3 m/s
 //   settling_time, saturation_duration: none beyond the 0.02 s duration bound.
 //
-// Measured when this test was written (|a - b|, relative):
+// The differences at the two steps (|a - b|, relative), which the tolerances above cover:
 //   case1 settling 32.5/32.495 (0.005 s), saturation 6.4/6.4025 (0.0025 s), effort 4.5e-4,
 //         f2 energy 7.0e-5, overshoot 6.1e-6, others < 3e-5;
 //   case2 settling 33.5/33.4925 (0.0075 s), saturation 1.03/1.0275 (0.0025 s), effort 3.4e-3,

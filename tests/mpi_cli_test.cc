@@ -21,7 +21,8 @@ using ringtune_test::RunRingtune;
 using ringtune_test::ScratchDir;
 using ringtune_test::WaitForJournal;
 
-// Five scenarios of 20 s: the drivers' every stage (design, NLopt, Ceres, refine) in a second.
+// Five scenarios of 20 s: enough budget for the drivers' every stage (design, NLopt, Ceres,
+// refine).
 const std::string kSmall =
     "builtin:paper_tune --set sim.T=20 --set scenarios.generators.0.count=3 "
     "--set tuner.ceres.max_iterations=2 --threads 1";

@@ -1,4 +1,4 @@
-// The search as a whole (issue G): the exact evaluation cache, the exact budget, the seeded
+// The search as a whole: the exact evaluation cache, the exact budget, the seeded
 // Latin-hypercube start, parallel candidates, the settled-fraction metric, the knee rule and
 // the bound warnings. Analytic problems (tests/tune_analytic.h) unless a batch is needed.
 #include <gtest/gtest.h>

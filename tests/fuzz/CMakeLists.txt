@@ -26,7 +26,7 @@ target_link_libraries(ringtune_config_fuzzer PRIVATE ringtune::eval)
 target_compile_options(ringtune_config_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
 target_link_options(ringtune_config_fuzzer PRIVATE -fsanitize=fuzzer)
 
-# The journal reader and the stdin line parser (issue H: every JSON input is fuzzed).
+# The journal reader and the stdin line parser: every JSON input is fuzzed.
 add_executable(ringtune_journal_fuzzer journal_fuzzer.cc)
 target_link_libraries(ringtune_journal_fuzzer PRIVATE ringtune::tune)
 target_compile_options(ringtune_journal_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)

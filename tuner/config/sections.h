@@ -23,7 +23,7 @@ void VisitConfig(A* a, Config* c) {
   a->Object("follower", [&](auto* s) { VisitFollower(s, &c->follower); });
   a->Object("ring", [&](auto* s) { VisitRing(s, &c->ring); });
   // Written to the resolved config only when on: with it off (the paper) the resolved config,
-  // and so every report, is what it was before the section existed.
+  // and so every report, has no `reference` section.
   if constexpr (A::kReading) {
     a->Object("reference", [&](auto* s) { VisitReference(s, &c->reference); });
   } else {

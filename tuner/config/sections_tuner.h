@@ -188,7 +188,7 @@ inline const std::vector<std::pair<const char*, CompareFamily>> kCompareFamilies
 template <class A>
 void VisitCompare(A* a, CompareSpec* c) {
   // The resolved config writes the families only when they are not the default, so that a
-  // default comparison's report is the same as before the key existed.
+  // default comparison's report does not carry the key.
   if constexpr (A::kReading) {
     a->EnumList("families", &c->families, kCompareFamilies);
   } else {
@@ -215,7 +215,7 @@ void VisitSanity(A* a, SanitySpec* s) {
   a->Bool("no_worse_than_baseline", &s->no_worse_than_baseline);
   a->Number("max_wall_time_s", &s->max_wall_time_s, Rule::Positive());
   // The two keys below are written to the resolved config only when they are not the
-  // default, so that every report of a config without them is what it was before they existed.
+  // default, so that the report of a config without them does not carry them either.
   const SanitySpec defaults;
   constexpr bool reading = A::kReading;
   if (reading || s->on_max_wall_time != defaults.on_max_wall_time) {

@@ -69,8 +69,7 @@ const Batch::ForcingEntry* Batch::Forcing(SimdWidth width, size_t first, size_t 
   }
   // The first run of a width and slice computes its forcing: a batch run once (`evaluate` of
   // one gains vector) pays neither the tables' memory nor their first touch, which costs
-  // several runs' worth here (paper_tune at AVX-512: 73 ms once against 2.4 ms a run). The
-  // second run tabulates.
+  // several runs' worth. The second run tabulates.
   if (std::find(cache.seen.begin(), cache.seen.end(), key) == cache.seen.end()) {
     cache.seen.push_back(key);
     return nullptr;

@@ -110,9 +110,6 @@ constexpr int kMaxHypervolumeDimension = 4;
 ///          prefix is maintained incrementally (3D-dominated points are dropped) and its
 ///          volume recomputed only when it changes, O(n * s log s) with s <= n the largest 3D
 ///          front, i.e. O(n^2 log n) in the worst case.
-/// Measured at -O2 on one core: n = 1000 takes ~0.2 ms in 3D and 11 ms (points on a sphere)
-/// to 45 ms (worst case: every prefix 3D-non-dominated) in 4D; n = 2000: 0.4 ms in 3D, 40 to
-/// 225 ms in 4D.
 /// The points are sorted by a total order of their values, so the result is bit-identical for
 /// every permutation of the input.
 ///
