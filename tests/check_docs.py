@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks the README and the manual in docs/: every relative link resolves to a file of the
 repository and, with a #fragment, to a heading of that file (GitHub's anchor rules); the README
-stays at most 300 lines; no page names a tracker letter ("issue G").
+stays at most 300 lines; no page names a tracker letter ("issue G") or tells its history
+("before the SIMD build", "for the record").
 
 Usage: check_docs.py SOURCE_DIR. Exits 1 with one line per problem."""
 import os
@@ -11,6 +12,10 @@ import sys
 LINK = re.compile(r"(?<!\!)\[[^\]]*\]\(([^)\s]+)\)|!\[[^\]]*\]\(([^)\s]+)\)")
 HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
 TRACKER = re.compile(r"\bissues? [A-Z]\b|\b[A-Z]['’]s (fix|change|work)\b")
+# Phrases that tell a page's history instead of what is.
+HISTORY = re.compile(r"\b(before|after) the [^.,;:]{0,40}?\b(build|turn|change|fix|rewrite)s?\b"
+                     r"|\bfor the record\b|\bnot re-measured\b|\ba turn (earlier|ago)\b"
+                     r"|\bof the earlier (figures|tables|runs)\b", re.IGNORECASE)
 README_MAX_LINES = 300
 
 
@@ -63,6 +68,8 @@ def main():
                 continue
             if TRACKER.search(line):
                 problems.append(f"{rel}:{no}: names a tracker letter: {line.strip()}")
+            if HISTORY.search(line):
+                problems.append(f"{rel}:{no}: tells history: {line.strip()}")
             for m in LINK.finditer(line):
                 target = m.group(1) or m.group(2)
                 if re.match(r"[a-z]+:", target):
