@@ -17,8 +17,12 @@
 //   ringtune::Evaluation e = ringtune::Evaluate(batch, config.aggregation, config.gains, 2);
 //   ringtune::TuneSummary summary = ringtune::Tune(config);
 //
-// Errors are ringtune::Error subclasses: ConfigError, IoError, OutputError, ResumeError.
+// Errors are ringtune::Error subclasses: ConfigError, IoError, OutputError, ResumeError,
+// InvalidArgument, InternalError.
 #pragma once
+
+/// \namespace ringtune
+/// Every public type and function of ringtune; the modules are listed on the main page.
 
 #include "ringtune/core/leader.h"
 #include "ringtune/core/model.h"

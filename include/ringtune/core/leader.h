@@ -26,30 +26,38 @@
 
 namespace ringtune {
 
-enum class LeaderKind { kStraight, kSturn, kTurn };
-
-const char* LeaderKindName(LeaderKind kind);
-
-/// User-facing leader parameters. Angles in rad, lengths in m, times in s.
-struct LeaderParams {
-  LeaderKind kind = LeaderKind::kStraight;
-  Vec3 position{-300.0, -500.0, 1000.0};  ///< p_l(0), m
-  double speed = 30.0;                    ///< V, m/s
-  double gamma0 = 0.0;                    ///< flight-path angle, rad (straight, turn)
-  double chi0 = 0.0;                      ///< initial course, rad
-  double amplitude = 0.6;                 ///< sturn: A, rad
-  double period = 40.0;                   ///< sturn: P, s
-  double turn_rate = 0.05;                ///< turn: omega, rad/s
+/// The leader's motion model (the config's `leader.kind`).
+enum class LeaderKind {
+  kStraight,  ///< "straight": constant V along (gamma0, chi0)
+  kSturn,     ///< "sturn": level flight, chi(t) = chi0 + A sin(2 pi t / P)
+  kTurn       ///< "turn": constant gamma0, chi(t) = chi0 + omega t
 };
 
-/// Leader kinematics at one instant.
+/// The config name of a kind: "straight", "sturn" or "turn" ("?" for a value outside the enum).
+/// Returns a static string.
+const char* LeaderKindName(LeaderKind kind);
+
+/// User-facing leader parameters (the config's `leader` section). Angles in rad, lengths in m,
+/// times in s. A field marked with kinds applies to those kinds only; the others ignore it.
+struct LeaderParams {
+  LeaderKind kind = LeaderKind::kStraight;  ///< the motion model
+  Vec3 position{-300.0, -500.0, 1000.0};  ///< p_l(0), m
+  double speed = 30.0;                    ///< V, m/s, >= 0
+  double gamma0 = 0.0;                    ///< flight-path angle, rad, [-1.5, 1.5] (straight, turn)
+  double chi0 = 0.0;                      ///< initial course, rad, in [-2 pi, 2 pi]
+  double amplitude = 0.6;                 ///< sturn: A, rad, in [-pi, pi]
+  double period = 40.0;                   ///< sturn: P, s, > 0
+  double turn_rate = 0.05;                ///< turn: omega, rad/s, in [-10, 10]
+};
+
+/// Leader kinematics at one instant, in the inertial frame.
 struct LeaderState {
-  Vec3 p = Vec3::Zero();  ///< m
-  Vec3 v = Vec3::Zero();  ///< m/s
-  Vec3 a = Vec3::Zero();  ///< m/s^2
-  Mat3 R = Mat3::Identity();
-  double gamma = 0.0;
-  double chi = 0.0;
+  Vec3 p = Vec3::Zero();  ///< position p_l, m
+  Vec3 v = Vec3::Zero();  ///< velocity V R e1, m/s
+  Vec3 a = Vec3::Zero();  ///< acceleration a_l, m/s^2
+  Mat3 R = Mat3::Identity();  ///< R = Rz(chi) Ry(gamma): leader frame -> inertial
+  double gamma = 0.0;     ///< flight-path angle, rad (gamma0; 0 for the sturn)
+  double chi = 0.0;       ///< course, rad
   /// Angular velocity of the leader frame, inertial, rad/s: dR/dt = [omega]_x R. Every kind
   /// holds gamma constant, so omega = (0, 0, dchi/dt).
   Vec3 omega = Vec3::Zero();
@@ -59,26 +67,43 @@ struct LeaderState {
 /// coefficients of the sturn); Eval() is pure, allocation-free and thread-safe.
 class LeaderModel {
  public:
+  /// The most Bessel terms J_n(A), n = 0..kMaxTerms-1, that the sturn's series keeps.
   static constexpr int kMaxTerms = 64;
 
+  /// The default leader: LeaderParams{} (straight, the paper's example).
   LeaderModel() : LeaderModel(LeaderParams{}) {}
+  /// Precomputes the constants of `params`. Does not validate them (config loading does):
+  /// a sturn needs period != 0.
   explicit LeaderModel(const LeaderParams& params);
 
+  /// The parameters the model was built from.
   const LeaderParams& params() const { return params_; }
+  /// The leader's exact kinematics at time `t`, s (any finite t; t = 0 is the start of a run).
   LeaderState Eval(double t) const;
   /// False if R(t) is constant (omega = 0 at every t): a straight leader, a turn at rate 0 or
   /// an S-turn of amplitude 0.
   bool Rotates() const;
 
-  // The precomputed constants, for the batched simulator (core/batch_sim.h).
+  // The precomputed constants, which the simulator's kernel reads (core/lane_setup.cc, in the
+  // source tree).
+  /// R at (gamma0, chi0), the rotation of a straight leader.
   const Mat3& rotation0() const { return rotation0_; }
+  /// V R(gamma0, chi0) e1, m/s, the velocity of a straight leader.
   const Vec3& velocity0() const { return velocity0_; }
+  /// cos(gamma0).
   double cos_gamma0() const { return cos_gamma0_; }
+  /// sin(gamma0).
   double sin_gamma0() const { return sin_gamma0_; }
+  /// cos(chi0).
   double cos_chi0() const { return cos_chi0_; }
+  /// sin(chi0).
   double sin_chi0() const { return sin_chi0_; }
+  /// sturn: J_n(A) for n < terms(); zero for the other kinds.
   const std::array<double, kMaxTerms>& bessel() const { return bessel_; }
+  /// sturn: the position series' coefficients 2 J_n(A) / (n w), w = 2 pi / P, s, for
+  /// 1 <= n < terms(); element 0 and the other kinds' are zero.
   const std::array<double, kMaxTerms>& series() const { return series_; }
+  /// sturn: the number of Bessel terms kept, in [1, kMaxTerms]; 0 for the other kinds.
   int terms() const { return terms_; }
 
  private:
