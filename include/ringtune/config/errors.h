@@ -10,9 +10,10 @@
 
 namespace ringtune {
 
-/// Base of every ringtune error.
+/// Base of every ringtune error: catch `const ringtune::Error&` to handle them all.
 class Error : public std::runtime_error {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
@@ -20,12 +21,14 @@ class Error : public std::runtime_error {
 /// path, the value and the rule it breaks, e.g. "tuner.bounds.mu1: min 5 > max 1".
 class ConfigError : public Error {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit ConfigError(const std::string& what) : Error(what) {}
 };
 
 /// Reading or writing a file failed (unwritable directory, full disk, ...). Names the path.
 class IoError : public Error {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit IoError(const std::string& what) : Error(what) {}
 };
 
@@ -34,6 +37,7 @@ class IoError : public Error {
 /// another run or would be clobbered. Nothing was written.
 class OutputError : public Error {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit OutputError(const std::string& what) : Error(what) {}
 };
 
@@ -41,6 +45,7 @@ class OutputError : public Error {
 /// journal that does not match the run's evaluations.
 class ResumeError : public Error {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit ResumeError(const std::string& what) : Error(what) {}
 };
 
@@ -48,6 +53,7 @@ class ResumeError : public Error {
 /// NaN where a number is required). Names the function and the argument.
 class InvalidArgument : public Error {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit InvalidArgument(const std::string& what) : Error(what) {}
 };
 
@@ -55,6 +61,7 @@ class InvalidArgument : public Error {
 /// the message says which; please report it.
 class InternalError : public Error {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit InternalError(const std::string& what) : Error(what) {}
 };
 

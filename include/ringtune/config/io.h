@@ -34,15 +34,30 @@ void CheckWritable(const std::string& path, const std::vector<std::string>& inpu
 /// directory; Commit() flushes, fsyncs and renames it over `path` (after checking the path
 /// policy again). Destroyed without Commit(), it removes the temporary file and leaves `path`
 /// untouched. Writes are buffered (64 KiB) and every write(2) is checked (IoError).
+/// Not thread-safe: one writer per file.
+///
+/// \code
+/// ringtune::AtomicFile out("trace.csv");  // OutputError, IoError
+/// out.Write("t,f1,f2\n");
+/// out.Commit();  // trace.csv now holds the whole text, or is as it was before
+/// \endcode
 class AtomicFile {
  public:
+  /// Checks the path policy (OutputError) and creates the temporary file next to `path`
+  /// (IoError if it cannot).
   explicit AtomicFile(const std::string& path);
+  /// Removes the temporary file unless Commit() succeeded; `path` is left as it was.
   ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
+  AtomicFile(const AtomicFile&) = delete;             ///< not copyable
+  AtomicFile& operator=(const AtomicFile&) = delete;  ///< not copyable
 
+  /// Appends `size` bytes. Throws IoError on a failed write, or after Commit() or a failure.
   void Write(const char* data, size_t size);
+  /// Appends `text`, as Write(text.data(), text.size()).
   void Write(const std::string& text) { Write(text.data(), text.size()); }
+  /// Flushes, fsyncs and renames the temporary file over `path` (mode 0644). Throws
+  /// OutputError if `path` now breaks the policy, IoError if a step fails (the temporary is
+  /// removed and `path` untouched); at most once.
   void Commit();
 
  private:

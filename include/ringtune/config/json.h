@@ -20,6 +20,7 @@ constexpr size_t kMaxJsonInputBytes = size_t{64} << 20;
 /// Text that is not JSON at all (a syntax error, e.g. a torn journal line).
 class JsonSyntaxError : public ConfigError {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit JsonSyntaxError(const std::string& what) : ConfigError(what) {}
 };
 

@@ -21,14 +21,34 @@
 
 namespace ringtune {
 
+/// The scenario batch of a config, ready to run: one Plant and MetricSettings per scenario of
+/// ResolveScenarios(config), in batch order. Building one resolves and assembles every
+/// scenario once; each Run() or Evaluate() then simulates them all for one Gains.
+///
+/// Thread-safety: the const members (Run(), RunRange(), Evaluate() and EvaluateEach() on a
+/// const Batch) may be called concurrently; set_simd() may not. Copies are cheap to make
+/// relative to building and share the forcing tables.
+///
+/// \code
+/// const ringtune::Config config = ringtune::LoadConfig("builtin:paper_case2_damped");
+/// const ringtune::Batch batch(config);
+/// const ringtune::Evaluation e =
+///     ringtune::Evaluate(batch, config.aggregation, config.gains, /*threads=*/2);
+/// double settling = e.aggregate[ringtune::MetricIndex("settling_time")];  // s, aggregated
+/// \endcode
 class Batch {
  public:
+  /// Resolves and assembles the scenarios of a validated `config` (one from LoadConfig()).
   /// simd: the width of set_simd().
   explicit Batch(const Config& config, SimdWidth simd = SimdWidth::kAuto);
 
+  /// The number of scenarios, >= 1 for a validated config.
   size_t size() const { return plants_.size(); }
+  /// The scenarios as configured, in batch order.
   const std::vector<ScenarioSpec>& scenarios() const { return specs_; }
+  /// The Plant of scenario `i` < size() (unchecked).
   const Plant& plant(size_t i) const { return plants_[i]; }
+  /// The metric settings (settling band, ...) of scenario `i` < size() (unchecked).
   const MetricSettings& metric_settings(size_t i) const { return settings_[i]; }
 
   /// The SIMD width Run() uses: kAuto (the default) is the widest the CPU has. Scenarios run in
@@ -37,6 +57,7 @@ class Batch {
   /// Metrics are the same bits at every width, thread count and grouping.
   /// @pre SimdWidthSupported(w).
   void set_simd(SimdWidth w) { simd_ = w; }
+  /// The width set_simd() (or the constructor) chose; kAuto unless set.
   SimdWidth simd() const { return simd_; }
 
   /// The scenario indices sorted (stably) by what decides a lane group's work: the leader kind,
@@ -120,7 +141,10 @@ std::vector<double> AggregateMetrics(const std::vector<Metrics>& per_scenario,
 /// e->per_scenario: the reduction every evaluation ends with, on one thread, in scenario order.
 void FinishEvaluation(const AggregationSpec& aggregation, Evaluation* e);
 
-/// Run() then FinishEvaluation().
+/// Run() then FinishEvaluation(): the Evaluation of `gains` over `batch`, bit-identical at every
+/// `threads` (>= 1) and SIMD width. Residuals are filled when `residual_settings` is given.
+/// `gains` are not validated (GainsFromJson() validates gains a user wrote); gains that make
+/// a run diverge give that scenario its penalty metrics, never NaN.
 Evaluation Evaluate(const Batch& batch, const AggregationSpec& aggregation, const Gains& gains,
                     int threads, const ResidualSettings* residual_settings = nullptr);
 

@@ -26,12 +26,15 @@
 
 namespace ringtune {
 
+/// A group of processes that evaluate together (see the file comment). ringtune has one
+/// implementation, over MPI, in ringtune-mpi; a host program may write its own.
 class Distributor {
  public:
   virtual ~Distributor() = default;
 
-  /// Ranks in this group and this process's rank in it (0: the one that writes).
+  /// The number of ranks in this group, >= 1.
   virtual int size() const = 0;
+  /// This process's rank in the group, in [0, size()) (0: the one that writes).
   virtual int rank() const = 0;
 
   /// ringtune::Evaluate() over the group: collective, the same result on every rank.

@@ -16,7 +16,11 @@ const char* CsvHeader();
 /// reused buffer and handed to `out` in 1 MiB pieces, so memory does not grow with the run.
 class CsvRecorder {
  public:
+  /// Writes rows for k % every == 0 (every >= 1) and for k == last_step (the run's
+  /// SimStatus::steps when known, else N). `out` must outlive the recorder.
   CsvRecorder(long every, long last_step, AtomicFile* out);
+  /// Simulate() observer: formats the row of `s` when its k is recorded. Throws IoError
+  /// from `out`.
   void operator()(const Sample& s);
   /// Hands the buffered rows to `out` (call before out->Commit()).
   void Finish();
@@ -28,13 +32,22 @@ class CsvRecorder {
   std::string rows_;
 };
 
-/// Extremes of f1, f2 and u over a run.
+/// Extremes of f1, f2 and u over a run (a Simulate() observer). Before any sample the minima
+/// are +inf and the maxima -inf.
 struct SeriesExtremes {
-  double f1_min = kInf, f1_max = -kInf;
-  double f2_min = kInf, f2_max = -kInf;
-  Vec3 u_min = Vec3::Constant(kInf), u_max = Vec3::Constant(-kInf);
+  double f1_min = kInf, f1_max = -kInf;  ///< range of f1, m^2
+  double f2_min = kInf, f2_max = -kInf;  ///< range of f2, m^2
+  Vec3 u_min = Vec3::Constant(kInf), u_max = Vec3::Constant(-kInf);  ///< per-axis range of u, m/s^2
 
+  /// Widens the ranges by the sample's f1, f2 and u.
   void operator()(const Sample& s);
 };
+
+/// \var SeriesExtremes::f1_min
+/// The least f1, m^2.
+/// \var SeriesExtremes::f2_min
+/// The least f2, m^2.
+/// \var SeriesExtremes::u_min
+/// The least u per axis, m/s^2.
 
 }  // namespace ringtune

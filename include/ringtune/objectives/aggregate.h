@@ -25,10 +25,17 @@
 
 namespace ringtune {
 
-enum class AggregationKind { kMean, kMax, kCvar };
+/// The reduction of one metric over a batch (see the file comment for the exact arithmetic).
+enum class AggregationKind {
+  kMean,  ///< "mean": the sum in index order over n
+  kMax,   ///< "max": the largest value
+  kCvar   ///< "cvar:ALPHA": the mean of the ceil(ALPHA n) worst values
+};
 
+/// An aggregation as the config writes it ("mean", "max", "cvar:ALPHA"): ParseAggregation()
+/// reads one, AggregationName() writes it.
 struct Aggregation {
-  AggregationKind kind = AggregationKind::kMean;
+  AggregationKind kind = AggregationKind::kMean;  ///< which reduction
   double alpha = 1.0;  ///< cvar tail fraction, in (0, 1]; ignored by mean and max
 };
 

@@ -112,6 +112,7 @@ class MetricsAccumulator {
   static Metrics FromTotals(const MetricSettings& settings, const SimStatus& status,
                             const MetricTotals& totals);
 
+  /// The settings the accumulator was built with.
   const MetricSettings& settings() const { return settings_; }
   long samples() const { return count_; }  ///< number of samples added
 
@@ -146,6 +147,7 @@ int MetricIndex(std::string_view name);
 /// that settled, in [0, 1], a plain mean over the batch. It can be a tuner objective (where it
 /// is maximised) or constraint, and has the index kSettledFraction.
 constexpr int kSettledFraction = kNumMetrics;
+/// The name of kSettledFraction in configs and reports.
 inline constexpr const char* kSettledFractionName = "settled_fraction";
 
 /// MetricIndex(name), or kSettledFraction for "settled_fraction"; -1 if neither.

@@ -18,23 +18,29 @@
 
 namespace ringtune {
 
+/// Every residual of a diverged or non-finite run is its weight times this.
 constexpr double kResidualPenalty = 1e3;
 
+/// The residuals' settings: the config's tuner.ceres fields of the same names.
 struct ResidualSettings {
-  double decay_time = 10.0;    ///< tau, s
-  double sample_every = 0.5;   ///< s
-  double weight_tracking = 1.0;
-  double weight_saturation = 1.0;
-  double weight_f2 = 1.0;
+  double decay_time = 10.0;    ///< tau of the desired decay e(0) exp(-t / tau), s, > 0
+  double sample_every = 0.5;   ///< spacing of the tracking residuals, s, > 0 (rounded to steps)
+  double weight_tracking = 1.0;    ///< w_t, >= 0
+  double weight_saturation = 1.0;  ///< w_s, >= 0
+  double weight_f2 = 1.0;          ///< w_f, >= 0
 };
 
-/// K + 2 for a horizon T.
+/// K + 2 for a horizon T: the number of doubles a ResidualAccumulator writes.
 int ResidualCount(const ResidualSettings& rs, const SimSettings& sim);
 
-/// Streams samples into the residuals of one scenario, written to out[0 .. count).
+/// Streams samples into the residuals of one scenario, written to out[0 .. count), count =
+/// ResidualCount(rs, plant.sim): the K tracking residuals, then saturation, then f2. One
+/// accumulator per run; not thread-safe.
 class ResidualAccumulator {
  public:
+  /// Zeroes out[0 .. count); `out` must hold count doubles and outlive the accumulator.
   ResidualAccumulator(const ResidualSettings& rs, const Plant& plant, double* out);
+  /// Simulate() observer: adds one sample (k = 0, 1, ... in order).
   void operator()(const Sample& s);
   /// Completes the residuals given the run's status and its metrics (for the f2 energy).
   void Finish(const SimStatus& status, const Metrics& metrics);

@@ -8,9 +8,15 @@
 
 namespace ringtune {
 
-enum class SimdWidth { kAuto, kScalar, kAvx2, kAvx512 };
+/// The SIMD width of a batch's scenario groups (TuneOptions::simd, `--simd`).
+enum class SimdWidth {
+  kAuto,    ///< "auto": the widest the CPU supports
+  kScalar,  ///< "scalar": 1 scenario per group
+  kAvx2,    ///< "avx2": 4 scenarios per group
+  kAvx512   ///< "avx512": 8 scenarios per group
+};
 
-/// "auto", "scalar", "avx2", "avx512".
+/// "auto", "scalar", "avx2", "avx512" ("?" for a value outside the enum); a static string.
 const char* SimdWidthName(SimdWidth w);
 
 /// Parses one of the names above; false (and *out untouched) otherwise.

@@ -17,9 +17,18 @@ struct MetricTotals {
   double f2_sum = 0.0;            ///< sum of f2^2 from the first sign change or zero, m^4
   double effort_sum = 0.0;        ///< sum_{k<N} |u|^2, m^2/s^4
   double peak_xi = 0.0;           ///< max_k max_i |xi_i|, m/s
-  bool axial_pos = false, axial_neg = false;    ///< the sign of axial0
-  bool radial_pos = false, radial_neg = false;  ///< the sign of radial0
+  bool axial_pos = false, axial_neg = false;
+  bool radial_pos = false, radial_neg = false;
   bool oscillating = false;       ///< the f2 energy's first index has been found
 };
+
+/// \var MetricTotals::axial_pos
+/// axial0 > 0.
+/// \var MetricTotals::axial_neg
+/// axial0 < 0.
+/// \var MetricTotals::radial_pos
+/// radial0 > 0.
+/// \var MetricTotals::radial_neg
+/// radial0 < 0.
 
 }  // namespace ringtune
