@@ -16,8 +16,8 @@ const char* CsvHeader();
 /// reused buffer and handed to `out` in 1 MiB pieces, so memory does not grow with the run.
 class CsvRecorder {
  public:
-  /// Writes rows for k % every == 0 (every >= 1) and for k == last_step (the run's
-  /// SimStatus::steps when known, else N). `out` must outlive the recorder.
+  /// Writes rows for k % every == 0 (every >= 1) and for k == last_step (`ringtune simulate`
+  /// passes N = SimSettings::Steps()). `out` must outlive the recorder.
   CsvRecorder(long every, long last_step, AtomicFile* out);
   /// Simulate() observer: formats the row of `s` when its k is recorded. Throws IoError
   /// from `out`.

@@ -31,8 +31,9 @@ nlohmann::json MetricsJson(const Metrics& m);
 
 // --- reports -------------------------------------------------------------------------------
 
-/// The Pareto report of a tuning run ("ringtune.pareto/1"). `threads` and `wall_time_s` are
-/// the only fields that depend on the machine rather than on the config and seed.
+/// The Pareto report of a tuning run ("ringtune.pareto/1"); `ringtune tune` writes it with
+/// WriteFileAtomic(path, report.dump(2) + "\n"). `threads` and `wall_time_s` are the only fields
+/// that depend on the machine rather than on the config and seed.
 nlohmann::json TuneReportJson(const TuneSummary& summary);
 /// The comparison report ("ringtune.compare/1").
 nlohmann::json CompareReportJson(const CompareSummary& summary);
@@ -54,8 +55,9 @@ nlohmann::json ScenariosReportJson(const Config& config,
 nlohmann::json SanityReportJson(const SanitySummary& summary);
 /// The "sanity" block alone.
 nlohmann::json SanityBlockJson(const SanitySummary& summary);
-/// JUnit XML for a sanity run: one <testsuite> named `suite`, one <testcase> per check (a
-/// failed check has a <failure>, a warning-only one passes with the warning in <system-out>).
+/// JUnit XML for a sanity run: one \<testsuite\> named `suite`, one \<testcase\> per check (a
+/// failed check has a \<failure\>, a warning-only one passes with the warning in
+/// \<system-out\>).
 std::string SanityJunitXml(const SanitySummary& summary, const std::string& suite);
 
 // --- text ----------------------------------------------------------------------------------
@@ -69,11 +71,11 @@ constexpr int kFullPrecision = 0;
 struct PointRow {
   std::string label;                ///< first column: "base", the front index, ...
   long id = -1;                     ///< the evaluation id, -1 for none ("-")
-  Gains gains;
+  Gains gains;                      ///< the six gains columns
   std::vector<double> objectives;   ///< as reported (a maximised objective's value itself)
-  long settled = 0;
-  long scenarios = 0;
-  std::string flags;
+  long settled = 0;                 ///< scenarios that settled (the "settled" column: settled/scenarios)
+  long scenarios = 0;               ///< scenarios in the batch
+  std::string flags;                ///< the last column, e.g. "knee", "diverged:2" ("" for none)
 };
 
 /// A table of points: label, id, the six gains, each objective with its unit in the header

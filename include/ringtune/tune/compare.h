@@ -15,14 +15,20 @@
 namespace ringtune {
 
 /// Which of two families (gradient, damped) a comparison favours.
-enum class Verdict { kGradient, kDamped, kTie, kNoneFeasible };
-/// "gradient", "damped", "tie" or "none feasible".
+enum class Verdict {
+  kGradient,     ///< the gradient family's value is lower
+  kDamped,       ///< the damped family's value is lower
+  kTie,          ///< equal within 1e-9 relative
+  kNoneFeasible  ///< neither family has a value
+};
+/// "gradient", "damped", "tie" or "none feasible" (a static string).
 const char* VerdictName(Verdict v);
 /// The lower value wins; equal within 1e-9 relative is a tie.
 Verdict Winner(double gradient, double damped);
 
 /// A verdict among any number of families: the winner's index, or one of these.
 constexpr int kVerdictTie = -1;
+/// A verdict among families: no family has a value (no feasible point anywhere).
 constexpr int kVerdictNoneFeasible = -2;
 /// The index of the lowest value; NaN means "no value" (a front with no feasible point) and
 /// never wins. kVerdictTie if another value equals the lowest within 1e-9 relative (Winner's
@@ -31,32 +37,36 @@ int WinnerOf(const std::vector<double>& values);
 
 /// One family's fixed gains evaluated once on the batch.
 struct ConfiguredPoint {
-  Gains gains;
+  Gains gains;                     ///< compare.gradient or compare.damped
   std::vector<double> objectives;  ///< tuner.objectives order
-  long settled = 0;
-  long diverged = 0;
+  long settled = 0;                ///< scenarios that settled
+  long diverged = 0;               ///< scenarios that diverged
 };
 
+/// One family of a comparison: its configured gains and its tuning run.
 struct FamilySummary {
-  CompareFamily family = CompareFamily::kGradient;
+  CompareFamily family = CompareFamily::kGradient;  ///< which family
   std::string name;             ///< CompareFamilyName(family)
-  ConfiguredPoint configured;
+  ConfiguredPoint configured;   ///< the family's configured gains on the batch
   TuneSummary tuned;            ///< the family's own tuning run (tuned.config: its search space)
   /// Per objective, the best feasible front value and the front index it comes from (-1 and
   /// NaN if the front has no feasible point).
   std::vector<double> best;
-  std::vector<int> best_index;
+  std::vector<int> best_index;  ///< per objective, the index into tuned.front of best (or -1)
 };
 
+/// The result of Compare(): everything `ringtune compare` reports, as C++ values
+/// (CompareReportJson() and CompareTable() in ringtune/report/report.h).
 struct CompareSummary {
   Config config;                          ///< the base config
-  int threads = 1;
+  int threads = 1;                        ///< OpenMP threads of the batches
   int ranks = 0;                          ///< MPI ranks (0: not a distributed run; not reported)
   long scenarios = 0;                     ///< the batch size
   std::vector<FamilySummary> families;    ///< in compare.families order
   /// Verdicts (WinnerOf: an index into families, kVerdictTie or kVerdictNoneFeasible).
   std::vector<int> configured_verdict;    ///< per objective, at the configured gains
   std::vector<int> tuned_verdict;         ///< per objective, best on the tuned fronts
+  /// The family whose tuned front has the largest hypervolume (WinnerOf the negated volumes).
   int hypervolume_verdict = kVerdictTie;
 
   /// The winner's family name, "tie" or "none feasible".
@@ -70,7 +80,9 @@ Config FamilyConfig(const Config& base, CompareFamily family);
 /// FamilyConfig(base, gradient ? kGradient : kDamped).
 Config FamilyConfig(const Config& base, bool gradient);
 
-/// Runs the comparison. options.stop and options.on_evaluation apply to both tuning runs;
+/// Runs the comparison: every family's configured gains, then every family tuned with the
+/// config's tuner section (budget, seed) in its own search space. Throws what Tune() throws.
+/// options.stop and options.on_evaluation apply to both tuning runs;
 /// options.journal must be null. `on_family` (optional) is told when a family starts. With
 /// options.distributor, the families' searches are independent runs (Distributor::
 /// RunIndependent): family k is tuned on rank group k mod G, and the other ranks rebuild its

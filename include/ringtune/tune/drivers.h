@@ -13,23 +13,23 @@ namespace ringtune {
 
 /// One optimiser run.
 struct RunSummary {
-  DriverKind driver = DriverKind::kNlopt;
+  DriverKind driver = DriverKind::kNlopt;  ///< the driver (kDesign also for the baseline's run)
   std::string algorithm;           ///< the NLopt algorithm, or "LEVENBERG_MARQUARDT"
   std::vector<double> weights;     ///< Chebyshev weights (empty for Ceres)
   long start = 0;                  ///< multi-start index
   double best_value = 0.0;         ///< best scalarised value (Ceres: final cost 0.5 |r|^2)
   long best_id = -1;               ///< evaluation id of the best point
-  Gains best_gains;
+  Gains best_gains;                ///< the gains of best_id
   StopReason stop = StopReason::kNone;  ///< why the run ended early, if it did
   /// The optimiser's own termination text (NLopt's result, Ceres' termination and message),
   /// or StopReasonName(stop) when the run was stopped.
   std::string termination;
-  long evaluations = 0;
+  long evaluations = 0;            ///< new evaluations the run made (cache hits not counted)
 };
 
 /// What one driver call did: its runs, and whether the whole search must stop.
 struct DriverResult {
-  std::vector<RunSummary> runs;
+  std::vector<RunSummary> runs;         ///< one per optimiser run, in order
   StopReason stop = StopReason::kNone;  ///< kBudget or kInterrupted ends the search
 };
 
@@ -42,7 +42,7 @@ std::vector<std::vector<double>> SearchWeights(const TunerSpec& tuner);
 
 /// One NLopt run and why it ended.
 struct NloptRun {
-  RunSummary summary;
+  RunSummary summary;                   ///< the run
   StopReason stop = StopReason::kNone;  ///< kBudget or kInterrupted: the search must stop
 };
 

@@ -33,6 +33,9 @@ std::vector<Evaluation> ParseJournalRecords(const std::string& records, const nl
 /// "diverged"[, "residuals"]}.
 nlohmann::json JournalRecordJson(const Evaluation& e);
 
+/// The journal of a tuning run (TuneOptions::journal): every evaluation is appended as it
+/// finishes, and a resumed run replays the records instead of simulating them again, so it
+/// ends with the same summary. One Journal per run; not thread-safe.
 class Journal {
  public:
   /// Opens `path` and holds an exclusive lock (flock) on it until destroyed: a second run on
@@ -47,14 +50,17 @@ class Journal {
   /// and so does a compare family's run on a rank group (its text goes to the other ranks).
   Journal(const std::string& name, std::vector<Evaluation> replay);
   ~Journal();
-  Journal(const Journal&) = delete;
-  Journal& operator=(const Journal&) = delete;
+  Journal(const Journal&) = delete;             ///< not copyable
+  Journal& operator=(const Journal&) = delete;  ///< not copyable
 
+  /// The journal's path (an in-memory journal: its name).
   const std::string& path() const { return path_; }
   /// The records read on resume, in order: id, gains, aggregate, settled, diverged and (for a
   /// Ceres evaluation) residuals. Each was checked when read: a record of the wrong shape is a
   /// ResumeError naming its line, never a crash or a silent value.
   const std::vector<Evaluation>& replay() const { return replay_; }
+  /// Appends `record` (JournalRecordJson()) as one line: written, flushed and fsync'ed
+  /// (IoError on failure), or kept in text() for an in-memory journal.
   void Append(const nlohmann::json& record);
   /// An in-memory journal's lines (every Append, in order, each ending in '\n').
   const std::string& text() const { return text_; }

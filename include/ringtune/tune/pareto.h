@@ -80,11 +80,11 @@ class ParetoArchive {
   /// The objective vectors of entries(), in the same order (e.g. for Hypervolume()).
   std::vector<std::vector<double>> Objectives() const;
 
-  std::size_t size() const { return entries_.size(); }
-  bool empty() const { return entries_.empty(); }
+  std::size_t size() const { return entries_.size(); }  ///< the number of stored entries
+  bool empty() const { return entries_.empty(); }       ///< true if nothing is stored
   /// True iff the stored entries are feasible (and the archive is non-empty).
   bool has_feasible() const { return !entries_.empty() && entries_.front().feasible; }
-  void Clear() { entries_.clear(); }
+  void Clear() { entries_.clear(); }  ///< removes every entry
 
  private:
   std::vector<ArchiveEntry> entries_;  // sorted as documented for entries()

@@ -38,9 +38,10 @@ namespace ringtune {
 /// problem itself sees an Error whose message says why.
 class StopRequest : public Error {
  public:
+  /// A request to stop for `why` (kBudget or kInterrupted).
   explicit StopRequest(StopReason why)
       : Error(std::string("the search stops: ") + StopReasonName(why)), reason(why) {}
-  StopReason reason;
+  StopReason reason;  ///< why the search stops
 };
 
 /// An evaluation scored against a tuner section (Scoring::Score): what a tuning run archives
@@ -53,7 +54,7 @@ struct ScoredEvaluation : Evaluation {
   std::vector<double> objectives;   ///< tuner.objectives order
   std::vector<double> constraints;  ///< tuner.constraints order: the constrained metric
   double violation = 0.0;           ///< sum of relative constraint excesses
-  bool feasible = true;
+  bool feasible = true;             ///< every constraint holds (violation == 0)
 };
 
 /// What the problem evaluates: gains -> an ScoredEvaluation (aggregate, counts and, when asked,
@@ -63,6 +64,7 @@ using Evaluator = std::function<Evaluation(const Gains& gains, bool want_residua
 /// Objective, constraint and normalisation view of evaluations under one tuner section.
 class Scoring {
  public:
+  /// The objectives and constraints of `tuner` (validated), with unit scales until SetScales().
   explicit Scoring(const TunerSpec& tuner);
 
   /// Fills e->objectives, constraints, violation and feasible from e->aggregate (and the
@@ -75,6 +77,7 @@ class Scoring {
   void SetScales(const ScoredEvaluation& baseline);
   /// Sets the scales directly (one per objective, each > 0).
   void SetScales(const std::vector<double>& scales) { scales_ = scales; }
+  /// The normalisation: objective i is divided by scales()[i].
   const std::vector<double>& scales() const { return scales_; }
   /// Objectives divided by the scales (see the header comment).
   std::vector<double> Normalized(const std::vector<double>& objectives) const;
@@ -85,6 +88,11 @@ class Scoring {
   std::vector<double> scales_;
 };
 
+/// The problem every driver searches (see the file comment): a SearchSpace, and Evaluate(),
+/// which counts, caches, archives and journals each evaluation. Constructing one evaluates
+/// the baseline (tuner.baseline) to set the scales; it is not counted. Tune() builds one; a
+/// caller may build one to run drivers itself. Not thread-safe: one thread drives it (the
+/// batch parallelises each evaluation).
 class TuningProblem {
  public:
   /// Evaluates over `batch` on `threads` threads; with a `distributor`, over its ranks (every
@@ -96,18 +104,23 @@ class TuningProblem {
   TuningProblem(const Config& config, Evaluator evaluator, long residual_count, int threads,
                 Journal* journal);
 
-  const Config& config() const { return config_; }
-  const SearchSpace& space() const { return space_; }
+  const Config& config() const { return config_; }  ///< the problem's copy of the config
+  const SearchSpace& space() const { return space_; }  ///< what is searched
+  /// The Pareto archive of every evaluation so far (its entries' ids are evaluation ids).
   const ParetoArchive& archive() const { return archive_; }
   /// The full evaluation behind an archive entry (by its id).
   const ScoredEvaluation& front_record(long id) const { return front_.at(id); }
+  /// The normalisation: objective i is divided by scales()[i] (see the file comment).
   const std::vector<double>& scales() const { return scoring_.scales(); }
+  /// tuner.baseline scored on the batch (not counted, not archived).
   const ScoredEvaluation& baseline() const { return baseline_; }
+  /// Evaluations counted so far (the next evaluation's id), replayed ones included.
   long evaluations() const { return next_id_; }
-  long budget() const { return config_.tuner.budget; }
-  long remaining() const { return budget() - next_id_; }
-  long replayed() const { return replayed_; }
-  int threads() const { return threads_; }
+  long budget() const { return config_.tuner.budget; }  ///< tuner.budget
+  long remaining() const { return budget() - next_id_; }  ///< budget() - evaluations()
+  long replayed() const { return replayed_; }  ///< evaluations replayed from the journal
+  int threads() const { return threads_; }  ///< OpenMP threads of each evaluation
+  /// The Ceres residuals' settings (from tuner.ceres).
   const ResidualSettings& residual_settings() const { return residual_settings_; }
   /// Residuals of one evaluation with want_residuals: every scenario's, stacked.
   long residual_count() const { return residual_count_; }

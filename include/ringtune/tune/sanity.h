@@ -19,17 +19,19 @@ namespace ringtune {
 /// One check of a sanity run, as the report's "sanity" block and the JUnit file show it.
 struct SanityCheck {
   std::string name;     ///< e.g. "finite", "wall_time", "threshold:saturation_duration"
-  bool passed = true;
+  bool passed = true;   ///< the check held
   bool warning = false;  ///< failed, but configured to warn only (it does not fail the run)
   /// How far inside its bound the checked value is (negative: outside), in `unit`; NaN for
   /// a check without a numeric bound.
   double margin = 0.0;
-  std::string unit;
+  std::string unit;     ///< the unit of `margin` ("s", "m", "normalised", ...; "" without one)
   std::string detail;   ///< one line: what was checked and the value found
 };
 
+/// The result of Sanity(): the tuning run and its checks (SanityReportJson() and
+/// SanityJunitXml() in ringtune/report/report.h).
 struct SanitySummary {
-  TuneSummary tune;
+  TuneSummary tune;  ///< the tuning run the checks were made on
   /// Each failed check and by how much it failed; empty when the run passes.
   std::vector<std::string> failures;
   /// Failed checks configured to warn only (sanity.on_max_wall_time = "warn").
@@ -41,6 +43,7 @@ struct SanitySummary {
   /// run is unsound, in which case the point checks are not made).
   long point = -1;
 
+  /// True if no check failed (warnings do not fail).
   bool passed() const { return failures.empty(); }
 };
 
@@ -50,7 +53,8 @@ SanitySummary CheckSanityDetailed(const TuneSummary& summary, const SanitySpec& 
 /// The failure messages of CheckSanityDetailed().
 std::vector<std::string> CheckSanity(const TuneSummary& summary, const SanitySpec& spec);
 
-/// Tune(config, options), then the checks above against config.sanity.
+/// Tune(config, options), then the checks above against config.sanity. Throws what Tune()
+/// throws; a failed check is not an exception (see passed()).
 SanitySummary Sanity(const Config& config, const TuneOptions& options = {});
 
 }  // namespace ringtune

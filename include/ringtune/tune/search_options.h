@@ -12,51 +12,59 @@
 
 namespace ringtune {
 
+/// How the drivers search (TuneOptions::search): every constant of the search, with its
+/// default. Tune() checks IsValid() first and throws InvalidArgument naming a bad field.
 struct SearchOptions {
   // ---- The refinement (RunRefine) ----
-  /// Candidates per batch, evaluated in parallel.
+  /// Candidates per batch, evaluated in parallel, >= 1.
   long refine_batch = 8;
   /// The Gaussian step's scale, a fraction of each coordinate's range, at the start and at the
-  /// end of the budget (linear in the share spent); start >= end.
+  /// end of the budget (linear in the share spent); start >= end, both finite and > 0.
   double sigma_start = 0.05;
-  double sigma_end = 0.01;
-  /// The Gaussian step's scale while fewer than three parents allow no differential step.
+  double sigma_end = 0.01;  ///< the scale at the end of the budget (see sigma_start)
+  /// The Gaussian step's scale while fewer than three parents allow no differential step,
+  /// finite and > 0.
   double sigma_few_parents = 0.05;
-  /// Draws per local slot, of which the surrogate screen keeps one (1: no screen).
+  /// Draws per local slot, of which the surrogate screen keeps one (1: no screen), >= 1.
   int screen_draws = 8;
-  /// The most front points the refinement works with; past it, a spread subset.
+  /// The most front points the refinement works with; past it, a spread subset. >= 1.
   long max_front = 256;
   /// Slots of a batch given to global candidates while less than half the budget is spent (at
-  /// most; < refine_batch), the uniform draws each screens, and of those the ones whose
+  /// most; >= 0 and < refine_batch), the uniform draws each screens, and of those the ones whose
   /// hypervolume gain is computed.
   long global_slots = 3;
-  long global_draws = 64;
-  long global_finalists = 8;
-  /// The global prediction's optimism: a lower confidence bound this many spreads wide.
+  long global_draws = 64;      ///< uniform draws each global slot screens, >= 1
+  long global_finalists = 8;   ///< of those, the ones whose hypervolume gain is computed, >= 1
+  /// The global prediction's optimism: a lower confidence bound this many spreads wide
+  /// (finite, >= 0).
   double optimism = 1.0;
-  /// Parents while no point is feasible: the evaluations of least constraint violation.
+  /// Parents while no point is feasible: the evaluations of least constraint violation. >= 1.
   long infeasible_parents = 16;
-  /// Evaluations the surrogate is fitted to (those nearest the front).
+  /// Evaluations the surrogate is fitted to (those nearest the front), >= 1.
   long surrogate_points = 200;
   /// The surrogate models log(min(f, surrogate_clip) + surrogate_floor) of each normalised
-  /// objective f.
+  /// objective f. Finite and > 0.
   double surrogate_floor = 0.01;
-  double surrogate_clip = 20.0;
-  /// An infeasible training point lags the front by this much more per unit of violation.
+  double surrogate_clip = 20.0;  ///< see surrogate_floor; finite and > 0
+  /// An infeasible training point lags the front by this much more per unit of violation
+  /// (finite, >= 0).
   double violation_lag = 1.0;
-  /// The constraint model is fitted to each relative excess clipped to this magnitude.
+  /// The constraint model is fitted to each relative excess clipped to this magnitude
+  /// (finite, > 0).
   double excess_clip = 4.0;
-  /// A candidate whose predicted total violation is at most this is taken as feasible.
+  /// A candidate whose predicted total violation is at most this is taken as feasible
+  /// (finite, >= 0).
   double feasible_slack = 0.02;
-  /// Training points closer than this (scaled coordinates) to a better one are left out.
+  /// Training points closer than this (scaled coordinates) to a better one are left out
+  /// (finite, >= 0).
   double min_spacing = 1e-4;
-  /// Batches between relearnings of the surrogate's coordinate scales, and the training
+  /// Batches between relearnings of the surrogate's coordinate scales (>= 1), and the training
   /// points (nearest the front) their leave-one-out search uses.
   long relearn_every = 4;
-  long scale_probes = 100;
+  long scale_probes = 100;  ///< training points of the scales' leave-one-out search, >= 1
 
   // ---- NLopt (RunNlopt) ----
-  /// Restarts of a run that converges with budget left (from its best point).
+  /// Restarts of a run that converges with budget left (from its best point), >= 0.
   int nlopt_max_restarts = 3;
 
   /// True if every field is in its range; otherwise false, with the field, its value and the

@@ -11,11 +11,18 @@ namespace ringtune {
 /// log-scale gain, the gain itself otherwise.
 class SearchSpace {
  public:
+  /// The space of a tuner section: gain i is searched if it has bounds with min < max and is
+  /// not fixed; a fixed gain takes its fixed value, a gain with min == max that value, and
+  /// the others keep `config_gains`' (see base()).
   SearchSpace(const TunerSpec& tuner, const Gains& config_gains);
 
+  /// The number of searched gains, in [0, kNumGains].
   int dim() const { return static_cast<int>(free_.size()); }
+  /// The searched gains' indices (GainName() order), ascending; dim() entries.
   const std::vector<int>& free_gains() const { return free_; }
+  /// The lower bound of each coordinate y (log(min) for a log-scale gain).
   const std::vector<double>& lower() const { return lower_; }
+  /// The upper bound of each coordinate y (log(max) for a log-scale gain).
   const std::vector<double>& upper() const { return upper_; }
   /// The gains of y, clamped into the bounds in the gains' own units, so that a decoded gain
   /// never lies outside [min, max] by a rounding error, and a coordinate at (or past) a bound

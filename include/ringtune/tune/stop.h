@@ -7,6 +7,8 @@
 
 namespace ringtune {
 
+/// A view of a caller's stop flag (TuneOptions::stop). Copyable; reading it is thread-safe
+/// (an atomic load), so the flag may be set from another thread or a signal handler.
 class StopToken {
  public:
   /// A token that never asks to stop.
@@ -14,6 +16,7 @@ class StopToken {
   /// A token that asks to stop once *flag is true. The flag must outlive the search.
   explicit StopToken(const std::atomic<bool>* flag) : flag_(flag) {}
 
+  /// True once the flag is set (never for a default token).
   bool requested() const { return flag_ != nullptr && flag_->load(std::memory_order_relaxed); }
 
  private:

@@ -19,7 +19,20 @@
 
 namespace ringtune {
 
-/// How to run a search (what is not in the config).
+/// How to run a search (what is not in the config): threads, SIMD width, stop token, journal,
+/// callbacks, distributor and the drivers' SearchOptions. None of them changes the result but
+/// `scales` and `search` (and `journal`, which replays a resumed run's evaluations): the
+/// summary is the same bits at every thread count and SIMD width.
+///
+/// \code
+/// std::atomic<bool> stop{false};        // set it from a signal handler to end the search early
+/// ringtune::TuneOptions options;
+/// options.threads = 4;
+/// options.stop = ringtune::StopToken(&stop);
+/// options.on_evaluation = [](const ringtune::TuningProblem& p, const ringtune::ScoredEvaluation& e) {
+///   std::printf("%ld/%ld %s\n", p.evaluations(), p.budget(), e.feasible ? "feasible" : "");
+/// };
+/// \endcode
 struct TuneOptions {
   int threads = 0;             ///< OpenMP threads for the batch; 0: DefaultThreads()
   StopToken stop;              ///< a set token ends the search with a partial summary
@@ -28,7 +41,8 @@ struct TuneOptions {
   /// baseline's objectives (compare: the feed-forward families get the paper reference's).
   std::vector<double> scales;
   /// Called once the batch and the problem are built (the baseline evaluated), before the
-  /// search: the batch size and the problem, e.g. for a start line.
+  /// search: the batch size and the problem, e.g. for a start line. Called on the calling
+  /// thread, as is on_evaluation; an exception thrown by either propagates out of Tune().
   std::function<void(const TuningProblem&, size_t scenarios)> on_start;
   /// Called after every evaluation (e.g. a progress line).
   std::function<void(const TuningProblem&, const ScoredEvaluation&)> on_evaluation;
@@ -43,44 +57,58 @@ struct TuneOptions {
   SearchOptions search;
 };
 
-/// What the drivers did on a problem.
+/// What the drivers did on a problem (RunTune()'s result; Summarize() makes it a TuneSummary).
 struct TuneOutcome {
-  std::vector<RunSummary> runs;
+  std::vector<RunSummary> runs;         ///< every optimiser run, in the order they ran
   bool partial = false;                 ///< interrupted before the drivers finished
   /// kBudget (the budget spent), kInterrupted, or kConverged (budget left, nothing new to
   /// evaluate)
   StopReason stop = StopReason::kNone;
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;             ///< the search's wall time, s (set by Tune())
 };
 
 /// One point of a tuned front.
 struct FrontPoint {
   ScoredEvaluation record;               ///< the evaluation (gains, aggregate, objectives, ...)
   std::vector<double> normalized;  ///< objectives / scales
+  /// The point's objectives Pareto-dominate the baseline's (no worse in all, better in one).
   bool dominates_baseline = false;
   std::vector<std::string> flags;  ///< "diverged:N", "infeasible"
 };
 
-/// The result of a tuning run: everything its report says, as C++ values.
+/// The result of a tuning run: everything its report says, as C++ values. TuneReportJson()
+/// and FrontTable() (ringtune/report/report.h) turn it into the CLI's report and table.
+///
+/// \code
+/// const ringtune::TuneSummary summary = ringtune::Tune(config, options);
+/// if (summary.has_knee()) {
+///   const ringtune::FrontPoint& knee = summary.front[summary.knee];
+///   const ringtune::Gains& tuned = knee.record.gains;   // the gains to fly
+///   // knee.record.aggregate[ringtune::MetricIndex("settling_time")], knee.normalized, ...
+/// }
+/// for (const std::string& w : summary.warnings) std::fprintf(stderr, "%s\n", w.c_str());
+/// \endcode
 struct TuneSummary {
   Config config;                   ///< the config the run used (its resolved form included)
-  int threads = 1;
-  long evaluations = 0;
+  int threads = 1;                 ///< OpenMP threads the batch ran on
+  long evaluations = 0;            ///< evaluations counted (<= tuner.budget), replayed included
   long replayed = 0;               ///< of which replayed from a journal
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;        ///< the search's wall time, s (the one field that varies)
   int ranks = 0;                   ///< MPI ranks of a distributed run (0: not one; not reported)
-  bool partial = false;
+  bool partial = false;            ///< a StopToken ended the search before its drivers finished
+  /// Why the search ended: kBudget, kInterrupted or kConverged (never kNone).
   StopReason stop = StopReason::kNone;
   ScoredEvaluation baseline;             ///< tuner.baseline on the batch (not counted)
   std::vector<double> scales;      ///< the normalisation: objective i is divided by scales[i]
   std::vector<FrontPoint> front;   ///< the archive, sorted by objectives then id
   int knee = -1;                   ///< index into front, or -1 if no point is feasible
   double hypervolume = 0.0;        ///< of the feasible front, normalised, reference 1.1
-  std::vector<RunSummary> runs;
+  std::vector<RunSummary> runs;    ///< every optimiser run (the baseline's first, if evaluated)
   /// Bound warnings: the knee, or more than a quarter of the feasible front, on a bound of a
   /// searched gain (BoundWarnings); with no feasible point, InfeasibleWarnings.
   std::vector<std::string> warnings;
 
+  /// True if some front point is feasible (then front[knee] is the knee).
   bool has_knee() const { return knee >= 0; }
 };
 
@@ -97,7 +125,7 @@ TuneOutcome RunTune(TuningProblem* problem, const SearchOptions& options = Searc
 /// initial_design · budget, but at least initial_design_per_gain · n points, up to a quarter
 /// of the budget (the floor applies only when initial_design > 0). The design is the
 /// refinement's first training set: with too few points per gain its model, and the front it
-/// breeds from, start too thin (see the README's "How the search spends the budget").
+/// breeds from, start too thin (docs/tuning.md, "How the search spends the budget").
 /// The floor can take the design past initial_design · budget, and with the refinement's
 /// share past the validator's initial_design + refine <= 0.9: NLopt then gets what the two
 /// leave, but always its first run of 3n + 3 evaluations (RunTune).
@@ -132,10 +160,28 @@ std::vector<std::string> InfeasibleWarnings(const TuningProblem& problem);
 /// The summary of a problem after RunTune(): bound warnings, then InfeasibleWarnings().
 TuneSummary Summarize(const TuningProblem& problem, const TuneOutcome& outcome, int threads);
 
-/// Builds the batch, runs RunTune() and summarises: the whole tuning run.
+/// The whole tuning run: builds the Batch of `config` (at options.simd), the TuningProblem
+/// (evaluating the baseline), runs RunTune() and summarises. Exactly tuner.budget distinct
+/// gain vectors are evaluated unless the search converges first or options.stop is set (then
+/// `partial`). The summary is bit-identical at every thread count and SIMD width (but for
+/// wall_time_s).
+///
+/// Throws InvalidArgument if options.search is not valid (SearchOptions::IsValid()), the
+/// journal's OutputError, ResumeError or IoError, and any exception from a callback.
+///
+/// `config` must be validated (LoadConfig(), or Resolve() after an edit).
+///
+/// \code
+/// ringtune::Config config = ringtune::LoadConfig("builtin:paper_tune", {"tuner.budget=60"});
+/// ringtune::TuneOptions options;
+/// options.threads = 2;
+/// const ringtune::TuneSummary summary = ringtune::Tune(config, options);
+/// std::printf("%zu front points, hypervolume %.4f\n", summary.front.size(), summary.hypervolume);
+/// \endcode
 TuneSummary Tune(const Config& config, const TuneOptions& options = {});
 
-/// The header a journal of this config must start with (what a resume must match).
+/// The header a journal of this config must start with (what a resume must match): the
+/// journal format, the resolved config, ToolJson() and BuildId().
 nlohmann::json JournalHeader(const Config& config);
 
 }  // namespace ringtune
