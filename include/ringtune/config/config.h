@@ -1,14 +1,15 @@
-// The ringtune config: plain structs with the paper's defaults, loaded from JSON with
-// validation at the boundary, overridable with `--set path=value`.
-//
-// This is ringtune::config: the schema (these structs), its visitors and validation, loading,
-// --set overrides and the embedded configs. Plants are assembled from it in ringtune::eval.
-//
-// Loading order: read the file (or an embedded config, "builtin:NAME"), parse the JSON, apply
-// every --set override to the JSON document, then map it to the structs through the section
-// visitors (tuner/config/config_io.h), which check types and ranges and reject unknown keys, and finally
-// check the rules that span several fields. Every failure is a ConfigError whose text names
-// the JSON path, the value and the rule.
+/// \file
+/// The ringtune config: plain structs with the paper's defaults, loaded from JSON with
+/// validation at the boundary, overridable with `--set path=value`.
+///
+/// This is ringtune::config: the schema (these structs), its visitors and validation, loading,
+/// --set overrides and the embedded configs. Plants are assembled from it in ringtune::eval.
+///
+/// Loading order: read the file (or an embedded config, "builtin:NAME"), parse the JSON, apply
+/// every --set override to the JSON document, then map it to the structs through the section
+/// visitors (tuner/config/config_io.h), which check types and ranges and reject unknown keys, and finally
+/// check the rules that span several fields. Every failure is a ConfigError whose text names
+/// the JSON path, the value and the rule.
 #pragma once
 
 #include <string>

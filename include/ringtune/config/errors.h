@@ -1,8 +1,9 @@
-// The library's error types. Every ringtune library throws only these (and std::bad_alloc);
-// no library source throws a standard exception type (.ci/run checks it);
-// each what() is the whole message, ready to show a person. A front end maps them to its own
-// conventions (the ringtune CLI: ConfigError, OutputError and ResumeError exit 2, IoError
-// exits 1).
+/// \file
+/// The library's error types. Every ringtune library throws only these (and std::bad_alloc);
+/// no library source throws a standard exception type (.ci/run checks it);
+/// each what() is the whole message, ready to show a person. A front end maps them to its own
+/// conventions (the ringtune CLI: ConfigError, OutputError and ResumeError exit 2, IoError
+/// exits 1).
 #pragma once
 
 #include <stdexcept>

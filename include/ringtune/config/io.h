@@ -1,11 +1,12 @@
-// File output: one path policy for every file ringtune writes, and writes that never leave a
-// half-written file behind.
-//
-// The policy. An output path must be absent or a regular file. ringtune refuses (OutputError,
-// before any work) a path that is a directory, a device, a FIFO, a socket or a symlink (it
-// never writes through a symlink: the link would be replaced and its target left stale), and a
-// path that is an input of the same run (the same file, however it is spelled). Names derived
-// from config text go through SafeStem() first, so a config cannot choose where its report goes.
+/// \file
+/// File output: one path policy for every file ringtune writes, and writes that never leave a
+/// half-written file behind.
+///
+/// The policy. An output path must be absent or a regular file. ringtune refuses (OutputError,
+/// before any work) a path that is a directory, a device, a FIFO, a socket or a symlink (it
+/// never writes through a symlink: the link would be replaced and its target left stale), and a
+/// path that is an input of the same run (the same file, however it is spelled). Names derived
+/// from config text go through SafeStem() first, so a config cannot choose where its report goes.
 #pragma once
 
 #include <string>

@@ -1,8 +1,9 @@
-// The one reader of JSON text that every ringtune input goes through: config files and --set
-// values, journal records, `evaluate --stdin` lines and `--gains` JSON.
-//
-// Rules, the same everywhere: no key repeated in one object, at most 64 levels of nesting,
-// no NUL byte, every number finite and within a double, at most kMaxJsonInputBytes of text.
+/// \file
+/// The one reader of JSON text that every ringtune input goes through: config files and --set
+/// values, journal records, `evaluate --stdin` lines and `--gains` JSON.
+///
+/// Rules, the same everywhere: no key repeated in one object, at most 64 levels of nesting,
+/// no NUL byte, every number finite and within a double, at most kMaxJsonInputBytes of text.
 #pragma once
 
 #include <cstddef>

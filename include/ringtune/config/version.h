@@ -1,4 +1,5 @@
-// The build's identity, as reports and journals record it.
+/// \file
+/// The build's identity, as reports and journals record it.
 #pragma once
 
 #include <string>

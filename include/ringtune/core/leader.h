@@ -1,22 +1,25 @@
-// Leader motion models: deterministic functions of time.
-//
-// Every kind returns position, velocity, acceleration and the angles (gamma, chi) of
-// R = Rz(chi) * Ry(gamma) at any time t, analytically, so the simulator never integrates the
-// leader. Velocity is V * R * e1 (spec section 1). Note that with the paper's Ry, a positive
-// gamma points e1 *down* (v_z = -V sin(gamma)) although the inertial z axis points up.
-//
-//   straight: constant V along (gamma0, chi0).
-//   sturn:    gamma = 0, chi(t) = chi0 + A sin(2 pi t / P). The position integral has no
-//             elementary form; it is evaluated exactly through the Jacobi-Anger expansion
-//             cos(A sin w t) = J0(A) + 2 sum_n J_2n(A) cos(2n w t),
-//             sin(A sin w t) = 2 sum_n J_(2n-1)(A) sin((2n-1) w t),
-//             with the Bessel coefficients computed once, at construction, and the series
-//             truncated where |J_n(A)| < 1e-18.
-//   turn:     constant course rate, chi(t) = chi0 + omega t, constant gamma0 (a level circle
-//             for gamma0 = 0, a helix otherwise).
-//
-// Every kind flies at a constant gamma, so the leader frame turns about the inertial z axis
-// only: dR/dt = [omega]_x R with omega = (0, 0, dchi/dt), also analytic (LeaderState::omega).
+/// \file
+/// Leader motion models: deterministic functions of time.
+///
+/// Every kind returns position, velocity, acceleration and the angles (gamma, chi) of
+/// R = Rz(chi) * Ry(gamma) at any time t, analytically, so the simulator never integrates the
+/// leader. Velocity is V * R * e1 (spec section 1). Note that with the paper's Ry, a positive
+/// gamma points e1 *down* (v_z = -V sin(gamma)) although the inertial z axis points up.
+///
+/// \code{.unparsed}
+///   straight: constant V along (gamma0, chi0).
+///   sturn:    gamma = 0, chi(t) = chi0 + A sin(2 pi t / P). The position integral has no
+///             elementary form; it is evaluated exactly through the Jacobi-Anger expansion
+///             cos(A sin w t) = J0(A) + 2 sum_n J_2n(A) cos(2n w t),
+///             sin(A sin w t) = 2 sum_n J_(2n-1)(A) sin((2n-1) w t),
+///             with the Bessel coefficients computed once, at construction, and the series
+///             truncated where |J_n(A)| < 1e-18.
+///   turn:     constant course rate, chi(t) = chi0 + omega t, constant gamma0 (a level circle
+///             for gamma0 = 0, a helix otherwise).
+/// \endcode
+///
+/// Every kind flies at a constant gamma, so the leader frame turns about the inertial z axis
+/// only: dR/dt = [omega]_x R with omega = (0, 0, dchi/dt), also analytic (LeaderState::omega).
 #pragma once
 
 #include <array>

@@ -1,11 +1,14 @@
-// The closed loop of spec section 1: structure, gains, state and the continuous-time dynamics.
-//
-// Following Drake's split, three plain types are kept apart:
-//   Plant  - the structure of one scenario, fixed for a run (leader, ring, limits, filter, ...);
-//   Gains  - what the tuner changes between evaluations (mu1, mu2, k, k2, k3, vref_max);
-//   State  - what RK4 integrates (p_f, v_f, xi, x1, x2).
-// The dynamics themselves are the model kernel's (core/kernel_model.h, in the source tree),
-// compiled in the library and run by Simulate().
+/// \file
+/// The closed loop of spec section 1: structure, gains, state and the continuous-time dynamics.
+///
+/// Following Drake's split, three plain types are kept apart:
+/// \code{.unparsed}
+///   Plant  - the structure of one scenario, fixed for a run (leader, ring, limits, filter, ...);
+///   Gains  - what the tuner changes between evaluations (mu1, mu2, k, k2, k3, vref_max);
+///   State  - what RK4 integrates (p_f, v_f, xi, x1, x2).
+/// \endcode
+/// The dynamics themselves are the model kernel's (core/kernel_model.h, in the source tree),
+/// compiled in the library and run by Simulate().
 #pragma once
 
 #include <cmath>

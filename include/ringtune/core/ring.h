@@ -1,5 +1,6 @@
-// The ring (7)-(8) and how the reference velocity (11) is formed: plain data. The equations are
-// the model kernel's (core/kernel_model.h, in the source tree), which the simulator runs.
+/// \file
+/// The ring (7)-(8) and how the reference velocity (11) is formed: plain data. The equations are
+/// the model kernel's (core/kernel_model.h, in the source tree), which the simulator runs.
 #pragma once
 
 #include "ringtune/core/types.h"

@@ -1,19 +1,22 @@
-// Fixed-step RK4 simulation of the closed loop, streaming samples to an observer.
-//
-//   ringtune::Plant plant = ...;           // structure of one scenario
-//   ringtune::Gains gains;                 // the paper's defaults
-//   MyObserver obs;                        // any callable taking const Sample&
-//   ringtune::SimStatus st = ringtune::Simulate(plant, gains, obs);
-//
-// The observer is called at every step boundary t_k = k*dt, k = 0..N, with the state and the
-// loop's outputs there. Nothing is stored, nothing is allocated inside the loop, and the
-// arithmetic is in a fixed order, so a rerun is bit-identical. A state that becomes non-finite
-// or leaves SimSettings' bounds stops the run; the observer has then seen samples 0..k only
-// (all finite) and the status says why.
-//
-// The loop is compiled in the library (it is the model kernel, core/kernel.h, at width 1), with
-// the library's own floating-point flags: a program built with any flags gets the bits of the
-// CLI. Only the observer is compiled in the caller's translation unit.
+/// \file
+/// Fixed-step RK4 simulation of the closed loop, streaming samples to an observer.
+///
+/// \code
+///   ringtune::Plant plant = ...;           // structure of one scenario
+///   ringtune::Gains gains;                 // the paper's defaults
+///   MyObserver obs;                        // any callable taking const Sample&
+///   ringtune::SimStatus st = ringtune::Simulate(plant, gains, obs);
+/// \endcode
+///
+/// The observer is called at every step boundary t_k = k*dt, k = 0..N, with the state and the
+/// loop's outputs there. Nothing is stored, nothing is allocated inside the loop, and the
+/// arithmetic is in a fixed order, so a rerun is bit-identical. A state that becomes non-finite
+/// or leaves SimSettings' bounds stops the run; the observer has then seen samples 0..k only
+/// (all finite) and the status says why.
+///
+/// The loop is compiled in the library (it is the model kernel, core/kernel.h, at width 1), with
+/// the library's own floating-point flags: a program built with any flags gets the bits of the
+/// CLI. Only the observer is compiled in the caller's translation unit.
 #pragma once
 
 #include <type_traits>

@@ -1,4 +1,5 @@
-// Basic linear-algebra aliases shared by every ringtune module.
+/// \file
+/// Basic linear-algebra aliases shared by every ringtune module.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,10 +1,11 @@
-// ringtune::eval: scenario batches evaluated in parallel, the only OpenMP loops in ringtune.
-//
-// A Batch resolves a config's scenarios into Plants once. Run() simulates every scenario for
-// one Gains, each thread streaming its scenarios into stack-allocated metric accumulators,
-// and writes each scenario's Metrics at its index. Aggregation then reduces the metrics in
-// scenario order, on one thread. So the result is bit-identical at every thread count.
-// EvaluateEach() runs many gains vectors the same way, in parallel over the vectors.
+/// \file
+/// ringtune::eval: scenario batches evaluated in parallel, the only OpenMP loops in ringtune.
+///
+/// A Batch resolves a config's scenarios into Plants once. Run() simulates every scenario for
+/// one Gains, each thread streaming its scenarios into stack-allocated metric accumulators,
+/// and writes each scenario's Metrics at its index. Aggregation then reduces the metrics in
+/// scenario order, on one thread. So the result is bit-identical at every thread count.
+/// EvaluateEach() runs many gains vectors the same way, in parallel over the vectors.
 #pragma once
 
 #include <cstddef>

@@ -1,20 +1,21 @@
-// ringtune::eval: where a batch's evaluations run when there is more than one process.
-//
-// A Distributor is a group of processes (MPI ranks, see tuner/mpi/) that run the same search in
-// lockstep: every rank executes the same deterministic driver code, and each evaluation is a
-// collective call that returns the same Evaluation on every rank. So the search needs no
-// master: its decisions are the same everywhere because its inputs are. Only rank 0 writes.
-//
-// Two levels of parallelism, both deterministic:
-//  - Evaluate(): the batch is cut into fixed contiguous scenario ranges, one per rank
-//    (SliceOf), each run with OpenMP; the per-scenario metrics are gathered in index order and
-//    reduced on every rank as Evaluate() in batch.h does. The result is bit-identical to
-//    ringtune::Evaluate() whatever the rank and thread counts.
-//  - EvaluateEach() and RunIndependent(): work items that do not depend on each other
-//    (candidates of a design or refinement step, the search runs of the compare families) go
-//    to rank groups by index, and their results come back in index order.
-//
-// A null Distributor* everywhere in ringtune means "this process alone".
+/// \file
+/// ringtune::eval: where a batch's evaluations run when there is more than one process.
+///
+/// A Distributor is a group of processes (MPI ranks, see tuner/mpi/) that run the same search in
+/// lockstep: every rank executes the same deterministic driver code, and each evaluation is a
+/// collective call that returns the same Evaluation on every rank. So the search needs no
+/// master: its decisions are the same everywhere because its inputs are. Only rank 0 writes.
+///
+/// Two levels of parallelism, both deterministic:
+///  - Evaluate(): the batch is cut into fixed contiguous scenario ranges, one per rank
+///    (SliceOf), each run with OpenMP; the per-scenario metrics are gathered in index order and
+///    reduced on every rank as Evaluate() in batch.h does. The result is bit-identical to
+///    ringtune::Evaluate() whatever the rank and thread counts.
+///  - EvaluateEach() and RunIndependent(): work items that do not depend on each other
+///    (candidates of a design or refinement step, the search runs of the compare families) go
+///    to rank groups by index, and their results come back in index order.
+///
+/// A null Distributor* everywhere in ringtune means "this process alone".
 #pragma once
 
 #include <cstddef>

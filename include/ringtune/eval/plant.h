@@ -1,4 +1,5 @@
-// From a config's scenario to the Plant the simulator runs.
+/// \file
+/// From a config's scenario to the Plant the simulator runs.
 #pragma once
 
 #include "ringtune/config/config.h"

@@ -1,11 +1,14 @@
-// Scenario batches: explicit scenarios and Monte Carlo generators, resolved deterministically.
-//
-// Random streams. A generator's draws are counter-based: draw j of scenario i under seed s is
-//   u(s, i, j) = (SplitMix64(SplitMix64(SplitMix64(s) ^ i) ^ j) >> 11) * 2^-53   in [0, 1)
-// where SplitMix64 is Vigna's finaliser (x += 0x9E3779B97F4A7C15, then two xor-shift-multiply
-// rounds). Every field owns a fixed j (kDraw* below), so scenario i is the same whatever the
-// count, the thread count, the order in which scenarios are generated, and whether optional
-// fields are present. No std:: distribution is used (their output is implementation-defined).
+/// \file
+/// Scenario batches: explicit scenarios and Monte Carlo generators, resolved deterministically.
+///
+/// Random streams. A generator's draws are counter-based: draw j of scenario i under seed s is
+/// \code{.unparsed}
+///   u(s, i, j) = (SplitMix64(SplitMix64(SplitMix64(s) ^ i) ^ j) >> 11) * 2^-53   in [0, 1)
+/// \endcode
+/// where SplitMix64 is Vigna's finaliser (x += 0x9E3779B97F4A7C15, then two xor-shift-multiply
+/// rounds). Every field owns a fixed j (kDraw* below), so scenario i is the same whatever the
+/// count, the thread count, the order in which scenarios are generated, and whether optional
+/// fields are present. No std:: distribution is used (their output is implementation-defined).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,5 @@
-// Observers for `ringtune simulate`: the CSV time series and the series extremes.
+/// \file
+/// Observers for `ringtune simulate`: the CSV time series and the series extremes.
 #pragma once
 
 #include <string>

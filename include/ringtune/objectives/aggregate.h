@@ -1,21 +1,24 @@
-// Aggregation of one metric over a batch of scenarios.
-//
-// Every metric is minimised, so the largest values are the worst. Three aggregations:
-//
-//   mean        sum of the values in index order, divided by n.
-//   max         the largest value.
-//   cvar:ALPHA  0 < ALPHA <= 1: the mean of the worst m = ceil(ALPHA * n) values (conditional
-//               value at risk of the upper tail). m is clamped to [1, n], and the ceil is
-//               taken with a relative tolerance of 1e-9, so a decimal ALPHA that is an exact
-//               fraction of n in decimal is not pushed up by binary rounding (cvar:0.35 over
-//               20 values uses 7 of them, not 8). The values are copied and sorted descending
-//               with a stable sort; the m first are summed in that sorted order and divided by
-//               m. Tied values are equal, so which of them is picked never changes the result.
-//               When m == n the result is the mean, computed exactly as `mean` is (index
-//               order), so cvar:1 == mean bit for bit; and cvar with m == 1 is the max.
-//
-// All sums are sequential and in a fixed order (no parallel reduction): a batch aggregates to
-// the same bits whatever the thread count that produced it.
+/// \file
+/// Aggregation of one metric over a batch of scenarios.
+///
+/// Every metric is minimised, so the largest values are the worst. Three aggregations:
+///
+/// \code{.unparsed}
+///   mean        sum of the values in index order, divided by n.
+///   max         the largest value.
+///   cvar:ALPHA  0 < ALPHA <= 1: the mean of the worst m = ceil(ALPHA * n) values (conditional
+///               value at risk of the upper tail). m is clamped to [1, n], and the ceil is
+///               taken with a relative tolerance of 1e-9, so a decimal ALPHA that is an exact
+///               fraction of n in decimal is not pushed up by binary rounding (cvar:0.35 over
+///               20 values uses 7 of them, not 8). The values are copied and sorted descending
+///               with a stable sort; the m first are summed in that sorted order and divided by
+///               m. Tied values are equal, so which of them is picked never changes the result.
+///               When m == n the result is the mean, computed exactly as `mean` is (index
+///               order), so cvar:1 == mean bit for bit; and cvar with m == 1 is the max.
+/// \endcode
+///
+/// All sums are sequential and in a fixed order (no parallel reduction): a batch aggregates to
+/// the same bits whatever the thread count that produced it.
 #pragma once
 
 #include <cstddef>

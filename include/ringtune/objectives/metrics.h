@@ -1,21 +1,24 @@
-// Streaming metrics of one closed-loop run (spec section 3).
-//
-// A MetricsAccumulator sees the samples at the step boundaries t_k = k*dt, k = 0..N (N = T/dt),
-// one at a time, in order, and keeps O(1) state: no time series is stored and Add() allocates
-// nothing. Add() is the batched simulator's accumulation (objectives/lane_metrics.h) at width 1.
-// It is directly usable as the observer of Simulate():
-//
-//   ringtune::MetricsAccumulator acc(ringtune::MakeMetricSettings(plant, tol), plant.ring);
-//   const ringtune::SimStatus status = ringtune::Simulate(plant, gains, acc);
-//   const ringtune::Metrics m = acc.Finish(status);
-//
-// The definitions, their edge cases and the divergence penalties are those of docs/model.md
-// ("Metrics"), stated there once. In short: a run with status.diverged() (non-finite state, or
-// a SimSettings bound left; the accumulator saw samples 0..status.steps only), and equally a
-// completed run whose samples or metrics contain a non-finite value, or whose sample stream was
-// not exactly k = 0..N in order, gets finite penalty values with diverged = true and
-// settled = false, so no metric is ever NaN or infinite. All sums are in index order, then
-// multiplied by dt once, so a rerun is bit-identical.
+/// \file
+/// Streaming metrics of one closed-loop run (spec section 3).
+///
+/// A MetricsAccumulator sees the samples at the step boundaries t_k = k*dt, k = 0..N (N = T/dt),
+/// one at a time, in order, and keeps O(1) state: no time series is stored and Add() allocates
+/// nothing. Add() is the batched simulator's accumulation (objectives/lane_metrics.h) at width 1.
+/// It is directly usable as the observer of Simulate():
+///
+/// \code
+///   ringtune::MetricsAccumulator acc(ringtune::MakeMetricSettings(plant, tol), plant.ring);
+///   const ringtune::SimStatus status = ringtune::Simulate(plant, gains, acc);
+///   const ringtune::Metrics m = acc.Finish(status);
+/// \endcode
+///
+/// The definitions, their edge cases and the divergence penalties are those of docs/model.md
+/// ("Metrics"), stated there once. In short: a run with status.diverged() (non-finite state, or
+/// a SimSettings bound left; the accumulator saw samples 0..status.steps only), and equally a
+/// completed run whose samples or metrics contain a non-finite value, or whose sample stream was
+/// not exactly k = 0..N in order, gets finite penalty values with diverged = true and
+/// settled = false, so no metric is ever NaN or infinite. All sums are in index order, then
+/// multiplied by dt once, so a rerun is bit-identical.
 #pragma once
 
 #include <algorithm>

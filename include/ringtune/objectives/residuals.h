@@ -1,16 +1,19 @@
-// Least-squares residuals of one run, for the Ceres driver (streamed like the metrics).
-//
-// Per scenario there are K + 2 residuals, all dimensionless, K = floor(T / sample_every) + 1:
-//
-//   tracking   r_j = w_t * max(0, e(t_j) - e(0) exp(-t_j / tau)) / (Rr sqrt(K)),
-//              t_j = j * sample_every (snapped to the step grid), j = 0..K-1: the ring error
-//              may decay at least as fast as the desired exponential, never slower.
-//   saturation r   = w_s * sqrt( (dt/T) * sum_{k<N} sum_i max(0, |u_d,i|/ubar_i - 1)^2 ):
-//              the RMS relative excess of the designed control over its limits.
-//   f2         r   = w_f * sqrt(f2_oscillation_energy / T) / Rr^2: the RMS of f2 after its
-//              first crossing (spec section 3's energy), relative to Rr^2.
-//
-// A diverged run (or a non-finite value) gets every residual = its weight * kResidualPenalty.
+/// \file
+/// Least-squares residuals of one run, for the Ceres driver (streamed like the metrics).
+///
+/// Per scenario there are K + 2 residuals, all dimensionless, K = floor(T / sample_every) + 1:
+///
+/// \code{.unparsed}
+///   tracking   r_j = w_t * max(0, e(t_j) - e(0) exp(-t_j / tau)) / (Rr sqrt(K)),
+///              t_j = j * sample_every (snapped to the step grid), j = 0..K-1: the ring error
+///              may decay at least as fast as the desired exponential, never slower.
+///   saturation r   = w_s * sqrt( (dt/T) * sum_{k<N} sum_i max(0, |u_d,i|/ubar_i - 1)^2 ):
+///              the RMS relative excess of the designed control over its limits.
+///   f2         r   = w_f * sqrt(f2_oscillation_energy / T) / Rr^2: the RMS of f2 after its
+///              first crossing (spec section 3's energy), relative to Rr^2.
+/// \endcode
+///
+/// A diverged run (or a non-finite value) gets every residual = its weight * kResidualPenalty.
 #pragma once
 
 #include "ringtune/core/simulate.h"

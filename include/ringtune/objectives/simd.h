@@ -1,6 +1,7 @@
-// The SIMD widths of the scenario batches, chosen at run time: scalar (W = 1, any CPU, the only
-// width off x86-64), avx2 (W = 4) and avx512 (W = 8, AVX-512 F and DQ). Every width computes
-// the same bits (the model kernel runs the same IEEE operations in the same order).
+/// \file
+/// The SIMD widths of the scenario batches, chosen at run time: scalar (W = 1, any CPU, the only
+/// width off x86-64), avx2 (W = 4) and avx512 (W = 8, AVX-512 F and DQ). Every width computes
+/// the same bits (the model kernel runs the same IEEE operations in the same order).
 #pragma once
 
 #include <string>

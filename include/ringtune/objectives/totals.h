@@ -1,4 +1,5 @@
-// The running totals of one run's streaming metrics (MetricsAccumulator's state), plain data.
+/// \file
+/// The running totals of one run's streaming metrics (MetricsAccumulator's state), plain data.
 #pragma once
 
 namespace ringtune {

@@ -1,7 +1,8 @@
-// ringtune::report: the only code that writes ringtune's JSON reports, each built from typed
-// values (summaries, evaluations) and never read back. Schemas: ringtune.pareto/1 (tune,
-// sanity), ringtune.compare/1, ringtune.evaluate/1, ringtune.simulate/1, ringtune.scenarios/1.
-// Also the text tables the CLI prints.
+/// \file
+/// ringtune::report: the only code that writes ringtune's JSON reports, each built from typed
+/// values (summaries, evaluations) and never read back. Schemas: ringtune.pareto/1 (tune,
+/// sanity), ringtune.compare/1, ringtune.evaluate/1, ringtune.simulate/1, ringtune.scenarios/1.
+/// Also the text tables the CLI prints.
 #pragma once
 
 #include <string>

@@ -1,10 +1,11 @@
-// ringtune compare as a library call: the reference families of compare.families (2 to 4 of
-// gradient: mu2 = 0 with its v_ref cap; damped: mu2 searched, no cap; damped_ff and
-// gradient_ff: the same with the feed-forward of the ring's motion) on the same batch, first
-// at their configured gains (compare.gradient for the gradient families, compare.damped for
-// the damped ones), then each tuned with the same budget and seed. Every front is normalised
-// by the same scales (tuner.baseline's objectives on the batch with the paper's reference,
-// without feed-forward), so their hypervolumes are comparable.
+/// \file
+/// ringtune compare as a library call: the reference families of compare.families (2 to 4 of
+/// gradient: mu2 = 0 with its v_ref cap; damped: mu2 searched, no cap; damped_ff and
+/// gradient_ff: the same with the feed-forward of the ring's motion) on the same batch, first
+/// at their configured gains (compare.gradient for the gradient families, compare.damped for
+/// the damped ones), then each tuned with the same budget and seed. Every front is normalised
+/// by the same scales (tuner.baseline's objectives on the batch with the paper's reference,
+/// without feed-forward), so their hypervolumes are comparable.
 #pragma once
 
 #include <string>

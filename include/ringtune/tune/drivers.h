@@ -1,5 +1,6 @@
-// The optimiser drivers. Each runs on a TuningProblem (which counts, archives and journals
-// every evaluation) within a share of its budget, and returns one summary per optimiser run.
+/// \file
+/// The optimiser drivers. Each runs on a TuningProblem (which counts, archives and journals
+/// every evaluation) within a share of its budget, and returns one summary per optimiser run.
 #pragma once
 
 #include <cstdint>

@@ -1,8 +1,9 @@
-// The append-only evaluation journal behind --resume.
-//
-// Line 1 is the header (the run's identity: resolved config, tool and build); every further
-// line is one finished evaluation {"id", "gains", "aggregate", "settled", "diverged"[,
-// "residuals"]}. Lines are read with ParseJsonText's rules (ringtune/config/json.h).
+/// \file
+/// The append-only evaluation journal behind --resume.
+///
+/// Line 1 is the header (the run's identity: resolved config, tool and build); every further
+/// line is one finished evaluation {"id", "gains", "aggregate", "settled", "diverged"[,
+/// "residuals"]}. Lines are read with ParseJsonText's rules (ringtune/config/json.h).
 #pragma once
 
 #include <cstdio>

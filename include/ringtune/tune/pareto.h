@@ -1,16 +1,19 @@
-// Multi-objective toolkit of the tuner: Pareto dominance, an exact non-dominated archive,
-// exact hypervolume (1 to 4 objectives), normalisation, simplex-lattice weights, augmented
-// Chebyshev scalarisation and a knee-point rule.
-//
-// Conventions:
-//   * every objective is MINIMISED;
-//   * everything is deterministic: no randomness, no hash containers, ties broken by fixed
-//     documented rules, so a rerun is bit-identical;
-//   * pure functions of their arguments (the archive only depends on the set of entries it was
-//     given, not on their order -- see ParetoArchive).
-//
-// Only the C++ standard library is used, but for the error thrown on a broken precondition,
-// ringtune::InvalidArgument (ringtune/config/errors.h).
+/// \file
+/// Multi-objective toolkit of the tuner: Pareto dominance, an exact non-dominated archive,
+/// exact hypervolume (1 to 4 objectives), normalisation, simplex-lattice weights, augmented
+/// Chebyshev scalarisation and a knee-point rule.
+///
+/// Conventions:
+/// \code{.unparsed}
+///   * every objective is MINIMISED;
+///   * everything is deterministic: no randomness, no hash containers, ties broken by fixed
+///     documented rules, so a rerun is bit-identical;
+///   * pure functions of their arguments (the archive only depends on the set of entries it was
+///     given, not on their order -- see ParetoArchive).
+/// \endcode
+///
+/// Only the C++ standard library is used, but for the error thrown on a broken precondition,
+/// ringtune::InvalidArgument (ringtune/config/errors.h).
 #pragma once
 
 #include <cstddef>

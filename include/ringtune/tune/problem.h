@@ -1,18 +1,23 @@
-// The tuning problem every driver sees: a search space over the gains and one checking,
-// counting, journaling evaluation wrapper around the scenario batch (after pagmo's problem).
-//
-// Normalisation. Objective i is normalised as f_i / s_i with s_i = the baseline gains' value
-// of that objective on the same batch, or 1 (in the metric's unit) where the baseline's value
-// is 0. So 1 means "as bad as the baseline" and the ideal point is 0 (every metric is >= 0).
-// The scalarised objective of weight vector w is the augmented Chebyshev
-//   g(x) = max_i w_i f_i(x)/s_i + rho * sum_i w_i f_i(x)/s_i,
-// plus, for an algorithm without native constraints, the penalty
-//   100 * sum_j max(0, (c_j(x) - max_j) / max(max_j, 1e-9)).
-// A maximised objective (settled_fraction, the only one) is minimised as 1 - value: its
-// objective value, normalisation and hypervolume are those of the unsettled share, and the
-// reports show the value itself (ReportedObjective).
-// The hypervolume is computed in the same normalised space with the reference point 1.1 in
-// every coordinate (10 % worse than the baseline).
+/// \file
+/// The tuning problem every driver sees: a search space over the gains and one checking,
+/// counting, journaling evaluation wrapper around the scenario batch (after pagmo's problem).
+///
+/// Normalisation. Objective i is normalised as f_i / s_i with s_i = the baseline gains' value
+/// of that objective on the same batch, or 1 (in the metric's unit) where the baseline's value
+/// is 0. So 1 means "as bad as the baseline" and the ideal point is 0 (every metric is >= 0).
+/// The scalarised objective of weight vector w is the augmented Chebyshev
+/// \code{.unparsed}
+///   g(x) = max_i w_i f_i(x)/s_i + rho * sum_i w_i f_i(x)/s_i,
+/// \endcode
+/// plus, for an algorithm without native constraints, the penalty
+/// \code{.unparsed}
+///   100 * sum_j max(0, (c_j(x) - max_j) / max(max_j, 1e-9)).
+/// \endcode
+/// A maximised objective (settled_fraction, the only one) is minimised as 1 - value: its
+/// objective value, normalisation and hypervolume are those of the unsettled share, and the
+/// reports show the value itself (ReportedObjective).
+/// The hypervolume is computed in the same normalised space with the reference point 1.1 in
+/// every coordinate (10 % worse than the baseline).
 #pragma once
 
 #include <array>

@@ -1,12 +1,13 @@
-// ringtune sanity as a library call: a small tuning run that passes or fails, for CI.
-//
-// It passes only if the summary is sound (finite objectives and gains, a non-dominated front,
-// a finite hypervolume, within sanity.max_wall_time_s unless that limit only warns) and one
-// feasible front point meets every requirement together: each sanity.thresholds bound, with
-// sanity.no_worse_than_baseline no worse than the baseline on each objective, and with
-// sanity.min_improvement > 0 better than the baseline by at least that much (normalised) on
-// one objective. That last check is what makes a gate fail when the search cannot improve on
-// the baseline: the baseline, re-evaluated as the search's first point, never passes it.
+/// \file
+/// ringtune sanity as a library call: a small tuning run that passes or fails, for CI.
+///
+/// It passes only if the summary is sound (finite objectives and gains, a non-dominated front,
+/// a finite hypervolume, within sanity.max_wall_time_s unless that limit only warns) and one
+/// feasible front point meets every requirement together: each sanity.thresholds bound, with
+/// sanity.no_worse_than_baseline no worse than the baseline on each objective, and with
+/// sanity.min_improvement > 0 better than the baseline by at least that much (normalised) on
+/// one objective. That last check is what makes a gate fail when the search cannot improve on
+/// the baseline: the baseline, re-evaluated as the search's first point, never passes it.
 #pragma once
 
 #include <string>

@@ -1,11 +1,14 @@
-// The search's own settings, in the shape of Ceres's Solver::Options: every constant the
-// drivers use is a field here with its default, and IsValid() checks them all in one place.
-// The config's tuner section says what to search (objectives, bounds, budget, drivers, seed);
-// these say how the drivers work, and the defaults are the tested ones.
-//
-//   ringtune::TuneOptions options;
-//   options.search.refine_batch = 16;  // wider batches for more threads
-//   ringtune::TuneSummary s = ringtune::Tune(config, options);
+/// \file
+/// The search's own settings, in the shape of Ceres's Solver::Options: every constant the
+/// drivers use is a field here with its default, and IsValid() checks them all in one place.
+/// The config's tuner section says what to search (objectives, bounds, budget, drivers, seed);
+/// these say how the drivers work, and the defaults are the tested ones.
+///
+/// \code
+///   ringtune::TuneOptions options;
+///   options.search.refine_batch = 16;  // wider batches for more threads
+///   ringtune::TuneSummary s = ringtune::Tune(config, options);
+/// \endcode
 #pragma once
 
 #include <string>

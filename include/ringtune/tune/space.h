@@ -1,4 +1,5 @@
-// The search space: which gains are searched, in which coordinates, within which bounds.
+/// \file
+/// The search space: which gains are searched, in which coordinates, within which bounds.
 #pragma once
 
 #include <vector>

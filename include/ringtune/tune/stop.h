@@ -1,6 +1,7 @@
-// How a caller asks a running search to stop: a token over a flag the caller owns (a signal
-// handler, a GUI button, a Python KeyboardInterrupt check). The search polls it before each
-// evaluation and, once it is set, ends with StopReason::kInterrupted and a partial summary.
+/// \file
+/// How a caller asks a running search to stop: a token over a flag the caller owns (a signal
+/// handler, a GUI button, a Python KeyboardInterrupt check). The search polls it before each
+/// evaluation and, once it is set, ends with StopReason::kInterrupted and a partial summary.
 #pragma once
 
 #include <atomic>

@@ -1,12 +1,15 @@
-// ringtune::tune: a tuning run from a config to a typed summary (after Ceres's
-// Solver::Options / Solve / Summary). The report module turns a summary into JSON and text;
-// nothing here writes a file except the journal.
-//
-//   ringtune::Config config = ringtune::LoadConfig("builtin:paper_tune");
-//   ringtune::TuneOptions options;
-//   options.threads = 2;
-//   const ringtune::TuneSummary summary = ringtune::Tune(config, options);
-//   if (summary.knee >= 0) use(summary.front[summary.knee].record.gains);
+/// \file
+/// ringtune::tune: a tuning run from a config to a typed summary (after Ceres's
+/// Solver::Options / Solve / Summary). The report module turns a summary into JSON and text;
+/// nothing here writes a file except the journal.
+///
+/// \code
+///   ringtune::Config config = ringtune::LoadConfig("builtin:paper_tune");
+///   ringtune::TuneOptions options;
+///   options.threads = 2;
+///   const ringtune::TuneSummary summary = ringtune::Tune(config, options);
+///   if (summary.knee >= 0) use(summary.front[summary.knee].record.gains);
+/// \endcode
 #pragma once
 
 #include <functional>
