@@ -99,6 +99,16 @@ add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
 set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 900
                      LABELS release)
 
+# The program the API reference's main page shows (docs/api-mainpage.md \include's it), built
+# against the build tree and run: the page's example compiles, runs and tunes.
+add_executable(ringtune_quickstart ${PROJECT_SOURCE_DIR}/examples/cpp/quickstart.cc)
+target_link_libraries(ringtune_quickstart PRIVATE ringtune::ringtune)
+target_compile_options(ringtune_quickstart PRIVATE ${RINGTUNE_WARNINGS})
+add_test(NAME Example.QuickstartRuns COMMAND ringtune_quickstart)
+set_tests_properties(Example.QuickstartRuns PROPERTIES TIMEOUT 300 LABELS e2e
+  PASS_REGULAR_EXPRESSION
+  "evaluate: 6 scenarios, [0-6] settled, settling_time [0-9.e+-]+ s, overshoot [0-9.e+-]+ m\ntune: 40 evaluations, stopped on budget, [1-9][0-9]* front points\nknee: mu1 ")
+
 # The README and the manual: relative links resolve (files and headings), the README stays at
 # most 300 lines, no page names a tracker letter.
 add_test(NAME Docs.LinksResolve

@@ -42,6 +42,14 @@ if(NOT run_output MATCHES "simulate: 6000 steps, completed"
    OR NOT run_output MATCHES "evaluate k=1: settling_time")
   message(FATAL_ERROR "unexpected example output:\n${run_output}")
 endif()
+# The main page's program, against the installed package.
+run(${WORK_DIR}/example/ringtune_quickstart)
+message(STATUS "quickstart output:\n${run_output}")
+if(NOT run_output MATCHES "evaluate: 6 scenarios, "
+   OR NOT run_output MATCHES "\ntune: 40 evaluations, stopped on budget, [1-9][0-9]* front points\n"
+   OR NOT run_output MATCHES "\nknee: mu1 ")
+  message(FATAL_ERROR "unexpected quickstart output:\n${run_output}")
+endif()
 # The installed CLI runs too, and finds its plot script under share/ringtune.
 run(${prefix}/bin/ringtune --version)
 

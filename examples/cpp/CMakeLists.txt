@@ -10,6 +10,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(ringtune REQUIRED)
 add_executable(ringtune_example example.cc)
 target_link_libraries(ringtune_example PRIVATE ringtune::ringtune)
+# The program of the API reference's main page: a config, a batch evaluation and a short tune.
+add_executable(ringtune_quickstart quickstart.cc)
+target_link_libraries(ringtune_quickstart PRIVATE ringtune::ringtune)
 # Compares its own Simulate() and Evaluate() results with the CLI's JSON, bit for bit: built with
 # any flags (say -O3 -march=native -ffp-contract=fast), it must still get the CLI's bits.
 add_executable(ringtune_bits bits.cc)
