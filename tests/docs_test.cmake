@@ -22,4 +22,10 @@ file(READ ${DOCS_DIR}/html/structringtune_1_1TuneOptions.html options)
 if(NOT options MATCHES "OpenMP threads for the batch")
   message(FATAL_ERROR "TuneOptions' page does not carry its members' comments")
 endif()
+# The main page shows the program the test suite builds and runs (examples/cpp/quickstart.cc,
+# Example.QuickstartRuns), so the two cannot drift apart.
+file(READ ${DOCS_DIR}/html/index.html index)
+if(NOT index MATCHES "builtin:ci_sanity" OR NOT index MATCHES "tuner.budget=40")
+  message(FATAL_ERROR "the main page does not show examples/cpp/quickstart.cc")
+endif()
 message(STATUS "API reference: ${DOCS_DIR}/html/index.html, no warnings")
