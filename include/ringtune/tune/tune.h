@@ -23,9 +23,10 @@
 namespace ringtune {
 
 /// How to run a search (what is not in the config): threads, SIMD width, stop token, journal,
-/// callbacks, distributor and the drivers' SearchOptions. None of them changes the result but
-/// `scales` and `search` (and `journal`, which replays a resumed run's evaluations): the
-/// summary is the same bits at every thread count and SIMD width.
+/// callbacks, distributor and the drivers' SearchOptions. `scales` and `search` change what is
+/// searched and `stop` ends the search early; the others do not change the summary, which is
+/// the same bits at every thread count, SIMD width and rank count (but for wall_time_s and
+/// ranks), and the same for a run resumed from its journal.
 ///
 /// \code
 /// std::atomic<bool> stop{false};        // set it from a signal handler to end the search early
@@ -96,7 +97,7 @@ struct TuneSummary {
   int threads = 1;                 ///< OpenMP threads the batch ran on
   long evaluations = 0;            ///< evaluations counted (<= tuner.budget), replayed included
   long replayed = 0;               ///< of which replayed from a journal
-  double wall_time_s = 0.0;        ///< the search's wall time, s (the one field that varies)
+  double wall_time_s = 0.0;        ///< the search's wall time, s (varies from run to run)
   int ranks = 0;                   ///< MPI ranks of a distributed run (0: not one; not reported)
   bool partial = false;            ///< a StopToken ended the search before its drivers finished
   /// Why the search ended: kBudget, kInterrupted or kConverged (never kNone).
