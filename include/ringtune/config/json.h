@@ -1,8 +1,9 @@
-// The one reader of JSON text that every ringtune input goes through: config files and --set
-// values, journal records, `evaluate --stdin` lines and `--gains` JSON.
-//
-// Rules, the same everywhere: no key repeated in one object, at most 64 levels of nesting,
-// no NUL byte, every number finite and within a double, at most kMaxJsonInputBytes of text.
+/// \file
+/// The one reader of JSON text that every ringtune input goes through: config files and --set
+/// values, journal records, `evaluate --stdin` lines and `--gains` JSON.
+///
+/// Rules, the same everywhere: no key repeated in one object, at most 64 levels of nesting,
+/// no NUL byte, every number finite and within a double, at most kMaxJsonInputBytes of text.
 #pragma once
 
 #include <cstddef>
@@ -20,6 +21,7 @@ constexpr size_t kMaxJsonInputBytes = size_t{64} << 20;
 /// Text that is not JSON at all (a syntax error, e.g. a torn journal line).
 class JsonSyntaxError : public ConfigError {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit JsonSyntaxError(const std::string& what) : ConfigError(what) {}
 };
 

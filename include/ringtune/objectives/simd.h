@@ -1,6 +1,7 @@
-// The SIMD widths of the scenario batches, chosen at run time: scalar (W = 1, any CPU, the only
-// width off x86-64), avx2 (W = 4) and avx512 (W = 8, AVX-512 F and DQ). Every width computes
-// the same bits (the model kernel runs the same IEEE operations in the same order).
+/// \file
+/// The SIMD widths of the scenario batches, chosen at run time: scalar (W = 1, any CPU, the only
+/// width off x86-64), avx2 (W = 4) and avx512 (W = 8, AVX-512 F and DQ). Every width computes
+/// the same bits (the model kernel runs the same IEEE operations in the same order).
 #pragma once
 
 #include <string>
@@ -8,9 +9,15 @@
 
 namespace ringtune {
 
-enum class SimdWidth { kAuto, kScalar, kAvx2, kAvx512 };
+/// The SIMD width of a batch's scenario groups (TuneOptions::simd, `--simd`).
+enum class SimdWidth {
+  kAuto,    ///< "auto": the widest the CPU supports
+  kScalar,  ///< "scalar": 1 scenario per group
+  kAvx2,    ///< "avx2": 4 scenarios per group
+  kAvx512   ///< "avx512": 8 scenarios per group
+};
 
-/// "auto", "scalar", "avx2", "avx512".
+/// "auto", "scalar", "avx2", "avx512" ("?" for a value outside the enum); a static string.
 const char* SimdWidthName(SimdWidth w);
 
 /// Parses one of the names above; false (and *out untouched) otherwise.
