@@ -211,17 +211,18 @@ TEST(CliEvaluate, StdinBadLinesGiveErrorLinesAndTheRestStillWork) {
   ExpectSameAggregate(out[5].at("aggregate"), EvaluateJson("--gains mu1=5").at("aggregate"));
 }
 
-TEST(CliEvaluate, StdinSkipsBlankLinesAndEmptyInputIsFine) {
+TEST(CliEvaluate, StdinAnswersBlankLinesWithErrorsAndEmptyInputIsFine) {
   auto r = RunRingtune("evaluate " + kConfig + " --stdin", "");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
   r = RunRingtune("evaluate " + kConfig + " --stdin", "\n  \n{\"k\": 1}\n\n");
   EXPECT_EQ(r.status, 0) << r.err;
   const auto lines = Lines(r.out);
-  ASSERT_EQ(lines.size(), 1u) << r.out;
-  EXPECT_TRUE(nlohmann::json::parse(lines[0]).contains("aggregate"));
+  ASSERT_EQ(lines.size(), 4u) << r.out;  // one answer per line, a blank one's an error line
+  for (size_t i : {0, 1, 3}) EXPECT_TRUE(nlohmann::json::parse(lines[i]).contains("error"));
+  EXPECT_TRUE(nlohmann::json::parse(lines[2]).contains("aggregate"));
   // "line" is the physical line number, blank lines included.
-  EXPECT_EQ(nlohmann::json::parse(lines[0]).at("line"), 3);
+  EXPECT_EQ(nlohmann::json::parse(lines[2]).at("line"), 3);
 }
 
 struct UsageCase {

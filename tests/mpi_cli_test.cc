@@ -137,7 +137,7 @@ TEST_P(MpiIdentity, EvaluateReportAndStdinLinesAreRingtunes) {
   const auto s2 = RunMpi(ranks, "evaluate " + kSmall + " --stdin", lines);
   ASSERT_EQ(s1.status, 0) << s1.err;
   ASSERT_EQ(s2.status, 0) << s2.err;
-  EXPECT_EQ(Count(s1.out, "\n"), 4u) << s1.out;
+  EXPECT_EQ(Count(s1.out, "\n"), 5u) << s1.out;  // one answer a line, the blank one's an error
   EXPECT_EQ(s1.out, s2.out);
 }
 

@@ -17,7 +17,8 @@ if(NOT RINGTUNE_SANITIZE)
 endif()
 
 # Coverage feedback must come from the code under test, not only from the target's own file.
-foreach(lib ringtune_core ringtune_objectives ringtune_config ringtune_eval ringtune_tune)
+foreach(lib ringtune_core ringtune_objectives ringtune_config ringtune_eval ringtune_tune
+    ringtune_report ringtune_cli)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
@@ -36,3 +37,10 @@ add_executable(ringtune_stdin_fuzzer stdin_fuzzer.cc)
 target_link_libraries(ringtune_stdin_fuzzer PRIVATE ringtune::config)
 target_compile_options(ringtune_stdin_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
 target_link_options(ringtune_stdin_fuzzer PRIVATE -fsanitize=fuzzer)
+
+# The Pareto report reader of pick and --from-report (tuner/cli/pick.cc): every reader of a
+# file ringtune writes and reads back is fuzzed.
+add_executable(ringtune_report_fuzzer report_fuzzer.cc)
+target_link_libraries(ringtune_report_fuzzer PRIVATE ringtune_cli)
+target_compile_options(ringtune_report_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
+target_link_options(ringtune_report_fuzzer PRIVATE -fsanitize=fuzzer)

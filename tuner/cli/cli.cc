@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -159,7 +160,7 @@ int StatusOfError(const std::exception_ptr& error, bool print) {
   } catch (const IoError& e) {
     say(e.what());
     return kExitFailure;
-  } catch (const Error& e) {  // OutputError, ResumeError: refused before anything was written
+  } catch (const Error& e) {  // OutputError, ResumeError (a damaged journal too): refused as bad input
     say(e.what());
     return kExitUsage;
   } catch (const UsageError& e) {
@@ -204,7 +205,33 @@ std::string mpi_title(const CliRuntime& runtime) {
 }
 }  // namespace
 
+namespace {
+
+/// Every option naming a file to read or write refuses an empty value: `--out ''` is a
+/// mistake (a shell variable left empty), never a request for the default path.
+void RefuseEmptyPaths(CLI::App* app) {
+  for (CLI::App* sub : app->get_subcommands([](CLI::App*) { return true; })) {
+    for (CLI::Option* opt : sub->get_options()) {
+      for (const std::string& n : opt->get_lnames()) {
+        if (n != "out" && n != "json" && n != "csv" && n != "junit" && n != "from-report") continue;
+        opt->check(CLI::Validator(
+            [](std::string& v) {
+              return v.empty() ? std::string("an empty path (name a file)") : std::string();
+            },
+            "", "non-empty"));
+      }
+    }
+    RefuseEmptyPaths(sub);
+  }
+}
+
+}  // namespace
+
 int RunCli(int argc, char** argv, const CliRuntime& runtime) {
+  // One policy for the whole tool: a closed pipe is a failed write (EPIPE), never a death by
+  // SIGPIPE. Writes to stdout are checked ("cannot write to stdout", exit 1); a failed write to
+  // stderr (progress, warnings) is ignored, so a run still writes its report.
+  std::signal(SIGPIPE, SIG_IGN);
   g_runtime = runtime;
   QuietCeresLogging();  // the CLI is glog's host: no log lines and no log files
   CLI::App app{mpi_title(runtime)};
@@ -222,7 +249,9 @@ int RunCli(int argc, char** argv, const CliRuntime& runtime) {
   if (!mpi) AddPickCommand(&app, &status);
   if (!mpi) AddConfigCommand(&app, &status);
 
+  RefuseEmptyPaths(&app);
   try {
+    errno = 0;
     app.parse(argc, argv);
     // Every command's stdout is checked: a full disk or a closed pipe is a failure, not a
     // silent success.

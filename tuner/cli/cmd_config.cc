@@ -7,11 +7,10 @@
 // names of the embedded configs.
 #include <fmt/format.h>
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "ringtune/config/config.h"
+#include "ringtune/config/json.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
 
@@ -36,10 +35,9 @@ int RunShow(const ConfigShowOptions& o) {
     std::fputs(BuiltinConfigText(o.source.substr(8)).c_str(), stdout);
     return kExitOk;
   }
-  std::ifstream in(o.source, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  std::fputs(ss.str().c_str(), stdout);
+  // The text as written (it loaded above); read again with the one bounded reader.
+  const std::string text = ReadInputFile(o.source, "cannot read config '" + o.source + "': ");
+  std::fwrite(text.data(), 1, text.size(), stdout);
   return kExitOk;
 }
 

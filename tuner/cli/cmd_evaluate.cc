@@ -11,8 +11,8 @@
 #include <memory>
 
 #include "ringtune/config/config.h"
-#include "ringtune/config/json.h"
 #include "tuner/config/config_io.h"
+#include "ringtune/config/json.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/distributor.h"
 #include "ringtune/eval/scenarios.h"
@@ -145,12 +145,16 @@ int RunStdin(const Config& config, const Batch& batch, int threads) {
       break;
     }
     ++n;  // physical line number, blank lines included
-    if (!too_long && line.find_first_not_of(" \t\r") == std::string::npos) continue;
     nlohmann::json result;
     result["line"] = n;
     const std::string where = "stdin line " + std::to_string(n);
     try {
       if (too_long) throw ConfigError(where + ": longer than the limit of 64 MiB");
+      // One line in, one line out: a blank line is answered too, so that a caller pairing
+      // its requests with the answers never waits for one that does not come.
+      if (line.find_first_not_of(" \t\r") == std::string::npos) {
+        throw ConfigError(where + ": a blank line (one JSON object of gains per line)");
+      }
       const Gains g = GainsFromJsonText(line, config.gains, where);
       result.update(EvaluationLineJson(EvaluateOn(CliDistributor(), batch, config.aggregation, g, threads)));
     } catch (const ConfigError& e) {
@@ -174,6 +178,32 @@ Gains ParseGainsOption(const std::string& text, const Gains& base) {
   return ParseGainsList(text, base);
 }
 
+/// A report's point evaluated again gives its objectives bit for bit (the gains are written
+/// at full precision). Objectives that differ mean the report was edited (its gains or its
+/// config) or comes from another build: said on stderr, naming the first that differs.
+void WarnIfObjectivesDiffer(const ChosenPoint& chosen, const Evaluation& e,
+                            const std::string& report) {
+  int differ = 0;
+  std::string first;
+  for (size_t i = 0; i < chosen.objectives.size(); ++i) {
+    const int index = TunerMetricIndex(chosen.objectives[i]);
+    if (index < 0) continue;
+    const double now = TunerMetricValue(e, index);
+    if (now == chosen.values[i]) continue;
+    if (differ++ == 0) {
+      first = fmt::format("{} is {} here, {} in the report", chosen.objectives[i],
+                          nlohmann::json(now).dump(), nlohmann::json(chosen.values[i]).dump());
+    }
+  }
+  if (differ == 0) return;
+  std::fprintf(stderr,
+               "evaluate: warning: %s of %s: %d of its %zu objectives differ from the report's "
+               "(%s): its gains or config were edited since the run, or it was written by "
+               "another build\n",
+               chosen.label.c_str(), report.c_str(), differ, chosen.objectives.size(),
+               first.c_str());
+}
+
 int Run(const EvaluateOptions& o) {
   ApplyRanksPerRun(o.ranks_per_run);
   if (o.stdin_mode && !o.gains.empty()) throw UsageError("--stdin and --gains exclude each other");
@@ -195,8 +225,9 @@ int Run(const EvaluateOptions& o) {
     throw UsageError("evaluate needs --gains or --stdin");
   }
   std::vector<std::string> inputs;
+  ChosenPoint chosen;
   const Config config = CommandConfig("evaluate", o.config, o.from_report, o.sets, o.selector,
-                                      !o.stdin_mode && o.gains.empty(), &inputs);
+                                      !o.stdin_mode && o.gains.empty(), &inputs, &chosen);
   const int threads = o.threads > 0 ? o.threads : DefaultThreads();
   const Batch batch(config, o.simd);
   if (o.stdin_mode) return RunStdin(config, batch, threads);
@@ -208,13 +239,14 @@ int Run(const EvaluateOptions& o) {
   const Evaluation e = EvaluateOn(CliDistributor(), batch, config.aggregation, gains, threads);
   if (!IsWriter()) return kExitOk;
   Distributor* d = CliDistributor();
-  std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", config.name,
+  std::fputs(fmt::format("{}: {} scenarios, {} settled, {} diverged ({} threads)\n", Printable(config.name),
                          batch.size(), e.settled, e.diverged, threads)
                  .c_str(),
              stdout);
   std::fputs(fmt::format("gains: {}\n", GainsJson(gains).dump()).c_str(), stdout);
   std::fputs(AggregateTable(e, config.aggregation).c_str(), stdout);
   std::fflush(stdout);
+  if (chosen.given && o.sets.empty()) WarnIfObjectivesDiffer(chosen, e, o.from_report);
   if (!o.json.empty()) {
     WriteFileAtomic(o.json,
                     EvaluateReportJson(config, batch, e, d != nullptr ? d->size() : 0).dump(2) + "\n");
@@ -235,7 +267,7 @@ int RunScenarios(const ScenariosOptions& o) {
   });
   if (!IsWriter()) return kExitOk;
   const std::vector<ScenarioSpec> list = ResolveScenarios(config);
-  std::fputs(fmt::format("{}: {} scenarios\n", config.name, list.size()).c_str(), stdout);
+  std::fputs(fmt::format("{}: {} scenarios\n", Printable(config.name), list.size()).c_str(), stdout);
   std::fputs(ScenarioTable(list).c_str(), stdout);
   if (!o.json.empty()) WriteFileAtomic(o.json, ScenariosReportJson(config, list).dump(2) + "\n");
   return kExitOk;

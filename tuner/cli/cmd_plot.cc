@@ -91,26 +91,17 @@ UsageError NotPlottable(const std::string& path, const std::string& why) {
       "plot: '{}' is not a simulate CSV, a Pareto report or a compare report ({})", path, why));
 }
 
-/// Reads the whole file; UsageError naming the path if it cannot be read.
+/// The largest INPUT plot reads: 256 MiB (a simulate CSV of 6e5 rows; a report is at most 64 MiB).
+constexpr size_t kMaxPlotInputBytes = size_t{256} << 20;
+
+/// The whole file, read with the bound; UsageError naming the path if it cannot be read.
 std::string ReadInput(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    throw UsageError(fmt::format("plot: cannot read INPUT '{}': {}", path, std::strerror(errno)));
+  try {
+    return ReadInputFile(path, fmt::format("plot: cannot read INPUT '{}': ", path),
+                         kMaxPlotInputBytes);
+  } catch (const ConfigError& e) {
+    throw UsageError(e.what());
   }
-  if (S_ISDIR(st.st_mode)) {
-    throw UsageError(fmt::format("plot: cannot read INPUT '{}': Is a directory", path));
-  }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    throw UsageError(fmt::format("plot: cannot read INPUT '{}': {}", path, std::strerror(errno)));
-  }
-  std::string text;
-  char buf[1 << 16];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw UsageError(fmt::format("plot: cannot read INPUT '{}'", path));
-  return text;
 }
 
 /// Every entry of a front must be an object with gains and a number for each objective.

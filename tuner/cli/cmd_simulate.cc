@@ -37,23 +37,29 @@ std::string Summary(const Config& config, const std::string& scenario, const Pla
   auto line = [&s](const std::string& key, const std::string& value) {
     s += fmt::format("  {:<22} {}\n", key, value);
   };
-  s += fmt::format("{}: T = {} s, dt = {} s, {} steps, leader {}{}\n", config.name, plant.sim.T,
+  s += fmt::format("{}: T = {} s, dt = {} s, {} steps, leader {}{}\n", Printable(config.name), plant.sim.T,
                    plant.sim.dt, plant.sim.Steps(), LeaderKindName(plant.leader.params().kind),
                    !plant.reference.feedforward ? ""
                    : UsesFeedForward(plant)
                        ? ", v_ref with feed-forward"
                        : ", v_ref with feed-forward (zero: the leader frame does not turn)");
-  if (!scenario.empty()) s += fmt::format("  {:<22} {}\n", "scenario", scenario);
+  if (!scenario.empty()) s += fmt::format("  {:<22} {}\n", "scenario", Printable(scenario));
   s += fmt::format("  {:<22} {}\n", "gains", GainsListText(config.gains));
   line("termination", fmt::format("{} at t = {:.2f} s", TerminationName(status.termination),
                                   status.t_end));
   line("final ring error", fmt::format("{:.6g} m", m.final_ring_error));
-  line("f1 min / max", fmt::format("{:.6g} / {:.6g} m^2", x.f1_min, x.f1_max));
-  line("f2 min / max", fmt::format("{:.6g} / {:.6g} m^2", x.f2_min, x.f2_max));
+  // A range no finite sample gave: the run diverged before (or overflowed from) its start.
+  auto range = [&status](double lo, double hi, const char* unit) {
+    if (SeriesExtremes::Seen(lo, hi)) return fmt::format("{:.6g} / {:.6g} {}", lo, hi, unit);
+    return fmt::format("none (no finite sample: {} at t = {:.2f} s)",
+                       TerminationName(status.termination), status.t_end);
+  };
+  line("f1 min / max", range(x.f1_min, x.f1_max, "m^2"));
+  line("f2 min / max", range(x.f2_min, x.f2_max, "m^2"));
   for (int i = 0; i < 3; ++i) {
     line(fmt::format("u_{} min / max", "xyz"[i]),
-         fmt::format("{:.6g} / {:.6g} m/s^2 (limit {:g})", x.u_min[i], x.u_max[i],
-                     plant.controller.ubar[i]));
+         range(x.u_min[i], x.u_max[i], "m/s^2") +
+             fmt::format(" (limit {:g})", plant.controller.ubar[i]));
   }
   line("time saturated", fmt::format("{:.2f} s", m.saturation_duration));
   s += "metrics:\n";
@@ -76,15 +82,15 @@ ScenarioSpec ChooseScenario(const Config& config, const std::string& which) {
     const size_t i = which.size() <= 9 ? std::stoul(which) : list.size();
     if (i < list.size()) return list[i];
     throw UsageError(fmt::format("--scenario {}: the batch of {} has {} scenarios (index 0 to {})",
-                                 Clip(which), config.name, list.size(), list.size() - 1));
+                                 Clip(which), Printable(config.name), list.size(), list.size() - 1));
   }
   std::string names;
   for (const ScenarioSpec& s : list) {
     if (s.name == which) return s;
-    if (names.size() < 400) names += (names.empty() ? "" : ", ") + s.name;
+    if (names.size() < 400) names += (names.empty() ? "" : ", ") + Printable(s.name);
   }
   throw UsageError("--scenario '" + Clip(which) + "': no scenario of that name in the batch of " +
-                   config.name + " (" + std::to_string(list.size()) + " scenarios: " + names +
+                   Printable(config.name) + " (" + std::to_string(list.size()) + " scenarios: " + names +
                    (names.size() >= 400 ? ", ..." : "") + "; `ringtune scenarios` lists them)");
 }
 

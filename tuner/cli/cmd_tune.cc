@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -13,6 +15,8 @@
 #include <memory>
 #include <thread>
 
+#include "ringtune/config/io.h"
+#include "ringtune/config/json.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/distributor.h"
 #include "ringtune/report/report.h"
@@ -186,8 +190,17 @@ int Run(const TuneCommandOptions& o) {
     if (!o.out.empty()) CheckOutputPath(o.out, inputs, "--out");
     out = o.out.empty() ? DefaultReportPath(config, UtcStamp()) : o.out;
     CheckWritable(out, inputs, "--out");  // before any work
-    CheckOutputPath(out + ".journal", inputs, "journal");
+    CheckOutputPath(out + ".journal", inputs, kJournalOutput);
     journal = std::make_unique<Journal>(out + ".journal", JournalHeader(config), o.resume, o.force);
+    if (!journal->warning().empty()) {
+      std::fprintf(stderr, "tune: warning: %s\n", journal->warning().c_str());
+    }
+    // --force starts over: the report of the run it replaces would stand beside the new
+    // journal, claiming a finished run, until this one writes its own. It goes now.
+    if (o.force && ::unlink(out.c_str()) != 0 && errno != ENOENT) {
+      throw IoError("cannot remove the earlier report '" + out + "' (--force starts over): " +
+                    std::strerror(errno));
+    }
   });
   if (distributor != nullptr) {
     out = FromWriter(out);
@@ -230,7 +243,7 @@ int Run(const TuneCommandOptions& o) {
                  "tune: %s, %zu scenarios, %d free gains, budget %ld, %d threads%s%s\n"
                  "tune: best/baseline = each objective's best front value over the baseline's "
                  "(%s)\n",
-                 config.name.c_str(), scenarios, p.space().dim(), p.budget(), threads,
+                 Printable(config.name).c_str(), scenarios, p.space().dim(), p.budget(), threads,
                  ranks.c_str(), resuming.c_str(), objectives.c_str());
     if (hold_after == 0 && IsWriter()) HoldForASignal();
   };

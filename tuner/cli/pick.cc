@@ -43,10 +43,50 @@ const nlohmann::json& Field(const PointReport& r, const nlohmann::json& obj,
   return obj.at(key);
 }
 
+/// The largest evaluation id a report can hold: ids count evaluations, and --budget is at
+/// most 1e9.
+constexpr long long kMaxEvaluationId = 999999999;
+
+/// An integer field within [lo, hi], or UsageError naming its path, its value and the rule.
+long IntegerField(const PointReport& r, const nlohmann::json& obj, const std::string& path,
+                  const std::string& key, long long lo, long long hi, const std::string& rule) {
+  const nlohmann::json& v = Field(r, obj, path, key);
+  bool in_range = false;
+  if (v.is_number_unsigned()) {  // nlohmann's type for every integer >= 0
+    const unsigned long long u = v.get<unsigned long long>();
+    in_range = hi >= 0 && u <= static_cast<unsigned long long>(hi) && static_cast<long long>(u) >= lo;
+  } else if (v.is_number_integer()) {
+    in_range = v.get<long long>() >= lo && v.get<long long>() <= hi;
+  }
+  if (!in_range) {
+    Bad(r, path + key + ": " + Clip(v.dump()) + " must be " + rule);
+  }
+  return static_cast<long>(v.get<long long>());
+}
+
+/// An optional boolean: absent gives `fallback`, another type is refused.
+bool BoolField(const PointReport& r, const nlohmann::json& obj, const std::string& path,
+               const std::string& key, bool fallback) {
+  if (!obj.contains(key)) return fallback;
+  const nlohmann::json& v = obj.at(key);
+  if (!v.is_boolean()) Bad(r, path + key + ": " + Clip(v.dump()) + " must be true or false");
+  return v.get<bool>();
+}
+
 ReportPoint ReadPoint(const PointReport& r, const nlohmann::json& j, const std::string& path,
                       bool counted) {
   ReportPoint p;
+  if (!j.is_object()) Bad(r, path.substr(0, path.size() - 1) + ": " + Clip(j.dump()) +
+                             " must be an object (a point)");
   const nlohmann::json& gains = Field(r, j, path, "gains");
+  // Every gain is written for every point: a missing one would silently take the built-in
+  // default, which is not the gain the report's objectives were measured with.
+  if (!gains.is_object()) Bad(r, path + "gains: " + Clip(gains.dump()) + " must be an object");
+  for (int i = 0; i < kNumGains; ++i) {
+    if (!gains.contains(GainName(i))) {
+      Bad(r, path + "gains." + GainName(i) + ": missing (a report's point names every gain)");
+    }
+  }
   try {
     p.gains = GainsFromJson(gains, Gains{}, path + "gains");
   } catch (const ConfigError& e) {
@@ -55,23 +95,29 @@ ReportPoint ReadPoint(const PointReport& r, const nlohmann::json& j, const std::
   const nlohmann::json& obj = Field(r, j, path, "objectives");
   for (const std::string& n : r.objectives) {
     const nlohmann::json& v = Field(r, obj, path + "objectives.", n);
-    if (!v.is_number()) Bad(r, path + "objectives." + n + ": not a number");
+    // Objectives are aggregated metrics: finite (the JSON reader refuses anything else) and
+    // never negative.
+    if (!v.is_number() || v.get<double>() < 0.0) {
+      Bad(r, path + "objectives." + n + ": " + Clip(v.dump()) + " must be a number >= 0");
+    }
     p.objectives.push_back(v.get<double>());
   }
-  const nlohmann::json& settled = Field(r, j, path, "settled");
-  if (!settled.is_number_integer()) Bad(r, path + "settled: not an integer");
-  p.settled = settled.get<long>();
-  if (j.contains("feasible") && j.at("feasible").is_boolean()) p.feasible = j.at("feasible").get<bool>();
+  p.settled = IntegerField(r, j, path, "settled", 0, r.scenarios,
+                           fmt::format("a count of settled scenarios (an integer from 0 to the "
+                                       "report's {} scenarios)", r.scenarios));
+  p.feasible = BoolField(r, j, path, "feasible", true);
   if (counted) {
-    const nlohmann::json& id = Field(r, j, path, "id");
-    if (!id.is_number_integer()) Bad(r, path + "id: not an integer");
-    p.id = id.get<long>();
-    if (j.contains("dominates_baseline") && j.at("dominates_baseline").is_boolean()) {
-      p.dominates_baseline = j.at("dominates_baseline").get<bool>();
-    }
-    if (j.contains("flags") && j.at("flags").is_array()) {
-      for (const auto& f : j.at("flags")) {
-        if (f.is_string()) p.flags.push_back(f.get<std::string>());
+    p.id = IntegerField(r, j, path, "id", 0, kMaxEvaluationId,
+                        fmt::format("an evaluation id (an integer from 0 to {})", kMaxEvaluationId));
+    p.dominates_baseline = BoolField(r, j, path, "dominates_baseline", false);
+    if (j.contains("flags")) {
+      const nlohmann::json& flags = j.at("flags");
+      if (!flags.is_array()) Bad(r, path + "flags: " + Clip(flags.dump()) + " must be an array of names");
+      for (size_t i = 0; i < flags.size(); ++i) {
+        if (!flags[i].is_string()) {
+          Bad(r, fmt::format("{}flags[{}]: {} must be a name", path, i, Clip(flags[i].dump())));
+        }
+        p.flags.push_back(flags[i].get<std::string>());
       }
     }
   }
@@ -188,14 +234,18 @@ bool Holds(double x, const std::string& op, double v) {
 }  // namespace
 
 PointReport ReadPointReport(const std::string& path) {
+  std::string text;
+  try {
+    text = ReadInputFile(path, "report '" + path + "': cannot read it: ");
+  } catch (const ConfigError& e) {
+    throw UsageError(e.what());
+  }
+  return ParsePointReport(text, path);
+}
+
+PointReport ParsePointReport(const std::string& text, const std::string& path) {
   PointReport r;
   r.path = path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError("report '" + path + "': cannot read it: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  if (text.size() > kMaxJsonInputBytes) Bad(r, "larger than the limit of 64 MiB");
   nlohmann::json doc;
   try {
     doc = ParseJsonText(text, "report '" + path + "'");
@@ -203,7 +253,8 @@ PointReport ReadPointReport(const std::string& path) {
     throw UsageError(e.what());
   }
   if (!doc.is_object()) Bad(r, "not a JSON object");
-  const std::string schema = doc.value("schema", "");
+  const nlohmann::json& schema_field = doc.contains("schema") ? doc.at("schema") : nlohmann::json();
+  const std::string schema = schema_field.is_string() ? schema_field.get<std::string>() : "";
   if (schema == "ringtune.compare/1") {
     Bad(r, "a compare report; pick, --from-report read the Pareto report of `ringtune tune` or "
            "`ringtune sanity --out` (schema ringtune.pareto/1)");
@@ -213,15 +264,24 @@ PointReport ReadPointReport(const std::string& path) {
            "tune` or `ringtune sanity --out`)");
   }
   r.config = Field(r, doc, "", "config");
+  // The resolved config the run used, always written as an object: anything else would make
+  // --from-report run the built-in defaults instead.
+  if (!r.config.is_object()) {
+    Bad(r, "config: " + Clip(r.config.dump()) + " must be an object (the run's resolved config)");
+  }
   const nlohmann::json& names = Field(r, doc, "", "objectives");
   if (!names.is_array()) Bad(r, "objectives: not an array");
   for (const auto& n : names) {
     if (!n.is_string()) Bad(r, "objectives: not an array of names");
+    if (TunerMetricIndex(n.get<std::string>()) < 0) {
+      Bad(r, "objectives: " + Clip(n.dump()) + " is not a tuner objective (a metric name or "
+             "settled_fraction)");
+    }
     r.objectives.push_back(n.get<std::string>());
   }
-  const nlohmann::json& sc = Field(r, doc, "", "scenarios");
-  if (!sc.is_number_integer()) Bad(r, "scenarios: not an integer");
-  r.scenarios = sc.get<long>();
+  r.scenarios = IntegerField(r, doc, "", "scenarios", 1, kMaxScenarios,
+                             fmt::format("a scenario count (an integer from 1 to {})",
+                                         kMaxScenarios));
   r.baseline = ReadPoint(r, Field(r, doc, "", "baseline"), "baseline.", false);
   const nlohmann::json& front = Field(r, doc, "", "pareto");
   if (!front.is_array()) Bad(r, "pareto: not an array");
@@ -232,12 +292,9 @@ PointReport ReadPointReport(const std::string& path) {
   }
   const nlohmann::json& knee = Field(r, doc, "", "knee");
   if (!knee.is_null()) {
-    const nlohmann::json& k = Field(r, knee, "knee.", "index");
-    if (!k.is_number_integer() || k.get<long>() < 0 ||
-        k.get<long>() >= static_cast<long>(r.front.size())) {
-      Bad(r, "knee.index: not an index into pareto");
-    }
-    r.knee = k.get<long>();
+    if (r.front.empty()) Bad(r, "knee: " + Clip(knee.dump()) + " must be null (pareto is empty)");
+    r.knee = IntegerField(r, knee, "knee.", "index", 0, static_cast<long long>(r.front.size()) - 1,
+                          "an index into pareto");
     r.front[static_cast<size_t>(r.knee)].knee = true;
   }
   return r;
@@ -328,7 +385,7 @@ Config ConfigFromReport(const PointReport& r, const std::vector<std::string>& se
 Config CommandConfig(const char* command, const std::string& config,
                      const std::string& from_report, const std::vector<std::string>& sets,
                      const PointSelector& selector, bool select,
-                     std::vector<std::string>* inputs) {
+                     std::vector<std::string>* inputs, ChosenPoint* chosen) {
   if (from_report.empty()) {
     *inputs = InputsOf(config);
     return LoadConfig(config, sets);
@@ -338,6 +395,12 @@ Config CommandConfig(const char* command, const std::string& config,
   if (!select) return ConfigFromReport(report, sets, nullptr);
   const ReportPoint& p = SelectOnePoint(report, selector);
   std::fprintf(stderr, "%s: %s of %s\n", command, p.Label().c_str(), from_report.c_str());
+  if (chosen != nullptr) {
+    chosen->given = true;
+    chosen->label = p.Label();
+    chosen->objectives = report.objectives;
+    chosen->values = p.objectives;
+  }
   return ConfigFromReport(report, sets, &p.gains);
 }
 

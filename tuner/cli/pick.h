@@ -42,8 +42,14 @@ struct PointReport {
   long knee = -1;         ///< index into front, -1 if none
 };
 
-/// Reads and checks a report; UsageError naming the file and the field on a bad one.
+/// Reads (bounded, ReadInputFile) and checks a report; UsageError naming the file and the field
+/// on a bad one.
 PointReport ReadPointReport(const std::string& path);
+/// ReadPointReport() of a report's text; `path` names it in messages. Every field the points
+/// are read from is checked against what tune and sanity write: every gain present and
+/// finite, objectives >= 0, settled within [0, scenarios], ids of evaluations, booleans and
+/// flags of their type, config an object. UsageError naming the JSON path, value and rule.
+PointReport ParsePointReport(const std::string& text, const std::string& path);
 
 struct PointSelector {
   std::string point;     ///< knee | baseline | ID; "" = not given
@@ -74,10 +80,18 @@ Config ConfigFromReport(const PointReport& report, const std::vector<std::string
 /// Without a report: LoadConfig(config, sets), and `inputs` is the config's file. With one:
 /// the report's config with `sets`, and `inputs` is the report; if `select`, its gains are
 /// those of the point the selector picks, announced on stderr as "COMMAND: POINT of REPORT".
+/// `chosen`, if given, receives the point picked (its label and objectives) and the report's
+/// objective names.
+struct ChosenPoint {
+  bool given = false;  ///< a point of a report was picked
+  std::string label;   ///< ReportPoint::Label()
+  std::vector<std::string> objectives;
+  std::vector<double> values;  ///< the report's objective values of the point
+};
 Config CommandConfig(const char* command, const std::string& config,
                      const std::string& from_report, const std::vector<std::string>& sets,
                      const PointSelector& selector, bool select,
-                     std::vector<std::string>* inputs);
+                     std::vector<std::string>* inputs, ChosenPoint* chosen = nullptr);
 
 /// "mu1=..,mu2=..,k=..,k2=..,k3=..,vref_max=.." with every value the shortest text that reads
 /// back to the same double (vref_max=null: no cap), as --gains reads it.

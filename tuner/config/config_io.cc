@@ -141,6 +141,22 @@ void JsonReader::Integer(const std::string& key, long* x, const Rule& rule) {
   if (v == nullptr) return;
   Rule r = rule;
   r.integer = true;
+  // A JSON integer beyond 2^53 has no exact double: 2^53 + 1 would be read as 2^53 and pass a
+  // rule it breaks. It is refused, with the rule's text where it has a bound.
+  constexpr unsigned long long kExact = 9007199254740992ULL;  // 2^53
+  const bool inexact =
+      (v->is_number_unsigned() && v->get<unsigned long long>() > kExact) ||
+      (v->is_number_integer() && !v->is_number_unsigned() && v->get<long long>() < -static_cast<long long>(kExact));
+  if (inexact) {
+    const bool above = v->is_number_unsigned();
+    const std::string broken = r.Check(above ? std::numeric_limits<double>::max()
+                                             : -std::numeric_limits<double>::max());
+    Fail(key, Show(*v) + " " +
+                  (broken.empty() || broken == "must be an integer"
+                       ? std::string("must be an integer within +-2^53 (a double holds no larger "
+                                     "integer exactly)")
+                       : broken));
+  }
   *x = static_cast<long>(ReadNumber(PathOf(key), *v, r));
 }
 

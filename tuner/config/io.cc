@@ -2,10 +2,12 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 namespace ringtune {
@@ -56,6 +58,58 @@ std::string SafeStem(const std::string& text) {
   return out.empty() ? "config" : out;
 }
 
+namespace {
+
+/// The pid holding a flock on the file (dev, ino), from /proc/locks ("1: FLOCK ADVISORY WRITE
+/// 12345 08:01:1234567 0 EOF"); 0 if it is not listed there.
+long FlockHolder(ino_t ino) {
+  const int fd = ::open("/proc/locks", O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  std::string text;
+  char buf[65536];
+  for (ssize_t n; text.size() < (size_t{16} << 20) && (n = ::read(fd, buf, sizeof buf)) > 0;) {
+    text.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) nl = text.size();
+    const std::string line = text.substr(start, nl - start);
+    start = nl + 1;
+    char kind[32] = {}, mode[32] = {}, access[32] = {}, dev_ino[96] = {};
+    long pid = -1;
+    if (std::sscanf(line.c_str(), "%*[^:]: %31s %31s %31s %ld %95s", kind, mode, access, &pid,
+                    dev_ino) != 5 ||
+        std::strcmp(kind, "FLOCK") != 0) {
+      continue;
+    }
+    const char* colon = std::strrchr(dev_ino, ':');
+    if (colon != nullptr && std::strtoull(colon + 1, nullptr, 10) == ino) return pid > 0 ? pid : 0;
+  }
+  return 0;
+}
+
+/// Whether another open file holds a flock on the regular file `path` (a running tune's
+/// journal): a non-blocking shared lock is tried and released at once. -1 if not locked, else
+/// the holder's pid (0 if unknown).
+long LockedBy(const std::string& path, ino_t ino) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return -1;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  if (!held) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return held ? FlockHolder(ino) : -1;
+}
+
+}  // namespace
+
+bool IsJournalName(const std::string& path) {
+  static const std::string kSuffix = ".journal";
+  return path.size() >= kSuffix.size() &&
+         path.compare(path.size() - kSuffix.size(), kSuffix.size(), kSuffix) == 0;
+}
+
 void CheckOutputPath(const std::string& path, const std::vector<std::string>& inputs,
                      const std::string& what) {
   if (path.empty()) throw OutputError(what + ": empty path");
@@ -63,8 +117,27 @@ void CheckOutputPath(const std::string& path, const std::vector<std::string>& in
   if (!problem.empty()) {
     throw OutputError(what + " " + Quoted(path) + " " + problem + "; refusing to replace it");
   }
+  // A run's journal is REPORT.journal: only the journal itself is written under such a name.
+  if (what != kJournalOutput && IsJournalName(path)) {
+    throw OutputError(what + " " + Quoted(path) + " is a journal's name (the journal of a tune "
+                      "writing '" + path.substr(0, path.size() - 8) + "'); refusing to write a "
+                      "report over it (choose a name not ending in .journal)");
+  }
   struct stat out;
   if (::stat(path.c_str(), &out) != 0) return;  // absent: it cannot be an input
+  if (out.st_nlink > 1) {
+    throw OutputError(what + " " + Quoted(path) + " has " + std::to_string(out.st_nlink) +
+                      " hard links (another name of this file would keep or share its old "
+                      "content); refusing to replace it");
+  }
+  // A locked file is a running tune's journal. The journal itself is locked by Journal, in
+  // the same step that opens it.
+  const long holder = what == kJournalOutput ? -1 : LockedBy(path, out.st_ino);
+  if (holder >= 0) {
+    throw OutputError(what + " " + Quoted(path) + " is in use by another ringtune run" +
+                      (holder > 0 ? " (pid " + std::to_string(holder) + ")" : std::string()) +
+                      " (it holds a lock on it: a live journal); refusing to replace it");
+  }
   for (const std::string& input : inputs) {
     struct stat in;
     if (::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino) {

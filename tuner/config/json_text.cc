@@ -1,8 +1,12 @@
 #include "tuner/config/json_text.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -54,28 +58,47 @@ std::string ValidUtf8(const std::string& s) {
   return out;
 }
 
-/// Configs are small; this bound stops `ringtune simulate /dev/zero` from eating the memory.
-constexpr std::streamsize kMaxConfigBytes = static_cast<std::streamsize>(kMaxJsonInputBytes);
-
-std::string ReadFile(const std::string& path) {
+std::string ReadInputDescriptor(int fd, const std::string& prefix, size_t max_bytes) {
+  const std::string limit = max_bytes % (size_t{1} << 20) == 0
+                                ? std::to_string(max_bytes >> 20) + " MiB"
+                                : std::to_string(max_bytes) + " bytes";
   struct stat st;
-  if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-    throw ConfigError("cannot read config '" + path + "': " + std::strerror(EISDIR));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError("cannot read config '" + path + "': " + std::strerror(errno));
+  if (::fstat(fd, &st) != 0) throw ConfigError(prefix + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw ConfigError(prefix + std::strerror(EISDIR));
+  // A regular file's size is known: an oversized one (a sparse file, a wrong path) is refused
+  // before a byte is read. A pipe or a device (/dev/zero) has no size: it is read up to the
+  // bound and refused past it, so neither can take more than the bound's memory.
+  if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) > max_bytes) {
+    throw ConfigError(prefix + "larger than the limit of " + limit);
   }
   std::string text;
+  if (S_ISREG(st.st_mode)) text.reserve(static_cast<size_t>(st.st_size));
   char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<size_t>(in.gcount()));
-    if (static_cast<std::streamsize>(text.size()) > kMaxConfigBytes) {
-      throw ConfigError("cannot read config '" + path + "': larger than 64 MiB");
-    }
+  for (;;) {
+    // At most limit + 1 bytes: one past the bound is enough to refuse.
+    const size_t want = std::min(sizeof buf, max_bytes + 1 - text.size());
+    const ssize_t n = ::read(fd, buf, want);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ConfigError(prefix + "read error: " + std::strerror(errno));
+    if (n == 0) break;
+    text.append(buf, static_cast<size_t>(n));
+    if (text.size() > max_bytes) throw ConfigError(prefix + "larger than the limit of " + limit);
   }
-  if (in.bad()) throw ConfigError("cannot read config '" + path + "': read error");
   return text;
+}
+
+std::string ReadInputFile(const std::string& path, const std::string& prefix, size_t max_bytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ConfigError(prefix + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  return ReadInputDescriptor(fd, prefix, max_bytes);
+}
+
+std::string ReadFile(const std::string& path) {
+  return ReadInputFile(path, "cannot read config '" + path + "': ");
 }
 
 /// The deepest nesting a config may use (it needs 4: scenarios.generators[i].wind.constant).
@@ -209,6 +232,30 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& origin)
   } catch (const nlohmann::json::exception& e) {
     throw JsonSyntaxError(ValidUtf8(origin + ": not valid JSON: " + CleanJsonError(e.what())));
   }
+}
+
+std::string Printable(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  char buf[8];
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    unsigned code = 0x100;  // none
+    if (c < 0x20 || c == 0x7f) {
+      code = c;
+    } else if (c == 0xc2 && i + 1 < text.size() &&
+               static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+               static_cast<unsigned char>(text[i + 1]) <= 0x9f) {
+      code = static_cast<unsigned char>(text[++i]);  // a C1 control, U+0080 to U+009F
+    }
+    if (code == 0x100) {
+      out.push_back(text[i]);
+      continue;
+    }
+    std::snprintf(buf, sizeof buf, "\\u%04x", code);
+    out += buf;
+  }
+  return out;
 }
 
 std::string Clip(const std::string& text, size_t max_bytes) {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "ringtune/config/json.h"
+
 namespace ringtune {
 
 namespace {
@@ -141,7 +143,7 @@ std::string ScenarioTable(const std::vector<ScenarioSpec>& scenarios) {
     t += fmt::format(
         "{:>4}  {:<14} {:<8} {:>6.2f} {:>6.3f} {:>8} {:>6}  {:<22} {:>6.2f} {:>6.3f}  {:<20} "
         "{:<14} {:>5.2f}  {}\n",
-        i, s.name, LeaderKindName(l.kind), l.speed, l.chi0, turn, period,
+        i, Printable(s.name), LeaderKindName(l.kind), l.speed, l.chi0, turn, period,
         fmt::format("{}({:.1f},{:.1f},{:.1f})", s.follower.has_offset ? "L" : "I", f.x(), f.y(),
                     f.z()),
         s.follower.speed, s.follower.heading_error,

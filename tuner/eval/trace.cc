@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace ringtune {
 
 const char* CsvHeader() {
@@ -47,12 +50,14 @@ void CsvRecorder::operator()(const Sample& s) {
 }
 
 void SeriesExtremes::operator()(const Sample& s) {
-  f1_min = std::min(f1_min, s.out.ring.f1);
-  f1_max = std::max(f1_max, s.out.ring.f1);
-  f2_min = std::min(f2_min, s.out.ring.f2);
-  f2_max = std::max(f2_max, s.out.ring.f2);
-  u_min = u_min.cwiseMin(s.out.u);
-  u_max = u_max.cwiseMax(s.out.u);
+  auto take = [](double x, double* lo, double* hi) {
+    if (!std::isfinite(x)) return;  // an overflowed value says nothing about the range
+    *lo = std::min(*lo, x);
+    *hi = std::max(*hi, x);
+  };
+  take(s.out.ring.f1, &f1_min, &f1_max);
+  take(s.out.ring.f2, &f2_min, &f2_max);
+  for (int i = 0; i < 3; ++i) take(s.out.u[i], &u_min[i], &u_max[i]);
 }
 
 }  // namespace ringtune

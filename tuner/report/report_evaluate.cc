@@ -70,10 +70,21 @@ nlohmann::json SimulateReportJson(const Config& config, const SimStatus& status,
   out["termination"] = TerminationName(status.termination);
   out["steps"] = status.steps;
   out["metrics"] = MetricsJson(m);
-  out["extremes"] = {{"f1", {x.f1_min, x.f1_max}},
-                     {"f2", {x.f2_min, x.f2_max}},
-                     {"u_min", {x.u_min.x(), x.u_min.y(), x.u_min.z()}},
-                     {"u_max", {x.u_max.x(), x.u_max.y(), x.u_max.z()}}};
+  // A pair no finite sample gave (the run diverged first) is [0, 0]: every entry is a number,
+  // and termination and metrics.diverged say why.
+  auto pair = [](double lo, double hi) {
+    return SeriesExtremes::Seen(lo, hi) ? nlohmann::json{lo, hi} : nlohmann::json{0.0, 0.0};
+  };
+  nlohmann::json u_min = nlohmann::json::array(), u_max = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    const nlohmann::json p = pair(x.u_min[i], x.u_max[i]);
+    u_min.push_back(p[0]);
+    u_max.push_back(p[1]);
+  }
+  out["extremes"] = {{"f1", pair(x.f1_min, x.f1_max)},
+                     {"f2", pair(x.f2_min, x.f2_max)},
+                     {"u_min", u_min},
+                     {"u_max", u_max}};
   return out;
 }
 

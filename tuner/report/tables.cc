@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "ringtune/config/json.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -114,7 +116,7 @@ std::string FamilyLabel(const FamilySummary& f) {
 std::string CompareTable(const CompareSummary& s) {
   const std::vector<std::string>& names = s.config.tuner.objectives;
   const size_t n = s.families.size();
-  std::string t = fmt::format("{} ({} scenarios):", s.config.name, s.scenarios);
+  std::string t = fmt::format("{} ({} scenarios):", Printable(s.config.name), s.scenarios);
   for (size_t k = 0; k < n; ++k) t += (k ? " vs " : " ") + FamilyLabel(s.families[k]);
   t += "\n";
   auto num = [](double v) { return std::isnan(v) ? std::string("-") : fmt::format("{:.5g}", v); };

@@ -16,6 +16,7 @@
 #include "ringtune/config/config.h"
 #include "ringtune/config/errors.h"
 #include "ringtune/config/json.h"
+#include "ringtune/objectives/metrics.h"
 
 namespace ringtune {
 
@@ -40,7 +41,9 @@ long LockHolder(ino_t ino) {
 }
 
 [[noreturn]] void BadRecord(const std::string& where, const std::string& what) {
-  throw ResumeError("cannot resume: " + where + ": " + what + "; rerun without --resume");
+  throw DamagedJournalError("cannot resume: " + where + ": " + what +
+                            " (not a record ringtune writes); the journal is left as it is: "
+                            "repair it, or rerun without --resume");
 }
 
 long CountOf(const nlohmann::json& rec, const char* key, const std::string& where) {
@@ -99,6 +102,15 @@ Evaluation RecordOf(const nlohmann::json& rec, long index, const std::string& wh
     BadRecord(where, err.what());
   }
   e.aggregate = NumbersOf(rec.at("aggregate"), "aggregate", kNumMetrics, where);
+  // Every metric is a duration, a distance, an energy or a count of the run: never negative
+  // (a diverged run carries finite, positive penalties).
+  for (int i = 0; i < kNumMetrics; ++i) {
+    if (e.aggregate[static_cast<size_t>(i)] < 0.0) {
+      BadRecord(where, "aggregate[" + std::to_string(i) + "] (" + MetricNames()[static_cast<size_t>(i)] +
+                           "): " + nlohmann::json(e.aggregate[static_cast<size_t>(i)]).dump() +
+                           " must be >= 0 (no metric is negative)");
+    }
+  }
   e.settled = CountOf(rec, "settled", where);
   e.diverged = CountOf(rec, "diverged", where);
   if (rec.contains("residuals")) {
@@ -119,24 +131,54 @@ struct FdGuard {
 }  // namespace
 
 std::vector<Evaluation> ParseJournalText(const std::string& text, const nlohmann::json& header,
-                                         const std::string& path, size_t* good_bytes) {
+                                         const std::string& path, size_t* good_bytes,
+                                         std::string* torn) {
   std::vector<Evaluation> replay;
   size_t good = 0;  // bytes of complete, valid lines
   size_t start = 0;
   bool first = true;
   long line_no = 0;
+  if (torn != nullptr) torn->clear();
   while (start < text.size()) {
     const size_t nl = text.find('\n', start);
-    if (nl == std::string::npos) break;  // a torn last line: dropped
     ++line_no;
     const std::string where = "journal '" + path + "' line " + std::to_string(line_no);
+    // A kill can cut only the line being appended: the last one. A line without its newline is
+    // that line, whatever it holds (the next record is appended after the cut).
+    if (nl == std::string::npos) {
+      if (torn != nullptr) {
+        *torn = where + ": a torn last line (" + std::to_string(text.size() - start) +
+                " bytes without a newline: a write cut by a kill) was dropped; its evaluation "
+                "runs again";
+      }
+      break;
+    }
+    const bool last = nl + 1 == text.size();
+    const std::string line = text.substr(start, nl - start);
     nlohmann::json rec;
-    try {
-      rec = ParseJsonText(text.substr(start, nl - start), where);
-    } catch (const JsonSyntaxError&) {
-      break;  // a torn line: drop it and everything after
-    } catch (const ConfigError& e) {
-      throw ResumeError(std::string("cannot resume: ") + e.what() + "; rerun without --resume");
+    std::string damage;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) {
+      damage = where + ": a blank line";
+    } else {
+      try {
+        rec = ParseJsonText(line, where);
+      } catch (const JsonSyntaxError& e) {
+        damage = e.what();
+      } catch (const ConfigError& e) {
+        damage = e.what();
+      }
+    }
+    if (!damage.empty()) {
+      if (!last) {
+        throw DamagedJournalError("cannot resume: " + damage + " (journal lines follow it: " +
+                                  "a damaged journal, not a torn write); the journal is left as " +
+                                  "it is: repair it, or rerun without --resume");
+      }
+      if (torn != nullptr) {
+        *torn = damage + " (the last line, as a kill leaves it) was dropped; its evaluation " +
+                "runs again";
+      }
+      break;
     }
     if (first) {
       if (rec != header) {
@@ -173,6 +215,12 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
   if (::fstat(fd.fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     throw OutputError("journal '" + path + "' is not a regular file; refusing to use it");
   }
+  // Another name of the same file would be truncated or appended to with it.
+  if (st.st_nlink > 1) {
+    throw OutputError("journal '" + path + "' has " + std::to_string(st.st_nlink) +
+                      " hard links (another name of this file would change with it); refusing "
+                      "to use it");
+  }
   if (::flock(fd.fd, LOCK_EX | LOCK_NB) != 0) {
     const long holder = LockHolder(st.st_ino);
     throw OutputError("journal '" + path + "' is in use by another ringtune run" +
@@ -180,19 +228,23 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
                       "; wait for it to finish or choose another --out");
   }
   if (resume) {
+    // A journal larger than any run writes (a sparse file, a wrong path) is refused from its
+    // size, before a byte is read.
+    if (static_cast<unsigned long long>(st.st_size) > kMaxJournalBytes) {
+      throw DamagedJournalError("cannot resume: journal '" + path + "' is " +
+                                std::to_string(st.st_size) + " bytes, larger than the limit of " +
+                                std::to_string(kMaxJournalBytes >> 20) +
+                                " MiB; the journal is left as it is");
+    }
     std::string text;
-    char buf[1 << 16];
-    for (;;) {
-      const ssize_t n = ::read(fd.fd, buf, sizeof buf);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) {
-        throw IoError("cannot resume: cannot read journal '" + path + "': " + std::strerror(errno));
-      }
-      if (n == 0) break;
-      text.append(buf, static_cast<size_t>(n));
+    try {
+      text = ReadInputDescriptor(fd.fd, "cannot resume: cannot read journal '" + path + "': ",
+                                 kMaxJournalBytes);
+    } catch (const ConfigError& e) {
+      throw IoError(e.what());
     }
     size_t good = 0;
-    replay_ = ParseJournalText(text, header, path, &good);
+    replay_ = ParseJournalText(text, header, path, &good, &warning_);
     if (::ftruncate(fd.fd, static_cast<off_t>(good)) != 0) {
       throw IoError("cannot resume: cannot truncate journal '" + path + "': " +
                     std::strerror(errno));

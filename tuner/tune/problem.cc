@@ -234,6 +234,33 @@ ScoredEvaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_resid
                         "' does not match this run at evaluation " + std::to_string(id) +
                         "; rerun without --resume");
     }
+    const std::string where = "journal '" + journal_->path() + "' line " + std::to_string(id + 2);
+    if (rec.settled > baseline_.scenarios || rec.diverged > baseline_.scenarios ||
+        rec.settled + rec.diverged > baseline_.scenarios) {
+      throw DamagedJournalError(
+          "cannot resume: " + where + ": settled " + std::to_string(rec.settled) +
+          " and diverged " + std::to_string(rec.diverged) + " must be counts of the batch's " +
+          std::to_string(baseline_.scenarios) + " scenarios (not a record ringtune writes); " +
+          "the journal is left as it is: repair it, or rerun without --resume");
+    }
+    // The bounds an evaluation obeys whatever the gains: no run saturates longer than the
+    // horizon, and |xi| beyond sim.max_internal is a divergence, penalised with that value.
+    const struct {
+      const char* metric;
+      double bound;
+      const char* rule;
+    } bounds[] = {{"saturation_duration", config_.sim.T, "sim.T, the horizon"},
+                  {"peak_xi", config_.sim.max_internal, "sim.max_internal, the divergence bound"}};
+    for (const auto& b : bounds) {
+      const double x = rec.aggregate[static_cast<size_t>(MetricIndex(b.metric))];
+      if (x > b.bound * (1.0 + 1e-9)) {
+        throw DamagedJournalError(
+            "cannot resume: " + where + ": aggregate." + b.metric + ": " +
+            nlohmann::json(x).dump() + " must be <= " + nlohmann::json(b.bound).dump() + " (" +
+            b.rule + "; not a record ringtune writes); the journal is left as it is: repair "
+            "it, or rerun without --resume");
+      }
+    }
     r.aggregate = rec.aggregate;
     r.scenarios = baseline_.scenarios;
     r.settled = rec.settled;
@@ -251,6 +278,21 @@ ScoredEvaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_resid
   r.id = id;
   r.gains = gains;
   scoring_.Score(&r);
+  if (replayed) {
+    // The objectives of a record must be usable as the run's own: finite once normalised by
+    // the baseline's (an absurd journaled value would overflow the hypervolume).
+    const std::vector<double> n = scoring_.Normalized(r.objectives);
+    for (size_t i = 0; i < n.size(); ++i) {
+      if (!std::isfinite(r.objectives[i]) || !std::isfinite(n[i])) {
+        throw DamagedJournalError(
+            "cannot resume: journal '" + journal_->path() + "' line " + std::to_string(id + 2) +
+            ": aggregate." + config_.tuner.objectives[i] + ": " +
+            nlohmann::json(r.objectives[i]).dump() + " must be finite once divided by the "
+            "baseline's (it overflows: not a record ringtune writes); the journal is left as it "
+            "is: repair it, or rerun without --resume");
+      }
+    }
+  }
   if (!want_residuals) r.residuals.clear();
   if (journal_ != nullptr && !replayed) journal_->Append(JournalRecordJson(r));
   ++next_id_;

@@ -1,8 +1,8 @@
 // The library's error types. Every ringtune library throws only these (and std::bad_alloc);
 // no library source throws a standard exception type (.ci/run checks it);
 // each what() is the whole message, ready to show a person. A front end maps them to its own
-// conventions (the ringtune CLI: ConfigError, OutputError and ResumeError exit 2, IoError
-// exits 1).
+// conventions (the ringtune CLI: ConfigError, OutputError and ResumeError, DamagedJournalError
+// included, exit 2; IoError exits 1).
 #pragma once
 
 #include <stdexcept>
@@ -42,6 +42,15 @@ class OutputError : public Error {
 class ResumeError : public Error {
  public:
   explicit ResumeError(const std::string& what) : Error(what) {}
+};
+
+/// A journal that ringtune could not have written: a damaged line before its last (a blank
+/// line, cut bytes, bad UTF-8), or a record whose values are out of what an evaluation gives
+/// (a negative or non-finite metric, counts beyond the batch). The message names the journal,
+/// the line and the field; the journal is left as it was.
+class DamagedJournalError : public ResumeError {
+ public:
+  explicit DamagedJournalError(const std::string& what) : ResumeError(what) {}
 };
 
 /// A caller broke a function's documented precondition (e.g. vectors of different sizes, a

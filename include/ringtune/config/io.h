@@ -4,7 +4,10 @@
 // The policy. An output path must be absent or a regular file. ringtune refuses (OutputError,
 // before any work) a path that is a directory, a device, a FIFO, a socket or a symlink (it
 // never writes through a symlink: the link would be replaced and its target left stale), and a
-// path that is an input of the same run (the same file, however it is spelled). Names derived
+// path that is an input of the same run (the same file, however it is spelled), a path named as
+// a journal (REPORT.journal) unless it is the run's journal, a file with more than one hard link
+// (another name would keep or share its content), and a file another process holds locked (a
+// running tune's journal). Names derived
 // from config text go through SafeStem() first, so a config cannot choose where its report goes.
 #pragma once
 
@@ -20,8 +23,18 @@ namespace ringtune {
 /// "config" if nothing is left. So "../../victim.txt\0" gives "_.._victim.txt_".
 std::string SafeStem(const std::string& text);
 
+/// The `what` of CheckOutputPath() for a run's journal: the only output whose name may end in
+/// ".journal".
+inline constexpr const char* kJournalOutput = "journal";
+
+/// Whether `path` is named as a run's journal (it ends in ".journal").
+bool IsJournalName(const std::string& path);
+
 /// Throws OutputError if `path` breaks the policy above; `inputs` are the run's input files
 /// (paths that do not exist are ignored). `what` names the option in messages ("--out").
+/// Besides the kind of file and the inputs, an output is refused if it is named as a journal
+/// (ends in ".journal") unless `what` is kJournalOutput, if it has more than one hard link,
+/// and if another process holds a flock on it (a running tune's journal).
 void CheckOutputPath(const std::string& path, const std::vector<std::string>& inputs = {},
                      const std::string& what = "output");
 

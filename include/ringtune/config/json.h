@@ -1,5 +1,6 @@
 // The one reader of JSON text that every ringtune input goes through: config files and --set
-// values, journal records, `evaluate --stdin` lines and `--gains` JSON.
+// values, journal records, `evaluate --stdin` lines and `--gains` JSON; and the one bounded
+// reader of input files.
 //
 // Rules, the same everywhere: no key repeated in one object, at most 64 levels of nesting,
 // no NUL byte, every number finite and within a double, at most kMaxJsonInputBytes of text.
@@ -17,6 +18,17 @@ namespace ringtune {
 /// The largest JSON text (a config file, one stdin or journal line) ringtune reads: 64 MiB.
 constexpr size_t kMaxJsonInputBytes = size_t{64} << 20;
 
+/// The bytes of the file `path`, read with a bound: the one reader of every file ringtune takes
+/// as input (configs, reports, plot inputs). A directory is refused; a regular file larger than
+/// `max_bytes` is refused from its size before anything is read; a pipe or a device is read up
+/// to the bound and refused past it. ConfigError "PREFIX" + the reason ("No such file or
+/// directory", "Is a directory", "larger than 64 MiB", "read error: ...").
+std::string ReadInputFile(const std::string& path, const std::string& prefix,
+                          size_t max_bytes = kMaxJsonInputBytes);
+/// ReadInputFile() of an open descriptor (read from its current offset; not closed).
+std::string ReadInputDescriptor(int fd, const std::string& prefix,
+                                size_t max_bytes = kMaxJsonInputBytes);
+
 /// Text that is not JSON at all (a syntax error, e.g. a torn journal line).
 class JsonSyntaxError : public ConfigError {
  public:
@@ -31,5 +43,11 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& origin)
 /// At most `max_bytes` of `text`, cut at a UTF-8 character boundary, with "..." when cut: how
 /// a message quotes a value or a key the user wrote.
 std::string Clip(const std::string& text, size_t max_bytes = 80);
+
+/// `text` made safe to show on a terminal: each control character (U+0000 to U+001F, U+007F
+/// and U+0080 to U+009F, which can move the cursor or change a terminal's state) becomes its
+/// JSON escape (\u001b); everything else is kept. Config and scenario names go through it
+/// wherever they are printed.
+std::string Printable(const std::string& text);
 
 }  // namespace ringtune

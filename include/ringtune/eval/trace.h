@@ -28,13 +28,19 @@ class CsvRecorder {
   std::string rows_;
 };
 
-/// Extremes of f1, f2 and u over a run.
+/// Extremes of f1, f2 and u over a run, of their finite values: a run that diverges keeps the
+/// extremes of the samples before its state overflowed. A quantity with no finite sample (a
+/// run that diverged at t = 0, or whose f1 overflows from the start) keeps min = +inf and
+/// max = -inf; Seen() tells, and a report writes such a pair as [0, 0] beside its diverged
+/// flag.
 struct SeriesExtremes {
   double f1_min = kInf, f1_max = -kInf;
   double f2_min = kInf, f2_max = -kInf;
   Vec3 u_min = Vec3::Constant(kInf), u_max = Vec3::Constant(-kInf);
 
   void operator()(const Sample& s);
+  /// Whether some finite value gave this (min, max) pair.
+  static bool Seen(double min, double max) { return min <= max; }
 };
 
 }  // namespace ringtune

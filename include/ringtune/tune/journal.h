@@ -15,12 +15,20 @@
 
 namespace ringtune {
 
+/// The largest journal a resume reads: 4 GiB (a regular file's size is checked before reading).
+constexpr size_t kMaxJournalBytes = size_t{4} << 30;
+
 /// The records of a journal's text (what a resume replays), checked line by line: the header
-/// must equal `header`, a line that is not JSON ends the journal (a torn tail), and a record
-/// of the wrong shape is a ResumeError naming its line. *good_bytes: the length of the intact
-/// prefix. `path` names the journal in messages.
+/// must equal `header` (ResumeError otherwise). Only the last line can be torn by a kill: a
+/// last line without its newline, or a last line that is blank or not JSON, is dropped and
+/// described in *torn (empty if none). A blank or unparseable line before the last, or a
+/// record ringtune could not have written (a missing or unknown key, a value of the wrong
+/// type, a negative or non-finite metric, ids out of order), is a DamagedJournalError naming
+/// the line and the field. *good_bytes: the length of the intact prefix. `path` names the
+/// journal in messages.
 std::vector<Evaluation> ParseJournalText(const std::string& text, const nlohmann::json& header,
-                                         const std::string& path, size_t* good_bytes = nullptr);
+                                         const std::string& path, size_t* good_bytes = nullptr,
+                                         std::string* torn = nullptr);
 
 /// ParseJournalText() of record lines without their header line (an in-memory journal's
 /// text(), or records sent by another rank), checked as if `header` stood first.
@@ -38,8 +46,9 @@ class Journal {
   /// Opens `path` and holds an exclusive lock (flock) on it until destroyed: a second run on
   /// the same journal gets OutputError naming the holder's pid. With resume, loads its records
   /// (checking the header against `header`: ResumeError if it differs) and truncates a torn
-  /// last line. Without, starts a new file with `header`, refusing (OutputError) to clobber an
-  /// existing non-empty journal unless `force`. A symlink or a file that is not regular is
+  /// last line (warning()); a damaged journal is refused (DamagedJournalError) untouched.
+  /// Without, starts a new file with `header`, refusing (OutputError) to clobber an existing
+  /// non-empty journal unless `force`. A symlink or a file that is not regular is
   /// refused (OutputError). IoError if the file cannot be read or written.
   Journal(const std::string& path, const nlohmann::json& header, bool resume, bool force = false);
   /// An in-memory journal named `name`, replaying `replay`: Append() keeps each line in
@@ -55,6 +64,9 @@ class Journal {
   /// Ceres evaluation) residuals. Each was checked when read: a record of the wrong shape is a
   /// ResumeError naming its line, never a crash or a silent value.
   const std::vector<Evaluation>& replay() const { return replay_; }
+  /// On resume, what was dropped from the journal's end (a torn last line), for a warning; ""
+  /// if nothing was.
+  const std::string& warning() const { return warning_; }
   void Append(const nlohmann::json& record);
   /// An in-memory journal's lines (every Append, in order, each ending in '\n').
   const std::string& text() const { return text_; }
@@ -64,6 +76,7 @@ class Journal {
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<Evaluation> replay_;
+  std::string warning_;
 };
 
 }  // namespace ringtune
