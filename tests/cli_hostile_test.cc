@@ -427,7 +427,7 @@ TEST(HostileReaders, DevZeroAndAFifoThatNeverEndsAreReadUpToTheLimitOnly) {
   const std::string fifo = dir + "/fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
   const auto r = RunRingtune("--version >/dev/null; (yes '[1,' >" + fifo + " 2>/dev/null &); " +
-                             std::string(RINGTUNE_BIN) + " pick " + fifo);
+                             "ulimit -v 500000; " + std::string(RINGTUNE_BIN) + " pick " + fifo);
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("report '" + fifo + "': cannot read it: larger than the limit of 64 MiB"),
             std::string::npos)

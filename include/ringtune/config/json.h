@@ -22,7 +22,7 @@ constexpr size_t kMaxJsonInputBytes = size_t{64} << 20;
 /// as input (configs, reports, plot inputs). A directory is refused; a regular file larger than
 /// `max_bytes` is refused from its size before anything is read; a pipe or a device is read up
 /// to the bound and refused past it. ConfigError "PREFIX" + the reason ("No such file or
-/// directory", "Is a directory", "larger than 64 MiB", "read error: ...").
+/// directory", "Is a directory", "larger than the limit of 64 MiB", "read error: ...").
 std::string ReadInputFile(const std::string& path, const std::string& prefix,
                           size_t max_bytes = kMaxJsonInputBytes);
 /// ReadInputFile() of an open descriptor (read from its current offset; not closed).
