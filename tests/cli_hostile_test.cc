@@ -846,6 +846,12 @@ TEST(HostileSimulate, ARunThatDivergesAtTheStartGivesAValidReportAndNoInfinities
     for (const auto& item : doc.at("extremes").items()) {
       for (const auto& x : item.value()) EXPECT_TRUE(x.is_number()) << item.key() << ": " << x;
     }
+    // The batch's evaluation of the same run: finite penalties, a valid report.
+    const std::string eval = dir + "/e.json";
+    const auto e = RunRingtune("evaluate builtin:paper_case2_damped " + set + " --gains mu1=5 --json " + eval);
+    ASSERT_EQ(e.status, 0) << e.err;
+    EXPECT_EQ(e.out.find("inf"), std::string::npos) << e.out;
+    EXPECT_EQ(ringtune_test::ValidateJson(eval), 0) << ReadAll(eval);
   }
 }
 
@@ -881,6 +887,11 @@ TEST(HostileMessages, ControlCharactersOfAConfigNameAreEscapedWhenShown) {
     }
     EXPECT_EQ(r.out.find("\xc2\x9b"), std::string::npos);
   }
+  // The JSON keeps the name as written, and validates.
+  const auto j = RunRingtune("scenarios " + dir + "/c.json --json " + dir + "/s.json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadAll(dir + "/s.json")).at("config"), "a\x1b[2Jb\x07\xc2\x9b");
+  EXPECT_EQ(ringtune_test::ValidateJson(dir + "/s.json"), 0);
 }
 
 TEST(HostileMessages, EveryStdinLineGetsAnAnswerLineBlankOnesToo) {
