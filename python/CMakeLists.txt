@@ -23,11 +23,31 @@ foreach(f IN LISTS RINGTUNE_PYTHON_FILES)
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f} COMMENT "Copying python/${f}")
   list(APPEND copied ${CMAKE_BINARY_DIR}/python/${f})
 endforeach()
+# The report reader the plot script uses (tuner/cli/plot/ringtune_reports.py) as
+# ringtune/_reports.py, and the repository's JSON schemas it validates against.
+set(RINGTUNE_PYTHON_EXTRA ${PROJECT_SOURCE_DIR}/tuner/cli/plot/ringtune_reports.py)
+set(RINGTUNE_PYTHON_EXTRA_AS _reports.py)
+file(GLOB RINGTUNE_SCHEMA_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/*.schema.json)
+add_custom_command(OUTPUT ${RINGTUNE_PYTHON_PACKAGE_DIR}/_reports.py
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${RINGTUNE_PYTHON_EXTRA}
+          ${RINGTUNE_PYTHON_PACKAGE_DIR}/_reports.py
+  DEPENDS ${RINGTUNE_PYTHON_EXTRA} COMMENT "Copying ringtune_reports.py as ringtune/_reports.py")
+list(APPEND copied ${RINGTUNE_PYTHON_PACKAGE_DIR}/_reports.py)
+foreach(f IN LISTS RINGTUNE_SCHEMA_FILES)
+  get_filename_component(name ${f} NAME)
+  add_custom_command(OUTPUT ${RINGTUNE_PYTHON_PACKAGE_DIR}/schemas/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${RINGTUNE_PYTHON_PACKAGE_DIR}/schemas/${name}
+    DEPENDS ${f} COMMENT "Copying schemas/${name}")
+  list(APPEND copied ${RINGTUNE_PYTHON_PACKAGE_DIR}/schemas/${name})
+endforeach()
 add_custom_target(ringtune_python_files ALL DEPENDS ${copied})
 add_dependencies(ringtune_python ringtune_python_files)
 
 install(TARGETS ringtune_python LIBRARY DESTINATION ${RINGTUNE_PYTHON_INSTALL_DIR}/ringtune)
 install(FILES ${RINGTUNE_PYTHON_FILES} DESTINATION ${RINGTUNE_PYTHON_INSTALL_DIR}/ringtune)
+install(FILES ${RINGTUNE_PYTHON_EXTRA} DESTINATION ${RINGTUNE_PYTHON_INSTALL_DIR}/ringtune
+        RENAME ${RINGTUNE_PYTHON_EXTRA_AS})
+install(FILES ${RINGTUNE_SCHEMA_FILES} DESTINATION ${RINGTUNE_PYTHON_INSTALL_DIR}/ringtune/schemas)
 
 if(RINGTUNE_BUILD_TESTS)
   # One ctest test per pytest file (Python.test_NAME), run by the interpreter the module was

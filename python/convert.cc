@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "ringtune/config/json.h"
+#include "tuner/config/config_io.h"
+
 namespace ringtune {
 namespace python {
 
@@ -56,39 +59,214 @@ bool IsNumber(py::handle h) {
 /// A Python number as a double (int, float or NumPy scalar; not bool).
 double NumberOf(py::handle h) { return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(h))); }
 
+/// An int as a message quotes it: its digits (clipped), or its size when it has more digits
+/// than Python converts to text.
+std::string ShowInt(py::handle h) {
+  try {
+    return Clip(py::str(h).cast<std::string>(), 40);
+  } catch (const py::error_already_set&) {
+    const long long bits = py::int_(h.attr("bit_length")()).cast<long long>();
+    return "an int of " + std::to_string(static_cast<long long>(bits * 0.30103) + 1) + " digits";
+  }
+}
+
+/// A number as a message quotes it (repr, clipped).
+std::string ShowValue(py::handle h) {
+  if (py::isinstance<py::int_>(h)) return ShowInt(h);
+  return Clip(py::repr(h).cast<std::string>(), 40);
+}
+
 }  // namespace
 
-nlohmann::json FromPython(py::handle h, const std::string& where) {
-  if (h.is_none()) return nullptr;
-  if (py::isinstance<py::bool_>(h)) return h.cast<bool>();
-  if (py::isinstance<py::int_>(h)) {
-    // An integer too large for 64 bits becomes a double, and its rule names it.
-    try {
-      return h.cast<long long>();
-    } catch (const py::cast_error&) {
-      return NumberOf(h);
+namespace {
+
+/// The rules of the JSON reader every CLI input goes through (ringtune/config/json.h), applied
+/// while a Python value is converted, so that Python refuses what the CLI refuses, with the
+/// same messages: at most kMaxDepth levels of nesting (a value that contains itself is caught
+/// first, as such), at most kMaxJsonInputBytes of JSON text, every str valid Unicode (no lone
+/// surrogate) and every number within a double. The recursion is bounded by kMaxDepth, so no
+/// input can exhaust the C stack.
+class PythonToJson {
+ public:
+  /// The deepest nesting a JSON input may use (the JSON reader's rule).
+  static constexpr size_t kMaxDepth = 64;
+
+  /// `finite`: a NaN or an infinity is refused here (an override's value is JSON text on the
+  /// CLI, which has neither); a config's own values are left to the config's rules, which
+  /// refuse them naming the field.
+  PythonToJson(std::string origin, std::string argument, std::string base, bool finite)
+      : origin_(std::move(origin)), argument_(std::move(argument)), base_(std::move(base)),
+        finite_(finite) {}
+
+  nlohmann::json Convert(py::handle h) {
+    if (h.is_none()) return Count(2), nullptr;
+    if (py::isinstance<py::bool_>(h)) return Count(5), h.cast<bool>();
+    if (py::isinstance<py::int_>(h)) return Count(2), IntOf(h);
+    if (IsNumber(h)) return Count(2), FloatOf(h);
+    if (py::isinstance<py::str>(h)) {
+      std::string s = Utf8Of(h, JsonPath(), origin_);
+      Count(s.size() + 3);
+      return s;
     }
-  }
-  if (IsNumber(h)) return NumberOf(h);
-  if (py::isinstance<py::str>(h)) return h.cast<std::string>();
-  if (py::isinstance<py::dict>(h)) {
-    nlohmann::json out = nlohmann::json::object();
-    for (auto item : py::reinterpret_borrow<py::dict>(h)) {
-      if (!py::isinstance<py::str>(item.first)) {
-        ThrowType(where + ": keys must be str, not " + TypeName(item.first));
+    const bool dict = py::isinstance<py::dict>(h);
+    const bool seq = py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h);
+    if (!dict && !seq) {
+      ThrowType(PyPath() + " must be a dict, list, str, number, bool or None, not " +
+                TypeName(h));
+    }
+    Enter(h);
+    nlohmann::json out = dict ? nlohmann::json::object() : nlohmann::json::array();
+    Count(2);
+    if (dict) {
+      for (auto item : py::reinterpret_borrow<py::dict>(h)) {
+        if (!py::isinstance<py::str>(item.first)) {
+          ThrowType(PyPath() + ": keys must be str, not " + TypeName(item.first));
+        }
+        std::string key = Utf8Of(item.first, JsonPath(), origin_);
+        Count(key.size() + 4);
+        segments_.push_back({false, 0, key});
+        nlohmann::json v = Convert(item.second);
+        segments_.pop_back();
+        out[key] = std::move(v);
       }
-      const std::string key = item.first.cast<std::string>();
-      out[key] = FromPython(item.second, where + "['" + key + "']");
+    } else {
+      size_t i = 0;
+      for (py::handle v : h) {
+        segments_.push_back({true, i++, {}});
+        out.push_back(Convert(v));
+        segments_.pop_back();
+      }
     }
+    open_.pop_back();
     return out;
   }
-  if (py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h)) {
-    nlohmann::json out = nlohmann::json::array();
-    size_t i = 0;
-    for (py::handle v : h) out.push_back(FromPython(v, where + "[" + std::to_string(i++) + "]"));
-    return out;
+
+ private:
+  struct Segment {
+    bool index;
+    size_t i;
+    std::string key;
+  };
+
+  /// The JSON path of the value being converted, as the CLI's messages write it
+  /// ("scenarios.explicit[2].wind").
+  std::string JsonPath() const {
+    std::string p = base_;
+    for (const Segment& s : segments_) {
+      p += s.index ? "[" + std::to_string(s.i) + "]" : (p.empty() ? "" : ".") + s.key;
+    }
+    return p;
   }
-  ThrowType(where + " must be a dict, list, str, number, bool or None, not " + TypeName(h));
+
+  /// The Python expression of the value being converted ("source['sim']['dt']"), for a
+  /// TypeError naming the argument.
+  std::string PyPath() const {
+    std::string p = argument_;
+    for (const Segment& s : segments_) {
+      p += s.index ? "[" + std::to_string(s.i) + "]" : "['" + s.key + "']";
+    }
+    return p;
+  }
+
+  /// "origin: path: " for a message about the structure, as the JSON reader writes it.
+  std::string Where() const {
+    const std::string path = Clip(JsonPath(), 60);
+    return origin_ + ": " + (path.empty() ? "" : path + ": ");
+  }
+
+  /// "path" (or the origin at the root) for a message about one value.
+  std::string ValuePath() const {
+    const std::string path = JsonPath();
+    return path.empty() ? origin_ : Clip(path, 60);
+  }
+
+  void Enter(py::handle h) {
+    for (PyObject* p : open_) {
+      if (p == h.ptr()) {
+        throw ConfigError(Where() + "contains itself (a JSON value is a tree: a dict or list "
+                                    "may not hold a reference to one that encloses it)");
+      }
+    }
+    if (open_.size() >= kMaxDepth) {
+      throw ConfigError(Where() + "nested deeper than " + std::to_string(kMaxDepth) +
+                        " levels");
+    }
+    open_.push_back(h.ptr());
+  }
+
+  /// At least `bytes` more of JSON text: a value that cannot be written in kMaxJsonInputBytes
+  /// is refused as the CLI refuses the text (a list holding one object a million times is
+  /// small in Python and huge as JSON).
+  void Count(size_t bytes) {
+    bytes_ += bytes;
+    if (bytes_ > kMaxJsonInputBytes) {
+      throw ConfigError(origin_ + ": more than the limit of 64 MiB as JSON text (at " +
+                        Clip(JsonPath(), 60) + ")");
+    }
+  }
+
+  nlohmann::json IntOf(py::handle h) {
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(h.ptr(), &overflow);
+    if (overflow == 0) {
+      if (v == -1 && PyErr_Occurred()) throw py::error_already_set();
+      return v;
+    }
+    if (overflow > 0) {
+      const unsigned long long u = PyLong_AsUnsignedLongLong(h.ptr());
+      if (!PyErr_Occurred()) return u;
+      PyErr_Clear();
+    }
+    // As the JSON reader does: an integer beyond 64 bits is a double if it fits in one.
+    const double x = PyLong_AsDouble(h.ptr());
+    if (x == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      throw ConfigError(ValuePath() + ": " + ShowInt(h) +
+                        " must be a finite number (too large for a double)");
+    }
+    return x;
+  }
+
+  double FloatOf(py::handle h) {
+    PyObject* f = PyNumber_Float(h.ptr());
+    if (f == nullptr) {
+      if (!PyErr_ExceptionMatches(PyExc_OverflowError)) throw py::error_already_set();
+      PyErr_Clear();
+      throw ConfigError(ValuePath() + ": " + ShowValue(h) +
+                        " must be a finite number (too large for a double)");
+    }
+    const double x = PyFloat_AsDouble(f);
+    Py_DECREF(f);
+    if (finite_ && !std::isfinite(x)) {
+      throw ConfigError(ValuePath() + ": " + ShowNumber(x) + " must be a finite number");
+    }
+    return x;
+  }
+
+  std::string origin_, argument_, base_;
+  bool finite_;
+  std::vector<Segment> segments_;
+  std::vector<PyObject*> open_;  ///< the dicts and lists enclosing the value, outermost first
+  size_t bytes_ = 0;
+};
+
+}  // namespace
+
+std::string Utf8Of(py::handle h, const std::string& path, const std::string& origin) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(h.ptr(), &size);
+  if (data != nullptr) return std::string(data, static_cast<size_t>(size));
+  if (!PyErr_ExceptionMatches(PyExc_UnicodeError)) throw py::error_already_set();
+  PyErr_Clear();
+  // ascii(): the surrogate shown as \udXXX, so the message itself is valid UTF-8.
+  const std::string shown = py::module_::import("builtins").attr("ascii")(h).cast<std::string>();
+  throw ConfigError((path.empty() ? origin : Clip(path, 60)) + ": " + Clip(shown, 40) +
+                    " is not valid UTF-8 (a str with a lone surrogate cannot be JSON text)");
+}
+
+nlohmann::json FromPython(py::handle h, const std::string& origin, const std::string& argument,
+                          const std::string& base, bool finite) {
+  return PythonToJson(origin, argument, base, finite).Convert(h);
 }
 
 long IntArgument(py::handle h, const char* name, long lo, long hi) {
@@ -127,11 +305,11 @@ Gains GainsOfDict(py::handle h, const Gains& base, const std::string& where) {
     if (!py::isinstance<py::str>(item.first)) {
       ThrowType(where + ": keys must be gain names (str), not " + TypeName(item.first));
     }
-    const std::string key = item.first.cast<std::string>();
+    const std::string key = Utf8Of(item.first, where, where);
     if (item.second.is_none()) {
       obj[key] = nullptr;
     } else if (IsNumber(item.second)) {
-      obj[key] = NumberOf(item.second);
+      obj[key] = FromPython(item.second, where, where + "['" + key + "']", where + "." + key);
     } else {
       ThrowType(where + "['" + key + "'] must be a number, not " + TypeName(item.second));
     }
@@ -242,15 +420,17 @@ std::vector<std::string> OverridesArgument(py::handle h) {
       if (!py::isinstance<py::str>(item.first)) {
         ThrowType("overrides: keys must be config paths (str), not " + TypeName(item.first));
       }
-      const std::string path = item.first.cast<std::string>();
+      const std::string path = Utf8Of(item.first, "overrides", "overrides");
       const py::handle v = item.second;
       std::string text;
       // A str is the text after --set's '=', as on the command line (sturn, 1e-3, [1,2,3]);
-      // any other value is written as JSON (floats shortest round-trip, so bit-exact).
+      // any other value is written as JSON (floats shortest round-trip, so bit-exact), under
+      // the rules --set's JSON text is read with, and named as --set names it.
       if (py::isinstance<py::str>(v)) {
-        text = v.cast<std::string>();
+        text = Utf8Of(v, path, "--set " + Clip(path));
       } else {
-        text = FromPython(v, "overrides['" + path + "']").dump();
+        text = FromPython(v, "--set " + Clip(path), "overrides['" + path + "']", path, true)
+                   .dump();
       }
       out.push_back(path + "=" + text);
     }
@@ -263,7 +443,7 @@ std::vector<std::string> OverridesArgument(py::handle h) {
         ThrowType("overrides[" + std::to_string(i) + "] must be a str 'path=value', not " +
                   TypeName(item));
       }
-      out.push_back(item.cast<std::string>());
+      out.push_back(Utf8Of(item, "overrides[" + std::to_string(i) + "]", "overrides"));
       ++i;
     }
     return out;

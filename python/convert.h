@@ -27,9 +27,19 @@ std::string TypeName(py::handle h);
 /// nlohmann::json writes as null) becomes None.
 py::object ToPython(const nlohmann::json& j);
 
-/// A Python value as JSON, for a config given as a dict. `where` names it in a TypeError
-/// ("source['sim']['dt']").
-nlohmann::json FromPython(py::handle h, const std::string& where);
+/// A Python value as JSON under the JSON reader's rules (ringtune/config/json.h): nesting of at
+/// most 64 levels, no dict or list that contains itself, at most 64 MiB as JSON text, str valid
+/// Unicode, ints within a double. A broken rule is a ConfigError in the JSON reader's words:
+/// `origin` starts a message about the structure ("<dict>: description[0]...: nested deeper
+/// than 64 levels"), `base` is the JSON path of the value's root ("" for a whole config, the
+/// path for an override). A wrong type is a TypeError naming `argument` ("source['sim']['T']").
+/// `finite`: NaN and infinities are refused too (an override's value, JSON text on the CLI).
+nlohmann::json FromPython(py::handle h, const std::string& origin, const std::string& argument,
+                          const std::string& base = "", bool finite = false);
+
+/// A str as UTF-8; a lone surrogate is a ConfigError naming `path` (or `origin` if the path is
+/// empty), the value and the rule.
+std::string Utf8Of(py::handle h, const std::string& path, const std::string& origin);
 
 /// An int argument (not a bool, not a float) in [lo, hi].
 long IntArgument(py::handle h, const char* name, long lo, long hi);

@@ -2,6 +2,9 @@
 // around its simulations, and load_config()'s Config from a path, JSON text or a dict.
 #include "python/py_config.h"
 
+#include <pthread.h>
+
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -9,6 +12,7 @@
 #include <vector>
 
 #include "python/convert.h"
+#include "tuner/config/config_io.h"
 
 namespace ringtune {
 namespace python {
@@ -16,7 +20,7 @@ namespace python {
 size_t PyConfig::ScenarioIndex(py::handle h) const {
   const size_t n = batch_->size();
   if (py::isinstance<py::str>(h)) {
-    const std::string name = h.cast<std::string>();
+    const std::string name = Utf8Of(h, "scenario", "scenario");
     for (size_t i = 0; i < n; ++i) {
       if (batch_->scenarios()[i].name == name) return i;
     }
@@ -25,7 +29,62 @@ size_t PyConfig::ScenarioIndex(py::handle h) const {
   return static_cast<size_t>(IntArgument(h, "scenario", 0, static_cast<long>(n) - 1));
 }
 
+// --- stops and forks -------------------------------------------------------------------------
+
 namespace {
+
+/// Set when this process ran a parallel region on more than one OpenMP thread; its forked
+/// children inherit it. GNU OpenMP's thread pool does not survive fork(): a child whose parent
+/// used it hangs in its first parallel region of more than one thread.
+std::atomic<bool> g_used_threads{false};
+/// Set in a child forked after g_used_threads was set.
+std::atomic<bool> g_forked_after_threads{false};
+
+void RecordFork() {
+  if (g_used_threads.load()) g_forked_after_threads.store(true);
+}
+
+/// Thrown from a simulation's observer (on the calling thread, not through Python) when a
+/// signal handler raised an exception: the GIL-holding caller re-raises it.
+struct Interrupted {};
+
+/// PyErr_CheckSignals() from the thread that called in, with the GIL: true if a signal handler
+/// raised (the exception is then set, to be raised with py::error_already_set).
+bool SignalRaised() {
+  py::gil_scoped_acquire gil;
+  return PyErr_CheckSignals() != 0;
+}
+
+}  // namespace
+
+void InstallForkHandler() { pthread_atfork(nullptr, nullptr, &RecordFork); }
+
+int UsableThreads(int threads) {
+  if (threads <= 1) return threads;
+  if (g_forked_after_threads.load()) {
+    if (PyErr_WarnEx(PyExc_RuntimeWarning,
+                     "ringtune: this process was forked after its parent ran ringtune on "
+                     "several threads; GNU OpenMP cannot start threads in such a child, so this "
+                     "call runs on 1 thread (use the 'spawn' or 'forkserver' start method of "
+                     "multiprocessing for parallel children)",
+                     1) != 0) {
+      throw py::error_already_set();
+    }
+    return 1;
+  }
+  g_used_threads.store(true);
+  return threads;
+}
+
+namespace {
+
+/// The columns of a simulate() series (t, f1, f2, ring_error and 9 vectors of 3).
+constexpr long kSeriesColumns = 4 + 9 * 3;
+/// simulate() refuses a series larger than 1 GiB of arrays (every= thins it).
+constexpr long kMaxSeriesBytes = 1L << 30;
+constexpr long kMaxSeriesRows = kMaxSeriesBytes / (kSeriesColumns * 8);
+/// simulate() checks for a signal (Ctrl-C) every this many steps.
+constexpr long kStepsBetweenChecks = 8192;
 
 /// The simulate command's series, one row every `every` steps and the last step (the CSV's
 /// rule), written into arrays allocated before the run.
@@ -84,18 +143,35 @@ py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handl
 
   const Plant& plant = batch_->plant(index);
   const long steps = plant.sim.Steps();
-  Series series(steps / every + 1 + (steps % every != 0 ? 1 : 0));
+  const long rows = steps / every + 1 + (steps % every != 0 ? 1 : 0);
+  if (rows > kMaxSeriesRows) {
+    const long need = (steps + kMaxSeriesRows - 2) / (kMaxSeriesRows - 1);
+    ThrowValue("simulate: sim.T = " + ShowNumber(plant.sim.T) + " s at sim.dt = " +
+               ShowNumber(plant.sim.dt) + " s is " + std::to_string(steps) + " steps: " +
+               std::to_string(rows) + " rows of " + std::to_string(kSeriesColumns) +
+               " numbers (" + std::to_string((rows * kSeriesColumns * 8) >> 20) +
+               " MiB), more than the limit of " + std::to_string(kMaxSeriesRows) + " rows (" +
+               std::to_string((kMaxSeriesRows * kSeriesColumns * 8) >> 20) +
+               " MiB); pass every=" + std::to_string(std::max(need, every + 1)) +
+               " or more to keep one row every that many steps");
+  }
+  Series series(rows);
   MetricsAccumulator metrics(
       MakeMetricSettings(plant, SettleTolerance(config_, plant.ring.radius)), plant.ring);
   SeriesExtremes extremes;
   SimStatus status;
-  {
+  try {
     py::gil_scoped_release release;
     status = ringtune::Simulate(plant, gains, [&](const Sample& s) {
       metrics(s);
       extremes(s);
       if (s.k % every == 0 || s.k == steps) series.Record(s);
+      if (s.k % kStepsBetweenChecks == kStepsBetweenChecks - 1 && SignalRaised()) {
+        throw Interrupted();
+      }
     });
+  } catch (const Interrupted&) {
+    throw py::error_already_set();
   }
   const Metrics m = metrics.Finish(status);
   const nlohmann::json report = SimulateReportJson(config_, status, m, extremes);
@@ -122,11 +198,23 @@ py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handl
 
 py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const {
   const GainsList gl = GainsArgument(gains_arg, config_.gains, false);
-  const int threads = ThreadsArgument(threads_arg);
+  const int threads = UsableThreads(ThreadsArgument(threads_arg));
+  // In chunks of a few vectors per thread, with a check for a signal (Ctrl-C) between them:
+  // each vector's result does not depend on the chunking.
   std::vector<Evaluation> results;
-  {
-    py::gil_scoped_release release;
-    results = EvaluateEach(*batch_, config_.aggregation, gl.list, threads);
+  results.reserve(gl.list.size());
+  const size_t chunk = static_cast<size_t>(threads) * 4;
+  for (size_t first = 0; first < gl.list.size(); first += chunk) {
+    const size_t last = std::min(gl.list.size(), first + chunk);
+    const std::vector<Gains> part(gl.list.begin() + static_cast<long>(first),
+                                  gl.list.begin() + static_cast<long>(last));
+    std::vector<Evaluation> done;
+    {
+      py::gil_scoped_release release;
+      done = EvaluateEach(*batch_, config_.aggregation, part, threads);
+    }
+    for (Evaluation& e : done) results.push_back(std::move(e));
+    if (last < gl.list.size() && PyErr_CheckSignals() != 0) throw py::error_already_set();
   }
   const py::ssize_t n = static_cast<py::ssize_t>(results.size());
   const py::ssize_t s = static_cast<py::ssize_t>(batch_->size());
@@ -216,7 +304,7 @@ py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads
   if (!budget.is_none()) config.tuner.budget = IntArgument(budget, "budget", 1, 1000000000L);
   if (!seed.is_none()) config.tuner.seed = IntArgument(seed, "seed", 0, 9007199254740992L);
   if (!budget.is_none() || !seed.is_none()) Resolve(&config);
-  const int threads = ThreadsArgument(threads_arg);
+  const int threads = UsableThreads(ThreadsArgument(threads_arg));
   if (!progress.is_none() && !PyCallable_Check(progress.ptr())) {
     ThrowType("progress must be callable or None, not " + TypeName(progress));
   }
@@ -259,14 +347,15 @@ PyConfig LoadConfigArgument(py::handle source, py::handle overrides_arg) {
   const std::vector<std::string> overrides = OverridesArgument(overrides_arg);
   py::module_ os = py::module_::import("os");
   if (py::isinstance<py::dict>(source)) {
-    nlohmann::json doc = FromPython(source, "source");
+    nlohmann::json doc = FromPython(source, "<dict>", "source");
     for (const std::string& o : overrides) ApplyOverride(o, &doc);
     return PyConfig(ConfigFromJson(doc, "<dict>"));
   }
   if (py::isinstance<py::str>(source) || py::isinstance(source, os.attr("PathLike"))) {
     const bool is_str = py::isinstance<py::str>(source);
-    const std::string text = is_str ? source.cast<std::string>()
-                                    : py::str(os.attr("fspath")(source)).cast<std::string>();
+    const py::object name = is_str ? py::reinterpret_borrow<py::object>(source)
+                                   : py::object(py::str(os.attr("fspath")(source)));
+    const std::string text = Utf8Of(name, "source", "source");
     const size_t first = text.find_first_not_of(" \t\r\n");
     if (is_str && first != std::string::npos && text[first] == '{') {
       return PyConfig(ParseConfig(text, "<json text>", overrides));

@@ -32,6 +32,14 @@ class PyConfig {
   std::shared_ptr<const Batch> batch_;
 };
 
+/// Registers the pthread_atfork handler that records a fork after this process used several
+/// threads (called once, at import).
+void InstallForkHandler();
+
+/// `threads`, or 1 with a RuntimeWarning in a child forked after its parent ran several
+/// threads (GNU OpenMP cannot start threads there). Records that several threads are used.
+int UsableThreads(int threads);
+
 PyConfig LoadConfigArgument(py::handle source, py::handle overrides_arg);
 
 }  // namespace python

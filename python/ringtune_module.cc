@@ -21,7 +21,8 @@
 PYBIND11_MODULE(_ringtune, m) {
   using ringtune::python::PyConfig;
   m.doc() = "ringtune's C++ library in Python (see the ringtune package)";
-  ringtune::QuietCeresLogging();  // the module is glog's host in Python: no log lines
+  ringtune::QuietCeresLogging();
+  ringtune::python::InstallForkHandler();  // the module is glog's host in Python: no log lines
 
   // ringtune.Error and its subclasses, each also a standard exception of its kind.
   static py::exception<ringtune::Error> error(m, "Error", PyExc_Exception);

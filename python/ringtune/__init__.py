@@ -37,150 +37,138 @@ __all__ = [
     "ResumeError", "builtin_configs", "default_threads", "load_config", "read_report",
 ]
 
+from . import _reports
+
 _PARETO = "ringtune.pareto/1"
 _COMPARE = "ringtune.compare/1"
+_INT64_MAX = (1 << 63) - 1
+_SCHEMAS = None
 
 
-def _gains_row(gains, where):
-    """A report's gains object as the six numbers of GAIN_NAMES (vref_max None: inf)."""
-    if not isinstance(gains, dict):
-        raise ValueError("%s: %r must be an object of gains" % (where, gains))
-    row = []
-    for name in GAIN_NAMES:
-        if name not in gains:
-            raise ValueError("%s: missing %s" % (where, name))
-        v = gains[name]
-        if v is None and name == "vref_max":
-            v = float("inf")
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ValueError("%s.%s: %r must be a number" % (where, name, v))
-        row.append(float(v))
-    return row
+def _schemas():
+    global _SCHEMAS
+    if _SCHEMAS is None:
+        here = _os.path.dirname(_os.path.abspath(__file__))
+        _SCHEMAS = _reports.Schemas(_reports.find_schemas(
+            _os.environ.get("RINGTUNE_SCHEMA_DIR"), _os.path.join(here, "schemas")))
+    return _SCHEMAS
 
 
-def _objective_row(values, names, where):
-    if not isinstance(values, dict):
-        raise ValueError("%s: %r must be an object of objectives" % (where, values))
-    row = []
-    for name in names:
-        v = values.get(name)
-        if v is None:
-            row.append(float("nan"))  # written as null when it was not finite
-        elif isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ValueError("%s.%s: %r must be a number or null" % (where, name, v))
-        else:
-            row.append(float(v))
-    return row
+def _gains_row(gains):
+    """A report's gains object (schema-checked) as the six numbers of GAIN_NAMES."""
+    return [float("inf") if gains.get(n) is None else float(gains[n]) for n in GAIN_NAMES]
 
 
-def _front(section, names, where):
+def _objective_row(values, names):
+    return [float("nan") if values.get(n) is None else float(values[n]) for n in names]
+
+
+def _int64(value, origin, where):
+    if not 0 <= value <= _INT64_MAX:
+        raise ConfigError("%s: %s: %d must be in [0, %d]" % (origin, where, value, _INT64_MAX))
+    return value
+
+
+def _front(section, names, origin, where):
     """One family's front: 'pareto', 'knee', 'baseline' and 'hypervolume' of a report."""
-    points = section.get("pareto")
-    if not isinstance(points, list):
-        raise ValueError("%s.pareto: must be an array" % where)
-    m = len(names)
+    points = section["pareto"]
     n = len(points)
-    gains = _np.empty((n, len(GAIN_NAMES)))
-    objectives = _np.empty((n, m))
-    normalized = _np.empty((n, m))
-    ids = _np.empty(n, dtype=_np.int64)
-    settled = _np.empty(n, dtype=_np.int64)
-    feasible = _np.empty(n, dtype=bool)
-    dominates = _np.empty(n, dtype=bool)
-    violation = _np.empty(n)
-    flags = []
-    for i, p in enumerate(points):
-        w = "%s.pareto[%d]" % (where, i)
-        if not isinstance(p, dict):
-            raise ValueError("%s: must be an object" % w)
-        try:
-            gains[i] = _gains_row(p["gains"], w + ".gains")
-            objectives[i] = _objective_row(p["objectives"], names, w + ".objectives")
-            normalized[i] = _objective_row(p["normalized"], names, w + ".normalized")
-            ids[i] = p["id"]
-            settled[i] = p["settled"]
-            feasible[i] = p["feasible"]
-            dominates[i] = p["dominates_baseline"]
-            violation[i] = p["violation"]
-            flags.append(list(p["flags"]))
-        except KeyError as e:
-            raise ValueError("%s: missing %s" % (w, e.args[0])) from None
-    knee = section.get("knee")
-    if knee is not None and not (isinstance(knee, dict) and isinstance(knee.get("index"), int)
-                                 and 0 <= knee["index"] < n):
-        raise ValueError("%s.knee: must be null or an object whose index is a row of pareto"
-                         % where)
-    baseline = section.get("baseline")
-    if not isinstance(baseline, dict) or "gains" not in baseline or "objectives" not in baseline:
-        raise ValueError("%s.baseline: must be an object with gains and objectives" % where)
-    hv = section.get("hypervolume")
-    return {
+    out = {
         "objective_names": list(names),
         "gain_names": list(GAIN_NAMES),
-        "gains": gains,
-        "objectives": objectives,
-        "normalized": normalized,
-        "id": ids,
-        "settled": settled,
-        "feasible": feasible,
-        "dominates_baseline": dominates,
-        "violation": violation,
-        "flags": flags,
-        "knee": None if knee is None else int(knee["index"]),
-        "baseline": {
-            "gains": _np.array(_gains_row(baseline["gains"], where + ".baseline.gains")),
-            "objectives": _np.array(
-                _objective_row(baseline["objectives"], names, where + ".baseline.objectives")),
-            "settled": baseline.get("settled"),
-        },
-        "hypervolume": None if not isinstance(hv, dict) else hv.get("value"),
+        "gains": _np.array([_gains_row(p["gains"]) for p in points], dtype=float)
+        .reshape(n, len(GAIN_NAMES)),
+        "objectives": _np.array([_objective_row(p["objectives"], names) for p in points],
+                                dtype=float).reshape(n, len(names)),
+        "normalized": _np.array([_objective_row(p["normalized"], names) for p in points],
+                                dtype=float).reshape(n, len(names)),
+        "id": _np.array([_int64(p["id"], origin, "%spareto[%d].id" % (where, i))
+                         for i, p in enumerate(points)], dtype=_np.int64),
+        "settled": _np.array([_int64(p["settled"], origin, "%spareto[%d].settled" % (where, i))
+                              for i, p in enumerate(points)], dtype=_np.int64),
+        "feasible": _np.array([p["feasible"] for p in points], dtype=bool),
+        "dominates_baseline": _np.array([p["dominates_baseline"] for p in points], dtype=bool),
+        "violation": _np.array([float(p["violation"]) for p in points], dtype=float),
+        "flags": [list(p["flags"]) for p in points],
     }
+    knee = section.get("knee")
+    if knee is not None and "index" in knee and not 0 <= knee["index"] < n:
+        raise ConfigError("%s: %sknee.index: %d must be in [0, %d] (a row of pareto)"
+                          % (origin, where, knee["index"], n - 1))
+    out["knee"] = None if knee is None or "index" not in knee else int(knee["index"])
+    baseline = section["baseline"]
+    out["baseline"] = {
+        "gains": _np.array(_gains_row(baseline.get("gains") or {}), dtype=float),
+        "objectives": _np.array(_objective_row(baseline.get("objectives") or {}, names),
+                                dtype=float),
+        "settled": baseline.get("settled"),
+    }
+    hv = section.get("hypervolume")
+    out["hypervolume"] = None if not isinstance(hv, dict) else hv.get("value")
+    return out
 
 
 def read_report(report):
-    """The front of a tune or sanity report ("ringtune.pareto/1") as NumPy arrays.
+    """The front of a tune, sanity or compare report as NumPy arrays.
 
-    `report` is a path (str or os.PathLike) to a report written by `ringtune tune` or
-    `ringtune sanity`, or the dict Config.tune() returns. Returns a dict: objective_names,
-    gain_names, gains (P x 6: mu1, mu2, k, k2, k3, vref_max; inf for no cap), objectives
-    (P x m, the reported values), normalized (P x m), id, settled, feasible,
-    dominates_baseline, violation, flags, knee (an index into the rows, or None), baseline
-    (gains, objectives, settled), hypervolume, partial, and report (the whole parsed report).
+    Parameters
+    ----------
+    report : str, os.PathLike or dict
+        A path to a report written by ``ringtune tune``, ``ringtune sanity --out`` or
+        ``ringtune compare`` (schema "ringtune.pareto/1" or "ringtune.compare/1"), or the dict
+        ``Config.tune()`` returns.
 
-    A comparison report ("ringtune.compare/1") gives {"families": {name: front}, "report": ...}
-    with one such front per family. A file that is not one of these raises ValueError naming
-    what is wrong.
+    Returns
+    -------
+    dict
+        For a Pareto report: objective_names, gain_names, gains (P x 6: mu1, mu2, k, k2, k3,
+        vref_max; inf for no cap), objectives (P x m, the reported values), normalized
+        (P x m), id and settled (int64 arrays), feasible and dominates_baseline (bool arrays),
+        violation, flags (lists of str), knee (an index into the rows, or None), baseline
+        (gains, objectives, settled), hypervolume, partial, and report (the whole parsed
+        report). For a comparison report: {"families": {name: front}, "report": ...}.
+
+    Raises
+    ------
+    ringtune.ConfigError
+        (a ValueError) if the report is not what ringtune writes, with a one-line message
+        naming the file, the field (its JSON path), the value and the rule: a file larger than
+        64 MiB (read in bounded chunks, so /dev/zero is refused), text that is not JSON, a key
+        repeated in one object, NaN or Infinity, nesting deeper than 64 levels, a field that
+        breaks the repository's schema (schemas/pareto.schema.json, compare.schema.json), or
+        a point that lacks one of the report's objectives.
+    OSError
+        if the file cannot be read.
+    TypeError
+        if `report` is neither a path nor a dict.
+
+    Example
+    -------
+    >>> front = ringtune.read_report("results/paper_tune.json")   # doctest: +SKIP
+    >>> front["objectives"][front["knee"]]                        # doctest: +SKIP
     """
     if isinstance(report, dict):
         doc = report
-        where = "report"
-    elif isinstance(report, (str, _os.PathLike)):
-        where = _os.fspath(report)
-        with open(where, "rb") as f:
-            text = f.read()
+        origin = "report"
+    elif isinstance(report, (str, bytes, _os.PathLike)):
+        origin = _os.fsdecode(report)
         try:
-            doc = _json.loads(text)
-        except ValueError as e:
-            raise ValueError("%s: not valid JSON: %s" % (where, e)) from None
+            doc = _reports.parse(_reports.read_text(origin), origin)
+        except _reports.ReportError as e:
+            raise ConfigError(str(e)) from None
     else:
         raise TypeError("report must be a path or a report dict, not %s" % type(report).__name__)
-    if not isinstance(doc, dict):
-        raise ValueError("%s: must be a JSON object (a ringtune report)" % where)
-    schema = doc.get("schema")
-    if schema not in (_PARETO, _COMPARE):
-        raise ValueError("%s: schema %r is not %r or %r" % (where, schema, _PARETO, _COMPARE))
-    names = doc.get("objectives")
-    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
-        raise ValueError("%s.objectives: must be an array of names" % where)
+    try:
+        schema = _schemas().check(doc, origin, kinds=[_PARETO, _COMPARE])
+    except _reports.ReportError as e:
+        raise ConfigError(str(e)) from None
+    names = doc["objectives"]
     if schema == _PARETO:
-        out = _front(doc, names, where)
+        out = _front(doc, names, origin, "")
         out["partial"] = bool(doc.get("partial", False))
         out["report"] = doc
         return out
-    families = doc.get("families")
-    if not isinstance(families, list) or not all(isinstance(f, dict) for f in families):
-        raise ValueError("%s.families: must be an array of objects" % where)
     out = {}
-    for i, fam in enumerate(families):
-        out[fam.get("name", str(i))] = _front(fam, names, "%s.families[%d]" % (where, i))
+    for i, fam in enumerate(doc["families"]):
+        out[fam.get("name", str(i))] = _front(fam, names, origin, "families[%d]." % i)
     return {"families": out, "report": doc}

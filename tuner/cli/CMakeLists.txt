@@ -15,3 +15,7 @@ target_link_libraries(ringtune PRIVATE ringtune_cli)
 target_compile_options(ringtune PRIVATE ${RINGTUNE_WARNINGS})
 install(TARGETS ringtune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS plot/ringtune_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ringtune)
+# The plot script's report reader and the schemas it validates its inputs against.
+install(FILES plot/ringtune_reports.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ringtune)
+file(GLOB RINGTUNE_PLOT_SCHEMAS ${PROJECT_SOURCE_DIR}/schemas/*.schema.json)
+install(FILES ${RINGTUNE_PLOT_SCHEMAS} DESTINATION ${CMAKE_INSTALL_DATADIR}/ringtune/schemas)

@@ -9,6 +9,7 @@
 // if set, else `python3` on PATH, then /usr/bin/python3. An interpreter whose matplotlib cannot
 // be imported (the script exits 3) is skipped for the next one.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -17,6 +18,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -283,6 +285,60 @@ std::string FindScript() {
       kScriptName, tried));
 }
 
+// --- signals while the script runs ------------------------------------------------------------
+//
+// SIGINT, SIGTERM and SIGHUP sent to ringtune while the script runs are forwarded to the script,
+// ringtune waits for it to end, and then ends by the same signal (status 128 + signal): no
+// script outlives the ringtune that started it.
+
+constexpr int kForwarded[3] = {SIGINT, SIGTERM, SIGHUP};
+volatile sig_atomic_t g_child = 0;   ///< the running script's pid, 0 when none
+volatile sig_atomic_t g_signal = 0;  ///< the first forwarded signal received, 0 when none
+
+extern "C" void ForwardSignal(int sig) {
+  if (g_signal == 0) g_signal = sig;
+  const pid_t child = static_cast<pid_t>(g_child);
+  if (child > 0) ::kill(child, sig);
+}
+
+/// Installs ForwardSignal for the forwarded signals while alive; the previous actions after.
+class ForwardSignals {
+ public:
+  ForwardSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = ForwardSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &sa, &previous_[i]);
+  }
+  ~ForwardSignals() {
+    for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &previous_[i], nullptr);
+  }
+  ForwardSignals(const ForwardSignals&) = delete;
+  ForwardSignals& operator=(const ForwardSignals&) = delete;
+
+ private:
+  struct sigaction previous_[3];
+};
+
+/// After the script ended: if a forwarded signal arrived, ends ringtune by it (the default
+/// action, restored), as it would have ended without the script.
+void EndBySignalIfReceived() {
+  const int sig = g_signal;
+  if (sig == 0) return;
+  std::fflush(stdout);
+  std::fflush(stderr);
+  struct sigaction sa {};
+  sa.sa_handler = SIG_DFL;
+  sigemptyset(&sa.sa_mask);
+  sigaction(sig, &sa, nullptr);
+  ::raise(sig);
+  std::_Exit(128 + sig);  // the signal is ignored by the caller's setup: the conventional status
+}
+
+/// Lines of the script's stderr that start with this are progress: shown at once, not kept.
+constexpr const char* kProgressPrefix = "progress: ";
+
 struct ChildResult {
   int spawn_error = 0;  ///< errno of a failed spawn (the interpreter was not found), else 0
   int status = -1;      ///< exit status, or 128 + signal
@@ -305,28 +361,68 @@ ChildResult Run(const std::vector<std::string>& argv) {
   std::fflush(stdout);
   std::fflush(stderr);
   pid_t pid = -1;
-  const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(fds[1]);
-  if (rc != 0) {
-    ::close(fds[0]);
-    r.spawn_error = rc;
-    return r;
-  }
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      r.err.append(buf, static_cast<size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
-      break;
-    }
-  }
-  ::close(fds[0]);
+  int rc = 0;
   int st = 0;
-  while (::waitpid(pid, &st, 0) < 0) {
-    if (errno != EINTR) throw IoError(fmt::format("plot: waitpid: {}", std::strerror(errno)));
+  {
+    // The forwarded signals are blocked from before the spawn until the pid is recorded, so
+    // that none arrives while the script runs with no one to forward it.
+    sigset_t block, old;
+    sigemptyset(&block);
+    for (int sig : kForwarded) sigaddset(&block, sig);
+    ForwardSignals forward;
+    pthread_sigmask(SIG_BLOCK, &block, &old);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setsigmask(&attr, &old);  // the script starts with the caller's mask
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+    rc = ::posix_spawnp(&pid, args[0], &actions, &attr, args.data(), environ);
+    posix_spawnattr_destroy(&attr);
+    if (rc == 0) {
+      g_child = pid;
+      if (g_signal != 0) ::kill(pid, g_signal);
+    }
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(fds[1]);
+    if (rc != 0) {
+      ::close(fds[0]);
+      r.spawn_error = rc;
+      EndBySignalIfReceived();
+      return r;
+    }
+    char buf[4096];
+    std::string pending;  // the part of the current line not yet classified
+    auto take = [&](bool flush) {
+      for (size_t eol; (eol = pending.find('\n')) != std::string::npos || (flush && !pending.empty());) {
+        const size_t end = eol == std::string::npos ? pending.size() : eol + 1;
+        const std::string line = pending.substr(0, end);
+        pending.erase(0, end);
+        if (line.rfind(kProgressPrefix, 0) == 0) {
+          std::fputs(("ringtune: plot: " + line.substr(std::strlen(kProgressPrefix))).c_str(),
+                     stderr);
+          std::fflush(stderr);
+        } else {
+          r.err += line;
+        }
+      }
+    };
+    for (;;) {
+      const ssize_t n = ::read(fds[0], buf, sizeof buf);
+      if (n > 0) {
+        pending.append(buf, static_cast<size_t>(n));
+        take(false);
+      } else if (n == 0 || errno != EINTR) {
+        break;
+      }
+    }
+    take(true);
+    ::close(fds[0]);
+    while (::waitpid(pid, &st, 0) < 0) {
+      if (errno != EINTR) throw IoError(fmt::format("plot: waitpid: {}", std::strerror(errno)));
+    }
+    g_child = 0;
   }
+  EndBySignalIfReceived();
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
   // An exec failure reported by the child itself (older posix_spawn implementations).
   if (r.status == 127 && r.err.empty()) r.spawn_error = ENOENT;
