@@ -56,9 +56,6 @@ bool IsNumber(py::handle h) {
   return py::isinstance(h, np.attr("number")) && !py::isinstance(h, np.attr("bool_"));
 }
 
-/// A Python number as a double (int, float or NumPy scalar; not bool).
-double NumberOf(py::handle h) { return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(h))); }
-
 /// An int as a message quotes it: its digits (clipped), or its size when it has more digits
 /// than Python converts to text.
 std::string ShowInt(py::handle h) {

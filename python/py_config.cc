@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -80,8 +81,9 @@ namespace {
 
 /// The columns of a simulate() series (t, f1, f2, ring_error and 9 vectors of 3).
 constexpr long kSeriesColumns = 4 + 9 * 3;
-/// simulate() refuses a series larger than 1 GiB of arrays (every= thins it).
-constexpr long kMaxSeriesBytes = 1L << 30;
+/// simulate() refuses a series larger than 256 MiB of arrays before it allocates them
+/// (every= thins it): about 1.08 million rows.
+constexpr long kMaxSeriesBytes = 256L << 20;
 constexpr long kMaxSeriesRows = kMaxSeriesBytes / (kSeriesColumns * 8);
 /// simulate() checks for a signal (Ctrl-C) every this many steps.
 constexpr long kStepsBetweenChecks = 8192;
@@ -127,6 +129,17 @@ struct Series {
   }
 };
 
+/// Raises the pending Python exception (set by PyErr_CheckSignals), with `partial` as its
+/// attribute "partial" when it is a KeyboardInterrupt: the results computed before the stop.
+[[noreturn]] void RaiseWithPartial(const std::function<py::object()>& partial) {
+  py::error_already_set e;
+  if (e.matches(PyExc_KeyboardInterrupt)) {
+    py::object value = e.value();
+    if (value && !value.is_none()) py::setattr(value, "partial", partial());
+  }
+  throw e;
+}
+
 py::object Head(const py::array& a, long n) {
   return a[py::slice(0, static_cast<py::ssize_t>(n), 1)];
 }
@@ -151,8 +164,7 @@ py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handl
                std::to_string(rows) + " rows of " + std::to_string(kSeriesColumns) +
                " numbers (" + std::to_string((rows * kSeriesColumns * 8) >> 20) +
                " MiB), more than the limit of " + std::to_string(kMaxSeriesRows) + " rows (" +
-               std::to_string((kMaxSeriesRows * kSeriesColumns * 8) >> 20) +
-               " MiB); pass every=" + std::to_string(std::max(need, every + 1)) +
+               std::to_string(kMaxSeriesBytes >> 20) + " MiB); pass every=" + std::to_string(std::max(need, every + 1)) +
                " or more to keep one row every that many steps");
   }
   Series series(rows);
@@ -160,6 +172,20 @@ py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handl
       MakeMetricSettings(plant, SettleTolerance(config_, plant.ring.radius)), plant.ring);
   SeriesExtremes extremes;
   SimStatus status;
+  static const char* kVectorNames[Series::kVectors] = {"pl",   "pf", "vf", "q", "vref",
+                                                       "s",    "xi", "ud", "u"};
+  // The rows written so far, named as the CSV's columns.
+  auto series_dict = [&]() {
+    const long n = series.written;
+    py::dict out;
+    out["t"] = Head(series.t, n);
+    for (int i = 0; i < 4; ++i) out[kVectorNames[i]] = Head(series.vec[i], n);
+    out["f1"] = Head(series.f1, n);
+    out["f2"] = Head(series.f2, n);
+    out["ring_error"] = Head(series.ring_error, n);
+    for (int i = 4; i < Series::kVectors; ++i) out[kVectorNames[i]] = Head(series.vec[i], n);
+    return out;
+  };
   try {
     py::gil_scoped_release release;
     status = ringtune::Simulate(plant, gains, [&](const Sample& s) {
@@ -171,21 +197,19 @@ py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handl
       }
     });
   } catch (const Interrupted&) {
-    throw py::error_already_set();
+    // A KeyboardInterrupt carries the rows simulated before it as .partial (no metrics: the
+    // run did not end).
+    RaiseWithPartial([&]() -> py::object {
+      py::dict partial = series_dict();
+      partial["scenario"] = py::str(batch_->scenarios()[index].name);
+      partial["gains"] = ToPython(GainsJson(gains));
+      return partial;
+    });
   }
   const Metrics m = metrics.Finish(status);
   const nlohmann::json report = SimulateReportJson(config_, status, m, extremes);
 
-  static const char* kVectorNames[Series::kVectors] = {"pl",   "pf", "vf", "q", "vref",
-                                                       "s",    "xi", "ud", "u"};
-  const long n = series.written;
-  py::dict out;
-  out["t"] = Head(series.t, n);
-  for (int i = 0; i < 4; ++i) out[kVectorNames[i]] = Head(series.vec[i], n);
-  out["f1"] = Head(series.f1, n);
-  out["f2"] = Head(series.f2, n);
-  out["ring_error"] = Head(series.ring_error, n);
-  for (int i = 4; i < Series::kVectors; ++i) out[kVectorNames[i]] = Head(series.vec[i], n);
+  py::dict out = series_dict();
   out["metrics"] = ToPython(report["metrics"]);
   out["extremes"] = ToPython(report["extremes"]);
   out["settled"] = py::bool_(m.settled);
@@ -196,32 +220,18 @@ py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handl
   return out;
 }
 
-py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const {
-  const GainsList gl = GainsArgument(gains_arg, config_.gains, false);
-  const int threads = UsableThreads(ThreadsArgument(threads_arg));
-  // In chunks of a few vectors per thread, with a check for a signal (Ctrl-C) between them:
-  // each vector's result does not depend on the chunking.
-  std::vector<Evaluation> results;
-  results.reserve(gl.list.size());
-  const size_t chunk = static_cast<size_t>(threads) * 4;
-  for (size_t first = 0; first < gl.list.size(); first += chunk) {
-    const size_t last = std::min(gl.list.size(), first + chunk);
-    const std::vector<Gains> part(gl.list.begin() + static_cast<long>(first),
-                                  gl.list.begin() + static_cast<long>(last));
-    std::vector<Evaluation> done;
-    {
-      py::gil_scoped_release release;
-      done = EvaluateEach(*batch_, config_.aggregation, part, threads);
-    }
-    for (Evaluation& e : done) results.push_back(std::move(e));
-    if (last < gl.list.size() && PyErr_CheckSignals() != 0) throw py::error_already_set();
-  }
+namespace {
+
+/// evaluate()'s dict for `results` (of gains `list`, in order); `single`: one gains vector,
+/// whose arrays drop the leading axis.
+py::dict EvaluateDict(const Batch& batch, bool single, const std::vector<Gains>& list,
+                      const std::vector<Evaluation>& results, int threads) {
   const py::ssize_t n = static_cast<py::ssize_t>(results.size());
-  const py::ssize_t s = static_cast<py::ssize_t>(batch_->size());
+  const py::ssize_t s = static_cast<py::ssize_t>(batch.size());
   // Arrays of shape (n,) and (n, S); a single gains vector drops the leading axis.
   auto shaped = [&](std::vector<py::ssize_t> tail) {
     std::vector<py::ssize_t> shape;
-    if (!gl.single) shape.push_back(n);
+    if (!single) shape.push_back(n);
     shape.insert(shape.end(), tail.begin(), tail.end());
     return shape;
   };
@@ -235,7 +245,7 @@ py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const 
       ad[i] = results[i].aggregate[m];
       for (py::ssize_t j = 0; j < s; ++j) pd[i * s + j] = MetricAt(results[i].per_scenario[j], m);
     }
-    aggregate[py::str(MetricNames()[m])] = gl.single ? py::object(py::float_(ad[0])) : a;
+    aggregate[py::str(MetricNames()[m])] = single ? py::object(py::float_(ad[0])) : a;
     per_scenario[py::str(MetricNames()[m])] = p;
   }
   py::array_t<bool> settled_s(shaped({s})), diverged_s(shaped({s}));
@@ -255,16 +265,16 @@ py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const 
   per_scenario["diverged"] = diverged_s;
   per_scenario["t_end"] = t_end;
   py::list names;
-  for (const ScenarioSpec& spec : batch_->scenarios()) names.append(py::str(spec.name));
+  for (const ScenarioSpec& spec : batch.scenarios()) names.append(py::str(spec.name));
 
   py::dict out;
-  if (gl.single) {
-    out["gains"] = ToPython(GainsJson(gl.list[0]));
+  if (single) {
+    out["gains"] = ToPython(GainsJson(list[0]));
     out["aggregate"] = aggregate;
     out["settled"] = py::int_(results[0].settled);
     out["diverged"] = py::int_(results[0].diverged);
   } else {
-    out["gains"] = GainsArray(gl.list);
+    out["gains"] = GainsArray(list);
     out["aggregate"] = aggregate;
     out["settled"] = settled;
     out["diverged"] = diverged;
@@ -273,6 +283,38 @@ py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const 
   out["scenarios"] = names;
   out["threads"] = py::int_(threads);
   return out;
+}
+
+}  // namespace
+
+py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const {
+  const GainsList gl = GainsArgument(gains_arg, config_.gains, false);
+  const int threads = UsableThreads(ThreadsArgument(threads_arg));
+  // In chunks of a few vectors per thread, with a check for a signal (Ctrl-C) between them,
+  // made with the GIL: each vector's result does not depend on the chunking. A
+  // KeyboardInterrupt carries the results of the vectors done before it as .partial.
+  std::vector<Evaluation> results;
+  results.reserve(gl.list.size());
+  const size_t chunk = static_cast<size_t>(threads) * 4;
+  for (size_t first = 0; first < gl.list.size(); first += chunk) {
+    const size_t last = std::min(gl.list.size(), first + chunk);
+    const std::vector<Gains> part(gl.list.begin() + static_cast<long>(first),
+                                  gl.list.begin() + static_cast<long>(last));
+    std::vector<Evaluation> done;
+    {
+      py::gil_scoped_release release;
+      done = EvaluateEach(*batch_, config_.aggregation, part, threads);
+    }
+    for (Evaluation& e : done) results.push_back(std::move(e));
+    if (last < gl.list.size() && PyErr_CheckSignals() != 0) {
+      RaiseWithPartial([&]() -> py::object {
+        const std::vector<Gains> evaluated(gl.list.begin(),
+                                           gl.list.begin() + static_cast<long>(last));
+        return EvaluateDict(*batch_, false, evaluated, results, threads);
+      });
+    }
+  }
+  return EvaluateDict(*batch_, gl.single, gl.list, results, threads);
 }
 
 namespace {

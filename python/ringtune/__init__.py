@@ -7,11 +7,17 @@
     report = ringtune.load_config("builtin:ci_sanity").tune(budget=60)      # the report dict
     front = ringtune.read_report(report)     # the front as arrays
 
-The numbers are the C++ library's (the same calls as the ringtune CLI); see the README's
-"Using ringtune from Python".
+The numbers are the C++ library's (the same calls as the ringtune CLI); docs/python.md is the
+manual. help() on each name below is its reference.
+
+Functions: load_config, read_report, builtin_configs, default_threads.
+Classes: Config (simulate, evaluate, tune); the errors Error, ConfigError (a ValueError),
+IoError and OutputError (OSErrors) and ResumeError.
+Constants: GAIN_NAMES (the six gains, in the order of a gains vector: mu1, mu2, k, k2, k3,
+vref_max), METRIC_NAMES (the nine metrics, in the order of a journal's aggregate),
+__version__ (ringtune's version) and git_hash (the commit it was built from).
 """
 
-import json as _json
 import os as _os
 
 import numpy as _np
@@ -41,7 +47,6 @@ from . import _reports
 
 _PARETO = "ringtune.pareto/1"
 _COMPARE = "ringtune.compare/1"
-_INT64_MAX = (1 << 63) - 1
 _SCHEMAS = None
 
 
@@ -63,13 +68,7 @@ def _objective_row(values, names):
     return [float("nan") if values.get(n) is None else float(values[n]) for n in names]
 
 
-def _int64(value, origin, where):
-    if not 0 <= value <= _INT64_MAX:
-        raise ConfigError("%s: %s: %d must be in [0, %d]" % (origin, where, value, _INT64_MAX))
-    return value
-
-
-def _front(section, names, origin, where):
+def _front(section, names):
     """One family's front: 'pareto', 'knee', 'baseline' and 'hypervolume' of a report."""
     points = section["pareto"]
     n = len(points)
@@ -82,19 +81,14 @@ def _front(section, names, origin, where):
                                 dtype=float).reshape(n, len(names)),
         "normalized": _np.array([_objective_row(p["normalized"], names) for p in points],
                                 dtype=float).reshape(n, len(names)),
-        "id": _np.array([_int64(p["id"], origin, "%spareto[%d].id" % (where, i))
-                         for i, p in enumerate(points)], dtype=_np.int64),
-        "settled": _np.array([_int64(p["settled"], origin, "%spareto[%d].settled" % (where, i))
-                              for i, p in enumerate(points)], dtype=_np.int64),
+        "id": _np.array([p["id"] for p in points], dtype=_np.int64),
+        "settled": _np.array([p["settled"] for p in points], dtype=_np.int64),
         "feasible": _np.array([p["feasible"] for p in points], dtype=bool),
         "dominates_baseline": _np.array([p["dominates_baseline"] for p in points], dtype=bool),
         "violation": _np.array([float(p["violation"]) for p in points], dtype=float),
         "flags": [list(p["flags"]) for p in points],
     }
     knee = section.get("knee")
-    if knee is not None and "index" in knee and not 0 <= knee["index"] < n:
-        raise ConfigError("%s: %sknee.index: %d must be in [0, %d] (a row of pareto)"
-                          % (origin, where, knee["index"], n - 1))
     out["knee"] = None if knee is None or "index" not in knee else int(knee["index"])
     baseline = section["baseline"]
     out["baseline"] = {
@@ -164,11 +158,11 @@ def read_report(report):
         raise ConfigError(str(e)) from None
     names = doc["objectives"]
     if schema == _PARETO:
-        out = _front(doc, names, origin, "")
+        out = _front(doc, names)
         out["partial"] = bool(doc.get("partial", False))
         out["report"] = doc
         return out
     out = {}
     for i, fam in enumerate(doc["families"]):
-        out[fam.get("name", str(i))] = _front(fam, names, origin, "families[%d]." % i)
+        out[fam.get("name", str(i))] = _front(fam, names)
     return {"families": out, "report": doc}

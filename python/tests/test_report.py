@@ -68,7 +68,9 @@ def test_a_compare_report_gives_each_family():
     assert np.all(g[:, 1] == 0) and np.all(np.isfinite(g[:, 5]))
 
 
-def test_bad_reports(tmp_path):
+def test_bad_reports(tmp_path, cli_report):
+    # Each is refused naming the file, the field and the rule: the report's schema
+    # (schemas/pareto.schema.json) and the rules a schema cannot state.
     with pytest.raises(TypeError, match="^report must be a path or a report dict, not int"):
         ringtune.read_report(3)
     p = tmp_path / "x.json"
@@ -76,19 +78,24 @@ def test_bad_reports(tmp_path):
     with pytest.raises(ValueError, match="not valid JSON"):
         ringtune.read_report(p)
     p.write_text('{"schema": "ringtune.simulate/1"}')
-    with pytest.raises(ValueError, match="schema 'ringtune.simulate/1' is not"):
+    with pytest.raises(ValueError, match=r'schema: "ringtune.simulate/1" must be one of '
+                                         r'"ringtune.pareto/1", "ringtune.compare/1"$'):
         ringtune.read_report(p)
     p.write_text('{"schema": "ringtune.pareto/1", "objectives": ["overshoot"], '
                  '"pareto": [{"gains": {}}], "baseline": {}}')
-    with pytest.raises(ValueError, match=r"pareto\[0\]\.gains: missing mu1"):
+    with pytest.raises(ValueError, match=r'pareto\[0\]\.gains: missing "mu1" \(required by '
+                                         r'pareto\.schema\.json\)$'):
         ringtune.read_report(p)
-    p.write_text('{"schema": "ringtune.pareto/1", "objectives": ["overshoot"], '
-                 '"pareto": [], "knee": {"index": 3}, "baseline": {}}')
-    with pytest.raises(ValueError, match=r"knee: must be null or an object whose index is a row"):
+    doc = json.loads(cli_report.read_text())
+    doc["knee"]["index"] = 3 + len(doc["pareto"])
+    p.write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match=r"knee\.index: \d+ must be in \[0, \d+\] \(a row of "
+                                         r"pareto\)$"):
         ringtune.read_report(p)
     p.write_text('{"schema": "ringtune.pareto/1", "objectives": ["overshoot"], '
                  '"pareto": [], "knee": null, "baseline": {}}')
-    with pytest.raises(ValueError, match=r"baseline: must be an object with gains and objectives"):
+    with pytest.raises(ValueError, match=r'baseline: missing "gains" \(required by '
+                                         r'pareto\.schema\.json\)$'):
         ringtune.read_report(p)
     with pytest.raises(FileNotFoundError):
         ringtune.read_report(tmp_path / "absent.json")

@@ -3,7 +3,6 @@
 #include "ringtune/config/json.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 namespace ringtune {
@@ -142,25 +141,7 @@ void JsonReader::Integer(const std::string& key, long* x, const Rule& rule) {
   if (v == nullptr) return;
   Rule r = rule;
   r.integer = true;
-  const double d = ReadNumber(PathOf(key), *v, r);
-  // An integer the JSON text spells exactly but a double cannot hold (beyond 2^53) was rounded
-  // by ReadNumber: refused by the rule as the next double beyond it would be, not rounded.
-  if (v->is_number_unsigned() || v->is_number_integer()) {
-    // long double holds every 64-bit integer exactly (x86-64: a 64-bit mantissa).
-    const long double n = v->is_number_unsigned()
-                              ? static_cast<long double>(v->get<unsigned long long>())
-                              : static_cast<long double>(v->get<long long>());
-    const bool exact = static_cast<long double>(d) == n;
-    const bool above = static_cast<long double>(d) < n;
-    if (!exact) {
-      std::string broken = r.Check(std::nextafter(
-          d, above ? std::numeric_limits<double>::infinity()
-                   : -std::numeric_limits<double>::infinity()));
-      if (broken.empty()) broken = "must be an integer a double holds exactly (|n| <= 2^53)";
-      throw ConfigError(PathOf(key) + ": " + Show(*v) + " " + broken);
-    }
-  }
-  *x = static_cast<long>(d);
+  *x = static_cast<long>(ReadNumber(PathOf(key), *v, r));
 }
 
 void JsonReader::Bool(const std::string& key, bool* x) {

@@ -11,8 +11,13 @@ names the file, the field (its JSON path), the value and the rule, on one line.
 
 import json
 import os
+import stat
 
-import jsonschema
+try:
+    import jsonschema
+except ImportError as exc:  # pragma: no cover - depends on the machine
+    jsonschema = None
+    JSONSCHEMA_ERROR = str(exc)
 
 MAX_BYTES = 64 << 20  # the C++ readers' limit (kMaxJsonInputBytes)
 MAX_DEPTH = 64  # the C++ JSON reader's rule
@@ -55,7 +60,14 @@ def json_path(parts):
 def read_text(path):
     """The file's bytes, at most MAX_BYTES (read in chunks: stat alone misses /dev/zero)."""
     chunks, size = [], 0
+    if os.path.isdir(path):
+        raise ReportError("%s: is a directory, not a report" % path)
     with open(path, "rb") as f:
+        st = os.fstat(f.fileno())
+        if stat.S_ISDIR(st.st_mode):
+            raise ReportError("%s: is a directory, not a report" % path)
+        if stat.S_ISREG(st.st_mode) and st.st_size > MAX_BYTES:
+            raise ReportError("%s: %d bytes, more than the limit of 64 MiB" % (path, st.st_size))
         while True:
             chunk = f.read(1 << 20)
             if not chunk:
@@ -174,6 +186,9 @@ class Schemas:
     """The repository's report schemas, read from `directory`."""
 
     def __init__(self, directory):
+        if jsonschema is None:
+            raise ReportError("cannot validate reports: %s (install python3-jsonschema)"
+                              % JSONSCHEMA_ERROR)
         self.directory = directory
         self.store = {}
         for name in sorted(os.listdir(directory)):
@@ -231,9 +246,15 @@ class Schemas:
         return kind
 
 
+INT64_MAX = (1 << 63) - 1
+
+
 def _check_front(section, names, origin, where):
-    """Every point has every objective of `names`, in objectives and in normalized."""
-    for i, p in enumerate(section.get("pareto") or []):
+    """What the schema cannot state about a front: every point has every objective of `names`
+    (in objectives and in normalized), its id and settled fit in 64 bits, and the knee's index
+    is a row of the front."""
+    points = section.get("pareto") or []
+    for i, p in enumerate(points):
         for key in ("objectives", "normalized"):
             values = p.get(key)
             if not isinstance(values, dict):
@@ -243,6 +264,16 @@ def _check_front(section, names, origin, where):
                     raise ReportError("%s: %spareto[%d].%s: missing %s (every point has every "
                                       "objective of \"objectives\")"
                                       % (origin, where, i, key, show(n)))
+        for key in ("id", "settled"):
+            v = p.get(key)
+            if isinstance(v, int) and not 0 <= v <= INT64_MAX:
+                raise ReportError("%s: %spareto[%d].%s: %d must be in [0, %d]"
+                                  % (origin, where, i, key, v, INT64_MAX))
+    knee = section.get("knee")
+    if isinstance(knee, dict) and isinstance(knee.get("index"), int):
+        if not 0 <= knee["index"] < len(points):
+            raise ReportError("%s: %sknee.index: %d must be in [0, %d] (a row of pareto)"
+                              % (origin, where, knee["index"], len(points) - 1))
 
 
 def find_schemas(*candidates):
