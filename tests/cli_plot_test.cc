@@ -5,11 +5,22 @@
 // error tests need no python: they fail before it runs, or use a stand-in interpreter.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <random>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -152,52 +163,33 @@ TEST(CliPlot, TuneReportGivesParetoPairs) {
   ExpectPng(dir + "/pareto_pairs.png", 1200, 800);
 }
 
+// A report with two objectives and no knee (a tune report edited so, still valid against
+// pareto.schema.json: the script validates its input against the schema).
 TEST(CliPlot, HandMadeParetoReportWithTwoObjectivesAndNoKnee) {
   SKIP_WITHOUT_MATPLOTLIB();
   const std::string dir = ScratchDir("plot-pareto2");
-  WriteText(dir + "/r.json", R"({
-    "schema": "ringtune.pareto/1",
-    "objectives": ["settling_time", "f2_oscillation_energy"],
-    "baseline": {"objectives": {"settling_time": 40, "f2_oscillation_energy": 100}},
-    "pareto": [
-      {"objectives": {"settling_time": 30, "f2_oscillation_energy": 0}, "feasible": true,
-       "dominates_baseline": true},
-      {"objectives": {"settling_time": 20, "f2_oscillation_energy": 5000}, "feasible": true},
-      {"objectives": {"settling_time": 10, "f2_oscillation_energy": 9000}, "feasible": false}
-    ],
-    "knee": null
-  })");
-  const auto r = RunRingtune("plot " + dir + "/r.json --out " + dir);
+  auto r = RunRingtune("tune builtin:paper_tune --budget 12 --threads 2 --set sim.T=10 "
+                       "--set scenarios.generators.0.count=2 "
+                       "--set 'tuner.objectives=[\"settling_time\", \"f2_oscillation_energy\"]' "
+                       "--out " + dir + "/t.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(ReadAll(dir + "/t.json"));
+  ASSERT_EQ(j.at("objectives").size(), 2u);
+  j["knee"] = nullptr;
+  WriteText(dir + "/r.json", j.dump(2));
+  r = RunRingtune("plot " + dir + "/r.json --out " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
   ExpectPng(dir + "/pareto_pairs.png", 1200, 800);
 }
 
 // The keys read from a compare report: schema, objectives, config.name (optional),
 // families[].name, families[].pareto[].objectives, families[].baseline.objectives,
-// families[].knee.objectives.
+// families[].knee.objectives. The report is the repository's paper_tune comparison.
 TEST(CliPlot, CompareReportGivesBothFrontsOnTheSameAxes) {
   SKIP_WITHOUT_MATPLOTLIB();
   const std::string dir = ScratchDir("plot-compare");
-  WriteText(dir + "/c.json", R"({
-    "schema": "ringtune.compare/1",
-    "config": {"name": "paper_tune"},
-    "objectives": ["settling_time", "overshoot", "saturation_duration"],
-    "families": [
-      {"name": "gradient",
-       "pareto": [{"objectives": {"settling_time": 50, "overshoot": 3, "saturation_duration": 9}},
-                  {"objectives": {"settling_time": 70, "overshoot": 1, "saturation_duration": 6}}],
-       "baseline": {"objectives": {"settling_time": 60, "overshoot": 0.8,
-                                   "saturation_duration": 2}},
-       "knee": {"objectives": {"settling_time": 70, "overshoot": 1, "saturation_duration": 6}}},
-      {"name": "damped",
-       "pareto": [{"objectives": {"settling_time": 40, "overshoot": 0.2, "saturation_duration": 1}},
-                  {"objectives": {"settling_time": 45, "overshoot": 0.1,
-                                  "saturation_duration": 2}}],
-       "baseline": {"objectives": {"settling_time": 60, "overshoot": 0.8,
-                                   "saturation_duration": 2}},
-       "knee": {"objectives": {"settling_time": 40, "overshoot": 0.2, "saturation_duration": 1}}}
-    ]
-  })");
+  WriteText(dir + "/c.json", ReadAll(std::string(RINGTUNE_SOURCE_DIR) +
+                                     "/results/paper_tune-compare.json"));
   const auto r = RunRingtune("plot " + dir + "/c.json --out " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
   ExpectPng(dir + "/compare_fronts.png", 1200, 800);
@@ -418,6 +410,284 @@ TEST(CliPlot, HypervolumeHistoryFromTheJournalEndsAtTheReportsValue) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(Exists(dir + "/figs2/hv_history.png"));
   ExpectPng(dir + "/figs2/pareto_parallel.png", 1200, 600);
+}
+
+}  // namespace
+
+namespace {
+
+/// Starts `ringtune plot CSV --out DIR` with a stand-in script that records its pid and spins
+/// (as a plot of a huge input would), sends `sig` to ringtune once the script runs, and checks
+/// that ringtune ends by that signal after its script has ended: no script outlives it.
+void SignalEndsThePlotAndItsScript(int sig) {
+  const std::string dir = ScratchDir(std::string("plot-signal-") + std::to_string(sig));
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  const std::string script = dir + "/spin.sh";
+  const std::string pidfile = dir + "/script.pid";
+  WriteText(script, "echo $$ > " + pidfile + ".tmp && mv " + pidfile + ".tmp " + pidfile +
+                        "\nwhile :; do :; done\n");
+  ScopedEnv py("RINGTUNE_PYTHON", "/bin/sh");
+  ScopedEnv sc("RINGTUNE_PLOT_SCRIPT", script);
+  const std::string out = dir + "/out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(RINGTUNE_BIN, RINGTUNE_BIN, "plot", csv.c_str(), "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  long script_pid = 0;
+  for (int i = 0; i < 600 && script_pid == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream in(pidfile);
+    in >> script_pid;
+  }
+  ASSERT_GT(script_pid, 0) << "the script did not start";
+  ASSERT_EQ(::kill(pid, sig), 0);
+  int st = 0;
+  pid_t done = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while ((done = waitpid(pid, &st, WNOHANG)) == 0 &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(20)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (done == 0) {
+    ::kill(pid, SIGKILL);
+    waitpid(pid, &st, 0);
+  }
+  const bool script_alive = ::kill(static_cast<pid_t>(script_pid), 0) == 0;
+  if (script_alive) ::kill(static_cast<pid_t>(script_pid), SIGKILL);
+  ASSERT_EQ(done, pid) << "ringtune plot did not end after signal " << sig;
+  EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == sig) << "status " << st;
+  EXPECT_FALSE(script_alive) << "the plotting script outlived ringtune";
+}
+
+TEST(CliPlot, SigtermEndsThePlotAndItsScript) { SignalEndsThePlotAndItsScript(SIGTERM); }
+TEST(CliPlot, SigintEndsThePlotAndItsScript) { SignalEndsThePlotAndItsScript(SIGINT); }
+
+/// The script's progress lines ("progress: ...") are shown by ringtune as they come, each as
+/// "ringtune: plot: ...", and not repeated with its other stderr.
+TEST(CliPlot, TheScriptsProgressLinesAreShownAsTheyCome) {
+  const std::string dir = ScratchDir("plot-progress");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  const std::string script = dir + "/progress.sh";
+  WriteText(script, "echo 'progress: step 1/2' >&2\necho 'a warning' >&2\n"
+                    "echo 'progress: step 2/2' >&2\nexit 4\n");
+  ScopedEnv py("RINGTUNE_PYTHON", "/bin/sh");
+  ScopedEnv sc("RINGTUNE_PLOT_SCRIPT", script);
+  const auto r = RunRingtune("plot " + csv + " --out " + dir + "/out");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "ringtune: plot: step 1/2\nringtune: plot: step 2/2\n"
+                   "ringtune: plot: the plotting script failed (exit status 4):\na warning\n");
+}
+
+/// A tune report (and its journal) grown to `evaluations` records: the journal's records are
+/// the real ones, then copies of them with new ids. Every 4th copy is moved onto the sphere of
+/// radius 0.9 in normalised objective space, so that the front grows to several hundred points
+/// (as a long run's does); the report's counts follow.
+void GrowReport(const std::string& report_path, long evaluations) {
+  nlohmann::json report = nlohmann::json::parse(ReadAll(report_path));
+  const std::string journal = ReadAll(report_path + ".journal");
+  std::vector<std::string> lines;
+  for (size_t at = 0, nl; (nl = journal.find('\n', at)) != std::string::npos; at = nl + 1) {
+    lines.push_back(journal.substr(at, nl - at));
+  }
+  const std::vector<std::string> order = {
+      "settling_time",         "overshoot",        "overshoot_axial", "overshoot_radial",
+      "saturation_duration",   "f2_oscillation_energy", "final_ring_error", "control_effort",
+      "peak_xi"};
+  const nlohmann::json& names = report.at("objectives");
+  const nlohmann::json& scales = report.at("hypervolume").at("normalization").at("scales");
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const long real = static_cast<long>(lines.size()) - 1;
+  std::string out = lines[0] + "\n";
+  for (long id = 0; id < evaluations; ++id) {
+    nlohmann::json rec = nlohmann::json::parse(lines[1 + id % real]);
+    if (id >= real) {
+      rec["id"] = id;
+      rec["gains"]["mu1"] = 1000.0 + static_cast<double>(id);
+      if (id % 4 == 0) {
+        std::vector<double> u;
+        double norm = 0.0;
+        for (size_t k = 0; k < names.size(); ++k) {
+          u.push_back(std::fabs(normal(rng)));
+          norm += u.back() * u.back();
+        }
+        norm = std::sqrt(norm);
+        for (size_t k = 0; k < names.size(); ++k) {
+          const std::string name = names[k].get<std::string>();
+          const size_t index = static_cast<size_t>(
+              std::find(order.begin(), order.end(), name) - order.begin());
+          rec["aggregate"][index] = 0.9 * u[k] / norm * scales.at(name).get<double>();
+        }
+      } else {
+        const double f = 1.0 + 0.5 * std::sin(static_cast<double>(id) * 0.7);
+        for (auto& v : rec["aggregate"]) v = v.get<double>() * f;
+      }
+    }
+    out += rec.dump() + "\n";
+  }
+  WriteText(report_path + ".journal", out);
+  report["evaluations"] = evaluations;
+  report["runs"].back()["evaluations"] =
+      report["runs"].back()["evaluations"].get<long>() + (evaluations - real);
+  WriteText(report_path, report.dump(2) + "\n");
+}
+
+// A 3,000-evaluation report plots in seconds: the history's hypervolume is computed at a
+// bounded number of points on an incrementally kept front, with progress on stderr.
+TEST(CliPlot, HypervolumeHistoryOfThreeThousandEvaluationsIsQuick) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-hv-large");
+  auto r = RunRingtune("tune builtin:ci_sanity --budget 40 --threads 2 --set sim.T=10 --out " +
+                       dir + "/report.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  GrowReport(dir + "/report.json", 3000);
+  const auto start = std::chrono::steady_clock::now();
+  r = RunRingtune("plot " + dir + "/report.json --out " + dir + "/figs");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.status, 0) << r.err;
+  ExpectPng(dir + "/figs/hv_history.png", 900, 500);
+  EXPECT_LT(seconds, 60.0);
+  EXPECT_NE(r.err.find("ringtune: plot: hv_history: 1/"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(3000 of 3000 evaluations"), std::string::npos) << r.err;
+  size_t progress = 0;
+  for (size_t at = 0; (at = r.err.find("ringtune: plot: hv_history: ", at)) != std::string::npos;
+       ++at) {
+    ++progress;
+  }
+  EXPECT_LE(progress, 42u) << r.err;  // 40 points, plus the runs' ends
+  // The front is the size of a long run's (several hundred points).
+  const size_t last = r.err.rfind("(3000 of 3000 evaluations, front ");
+  ASSERT_NE(last, std::string::npos) << r.err;
+  EXPECT_GT(std::atoi(r.err.c_str() + last + std::strlen("(3000 of 3000 evaluations, front ")),
+            300);
+}
+
+// The history trusts a journal only if it belongs to the report.
+TEST(CliPlot, HypervolumeHistoryRefusesAJournalOfAnotherReport) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-hv-other");
+  auto r = RunRingtune("tune builtin:ci_sanity --budget 12 --threads 2 --set sim.T=10 --out " +
+                       dir + "/a.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunRingtune("tune builtin:ci_sanity --budget 12 --threads 2 --set sim.T=11 --out " +
+                  dir + "/b.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // b's journal beside a's report.
+  WriteText(dir + "/a.json.journal", ReadAll(dir + "/b.json.journal"));
+  r = RunRingtune("plot " + dir + "/a.json --out " + dir + "/figs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(Exists(dir + "/figs/hv_history.png"));
+  ExpectPng(dir + "/figs/pareto_pairs.png", 1200, 800);
+  EXPECT_NE(r.err.find("ringtune_plot.py: warning: " + dir + "/a.json.journal does not belong "
+                       "to " + dir + "/a.json (its header's config is not the report's); "
+                       "hv_history.png is not drawn"),
+            std::string::npos)
+      << r.err;
+  // A journal whose record was edited: the front point's gains are not its record's.
+  r = RunRingtune("tune builtin:ci_sanity --budget 12 --threads 2 --set sim.T=10 --force --out " +
+                  dir + "/a.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(ReadAll(dir + "/a.json"));
+  const long id = a.at("pareto").at(0).at("id").get<long>();
+  std::string journal = ReadAll(dir + "/a.json.journal");
+  // The record's line (its keys are written sorted: "id" follows "gains").
+  const size_t at = journal.find("\"id\":" + std::to_string(id) + ",");
+  ASSERT_NE(at, std::string::npos) << journal;
+  const size_t mu1 = journal.find("\"mu1\":", journal.rfind('\n', at) + 1);
+  ASSERT_LT(mu1, at);
+  journal.insert(mu1 + 6, "1");
+  WriteText(dir + "/a.json.journal", journal);
+  r = RunRingtune("plot " + dir + "/a.json --out " + dir + "/figs2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(Exists(dir + "/figs2/hv_history.png"));
+  EXPECT_NE(r.err.find("has other gains than record " + std::to_string(id)), std::string::npos)
+      << r.err;
+}
+
+// CSV rows holding nan or inf are left out, with a warning, before any figure is drawn.
+TEST(CliPlot, CsvRowsWithNanOrInfAreLeftOutWithAWarning) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-nan");
+  const std::string csv = MakeCsv(dir, "paper_case2_damped");
+  std::string text = ReadAll(csv);
+  const size_t header = text.find('\n') + 1;
+  const std::string row = text.substr(header, text.find('\n', header) - header);
+  // The row with field `i` (0-based) replaced by `value`.
+  auto with = [&](size_t i, const std::string& value) {
+    std::vector<std::string> fields;
+    for (size_t at = 0, comma;; at = comma + 1) {
+      comma = row.find(',', at);
+      fields.push_back(row.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+      if (comma == std::string::npos) break;
+    }
+    fields[i] = value;
+    std::string out;
+    for (size_t k = 0; k < fields.size(); ++k) out += (k ? "," : "") + fields[k];
+    return out + "\n";
+  };
+  const std::string nan_row = with(4, "nan");
+  const std::string inf_row = with(14, "inf");
+  WriteText(dir + "/bad.csv", text + nan_row + inf_row);
+  auto r = RunRingtune("plot " + dir + "/bad.csv --out " + dir + "/figs");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* png : {"fig3_paths.png", "fig4_sqrt_f.png", "fig5_xi_s_u.png",
+                          "ring_error.png"}) {
+    EXPECT_TRUE(Exists(dir + "/figs/" + png)) << png;
+  }
+  EXPECT_NE(r.err.find("ringtune_plot.py: warning: " + dir + "/bad.csv: 2 of "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("rows hold nan or inf"), std::string::npos) << r.err;
+  // Every row non-finite: refused, and no figure is written.
+  std::string all_bad = text.substr(0, header);
+  for (int i = 0; i < 3; ++i) all_bad += inf_row;
+  WriteText(dir + "/allbad.csv", all_bad);
+  r = RunRingtune("plot " + dir + "/allbad.csv --out " + dir + "/figs3");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("every row holds nan or inf"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(dir + "/figs3/fig3_paths.png"));
+}
+
+// A tampered report is refused by its schema with one line naming the field: no traceback,
+// exit 1, no figure.
+TEST(CliPlot, TamperedReportsAreRefusedByTheirSchemaWithoutATraceback) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string dir = ScratchDir("plot-tampered");
+  auto r = RunRingtune("tune builtin:ci_sanity --budget 12 --threads 2 --set sim.T=10 --out " +
+                       dir + "/t.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json good = nlohmann::json::parse(ReadAll(dir + "/t.json"));
+  struct Case {
+    const char* name;
+    std::function<void(nlohmann::json&)> edit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"feasible", [](nlohmann::json& j) { j["pareto"][0]["feasible"] = "yes"; },
+       "pareto[0].feasible: \"yes\" must be true or false (pareto.schema.json)"},
+      {"gains", [](nlohmann::json& j) { j["pareto"][0]["gains"] = 7; },
+       "pareto[0].gains: 7 must be an object (pareto.schema.json)"},
+      {"runs", [](nlohmann::json& j) { j["runs"] = nlohmann::json::object(); },
+       "runs: {} must be an array (pareto.schema.json)"},
+      {"unknown", [](nlohmann::json& j) { j["pareto"][0]["extra"] = 1; },
+       "pareto[0]: unknown key \"extra\" (not in pareto.schema.json)"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = good;
+    c.edit(j);
+    const std::string path = dir + "/" + c.name + ".json";
+    WriteText(path, j.dump());
+    const std::string out = dir + "/figs-" + c.name;
+    r = RunRingtune("plot " + path + " --out " + out);
+    EXPECT_EQ(r.status, 1) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find("ringtune_plot.py: " + path + ": " + c.message), std::string::npos)
+        << c.name << ": " << r.err;
+    EXPECT_EQ(r.err.find("Traceback"), std::string::npos) << r.err;
+    EXPECT_FALSE(Exists(out + "/pareto_pairs.png")) << c.name;
+  }
 }
 
 }  // namespace

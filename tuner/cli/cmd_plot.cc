@@ -302,14 +302,22 @@ extern "C" void ForwardSignal(int sig) {
 }
 
 /// Installs ForwardSignal for the forwarded signals while alive; the previous actions after.
+/// A signal ringtune was started with ignored (nohup's SIGHUP, a background job's SIGINT)
+/// stays ignored, by ringtune and by the script.
 class ForwardSignals {
  public:
   ForwardSignals() {
+    sigemptyset(&forwarded_);
     struct sigaction sa {};
     sa.sa_handler = ForwardSignal;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = SA_RESTART;
-    for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &sa, &previous_[i]);
+    for (int i = 0; i < 3; ++i) {
+      sigaction(kForwarded[i], nullptr, &previous_[i]);
+      if (previous_[i].sa_handler == SIG_IGN) continue;
+      sigaction(kForwarded[i], &sa, nullptr);
+      sigaddset(&forwarded_, kForwarded[i]);
+    }
   }
   ~ForwardSignals() {
     for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &previous_[i], nullptr);
@@ -317,8 +325,12 @@ class ForwardSignals {
   ForwardSignals(const ForwardSignals&) = delete;
   ForwardSignals& operator=(const ForwardSignals&) = delete;
 
+  /// The signals forwarded (those not ignored).
+  const sigset_t& forwarded() const { return forwarded_; }
+
  private:
   struct sigaction previous_[3];
+  sigset_t forwarded_;
 };
 
 /// After the script ended: if a forwarded signal arrived, ends ringtune by it (the default
@@ -374,7 +386,10 @@ ChildResult Run(const std::vector<std::string>& argv) {
     posix_spawnattr_t attr;
     posix_spawnattr_init(&attr);
     posix_spawnattr_setsigmask(&attr, &old);  // the script starts with the caller's mask
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+    // ... and with the forwarded signals at their default action (the handlers of ringtune
+    // are not the script's), so that forwarding one ends it.
+    posix_spawnattr_setsigdefault(&attr, &forward.forwarded());
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
     rc = ::posix_spawnp(&pid, args[0], &actions, &attr, args.data(), environ);
     posix_spawnattr_destroy(&attr);
     if (rc == 0) {

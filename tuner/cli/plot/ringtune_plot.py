@@ -31,22 +31,27 @@ KIND is what ringtune detected:
   compare   a compare report (schema ringtune.compare/1)
             -> compare_fronts.png 1200x800  every family's front on the same axes
 
-The keys read (anything else is ignored):
-  pareto:  objectives [names]; pareto[] {objectives{name: value}, feasible, dominates_baseline};
-           baseline{objectives}; knee{objectives} (or null); config.name (title, optional)
-  compare: objectives [names]; families[] {name, pareto[] {objectives, feasible},
-           baseline{objectives}, knee{objectives}, configured{objectives}}; config.name.
-           Tolerated too: "families" as an object keyed by name, "front" for "pareto", a
-           top-level baseline{objectives}, a point that is a bare {name: value} object, and no
-           "objectives" list (the first point's numeric keys, sorted). Only name and pareto
-           are needed; an optional key that is absent is not drawn.
+Every JSON input is read as the ringtune CLI reads JSON (at most 64 MiB, no repeated key, no
+NaN or Infinity, at most 64 levels of nesting) and validated against the repository's schema
+of its kind (schemas/*.schema.json, with python3-jsonschema; ringtune_reports.py) before any
+figure is drawn: a report that is not what ringtune writes is refused with one line naming
+the file, the field, the value and the rule. The schemas are looked for in
+$RINGTUNE_SCHEMA_DIR, then schemas/ next to this script, then the source tree's schemas/.
+CSV rows holding nan or inf (a diverged run writes them) are left out with a warning, before
+any figure is drawn; a CSV with no finite row is refused.
+
+hv_history.png is drawn only from a journal that belongs to the report: its header's config
+and tool are the report's, its records are ids 0, 1, ... in order, and every front point's
+gains are those of the record with its id. The hypervolume is computed at no more than
+HV_CHECKPOINTS evaluation counts (plus each run's end), with the front kept incrementally,
+and a "progress: " line on stderr for each (ringtune plot shows them as they come).
 
 Every figure has a fixed size at 100 dpi, so its PNG size is known in advance.
 --unit gives the unit of a metric (ringtune passes its metric registry); the table below is
 the fallback when the script is run by hand.
 
-Exit status: 0 success, 1 an error (message on stderr), 3 numpy or matplotlib cannot be
-imported (ringtune then tries the next interpreter, or says what to install).
+Exit status: 0 success, 1 an error (one message on stderr, never a traceback), 3 numpy or
+matplotlib cannot be imported (ringtune then tries the next interpreter, or says what to install).
 """
 
 import argparse
@@ -54,6 +59,10 @@ import json
 import math
 import os
 import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import ringtune_reports as reports  # noqa: E402  (next to this script)
 
 EXIT_NO_MATPLOTLIB = 3
 
@@ -89,6 +98,24 @@ RING_COLOR = "tab:green"
 
 class PlotError(Exception):
     """An input this script cannot draw; the message goes to stderr, exit status 1."""
+
+
+_SCHEMAS = []
+
+
+def load_report(path, kind):
+    """The report at `path`, read under the CLI's JSON rules and validated against the schema
+    of `kind` (and the checks a schema cannot state); PlotError naming the field otherwise."""
+    try:
+        if not _SCHEMAS:
+            _SCHEMAS.append(reports.Schemas(reports.find_schemas(
+                os.environ.get("RINGTUNE_SCHEMA_DIR"), os.path.join(HERE, "schemas"),
+                os.path.join(HERE, "..", "..", "..", "schemas"))))
+        doc = reports.parse(reports.read_text(path), path)
+        _SCHEMAS[0].check(doc, path, kinds=[kind])
+    except reports.ReportError as e:
+        raise PlotError(str(e)) from None
+    return doc
 
 
 def unit_label(name):
@@ -150,6 +177,18 @@ class Run:
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
         if data.shape[0] == 0 or data.shape[1] != len(header):
             raise PlotError("%s: no rows, or rows that do not match the header" % path)
+        finite = np.all(np.isfinite(data), axis=1)
+        if not np.all(finite):
+            bad = np.nonzero(~finite)[0]
+            if not np.any(finite):
+                raise PlotError("%s: every row holds nan or inf (the run diverged at its start); "
+                                "nothing to plot" % path)
+            sys.stderr.write("ringtune_plot.py: warning: %s: %d of %d rows hold nan or inf "
+                             "(first at line %d, t = %s) and are left out\n"
+                             % (path, len(bad), data.shape[0], bad[0] + 2,
+                                "%g" % data[bad[0], 0] if np.isfinite(data[bad[0], 0])
+                                else "?"))
+            data = data[finite]
         self.col = {name: data[:, i] for i, name in enumerate(header)}
         self.t = self.col["t"]
         self.pl = self.vec("pl")
@@ -407,8 +446,7 @@ def plot_csv(paths, out_dir):
 
 
 def plot_simulate_json(path, out_dir):
-    with open(path, "r", encoding="utf-8") as f:
-        report = json.load(f)
+    report = load_report(path, "ringtune.simulate/1")
     metrics = report.get("metrics") or {}
     name = (report.get("config") or {}).get("name", os.path.splitext(os.path.basename(path))[0])
     fig = new_figure(800, 600)
@@ -551,8 +589,7 @@ def config_name(report, path):
 
 
 def plot_pareto(path, out_dir):
-    with open(path, "r", encoding="utf-8") as f:
-        report = json.load(f)
+    report = load_report(path, "ringtune.pareto/1")
     front = report.get("pareto") or []
     names = report_objectives(report, front)
     feasible = [e for e in front if not (isinstance(e, dict) and e.get("feasible") is False)]
@@ -588,7 +625,7 @@ def plot_pareto(path, out_dir):
     fig_parallel(report, names, path, out_dir)
     journal = path + ".journal"
     if os.path.isfile(journal):
-        fig_hv_history(report, names, journal, out_dir)
+        fig_hv_history(report, names, path, journal, out_dir)
 
 
 METRIC_ORDER = ["settling_time", "overshoot", "overshoot_axial", "overshoot_radial",
@@ -606,8 +643,43 @@ def hv2(pts, ref):
     return float(np.sum(widths * (ref[1] - ys)))
 
 
+def hv3(pts, ref):
+    """Exact volume dominated by 3-D points (minimised) below ref: a sweep along the last
+    objective over a 2-D staircase kept sorted, whose area is updated at each insertion
+    (O(n log n) comparisons plus the staircase's edits)."""
+    from bisect import bisect_left
+    order = np.argsort(pts[:, 2], kind="stable")
+    p = pts[order].tolist()
+    rx, ry, rz = float(ref[0]), float(ref[1]), float(ref[2])
+    xs, ys = [], []
+    area = 0.0
+    total = 0.0
+    for i, (px, py, pz) in enumerate(p):
+        k = bisect_left(xs, px)
+        m = len(xs)
+        dominated = (k > 0 and ys[k - 1] <= py) or (k < m and xs[k] == px and ys[k] <= py)
+        if not dominated:
+            e = k
+            while e < m and ys[e] >= py:
+                e += 1
+            h0 = ys[k - 1] if k > 0 else ry
+            nxt = xs[k] if k < m else rx
+            delta = (nxt - px) * (h0 - py)
+            for j in range(k, e):
+                right = xs[j + 1] if j + 1 < m else rx
+                delta += (right - xs[j]) * (ys[j] - py)
+            xs[k:e] = [px]
+            ys[k:e] = [py]
+            area += delta
+        top = p[i + 1][2] if i + 1 < len(p) else rz
+        if top > pz:
+            total += area * (top - pz)
+    return total
+
+
 def hypervolume(pts, ref):
-    """Exact hypervolume by slicing along the last objective (up to 4 objectives)."""
+    """Exact hypervolume (minimised objectives, below ref) by slicing along the last objective
+    down to hv3."""
     if len(pts) == 0:
         return 0.0
     d = pts.shape[1]
@@ -615,6 +687,8 @@ def hypervolume(pts, ref):
         return float(ref[0] - np.min(pts[:, 0]))
     if d == 2:
         return hv2(pts, ref)
+    if d == 3:
+        return hv3(pts, ref)
     order = np.argsort(pts[:, -1], kind="stable")
     pts = pts[order]
     total = 0.0
@@ -626,19 +700,72 @@ def hypervolume(pts, ref):
 
 
 def nondominated(pts):
-    keep = []
-    for i, p in enumerate(pts):
-        dominated = False
-        for j, q in enumerate(pts):
-            if j != i and np.all(q <= p) and np.any(q < p):
-                dominated = True
-                break
-        if not dominated:
-            keep.append(p)
-    return np.array(keep).reshape(-1, pts.shape[1]) if keep else np.zeros((0, pts.shape[1]))
+    """The rows of pts no other row dominates (minimised), in their order."""
+    if len(pts) < 2:
+        return pts
+    le = np.all(pts[:, None, :] <= pts[None, :, :], axis=2)  # le[j, i]: row j <= row i
+    lt = np.any(pts[:, None, :] < pts[None, :, :], axis=2)
+    dominated = np.any(le & lt, axis=0)
+    return pts[~dominated]
 
 
-def fig_hv_history(report, names, journal, out_dir):
+# The most evaluation counts hv_history computes the hypervolume at (plus each run's end).
+HV_CHECKPOINTS = 40
+
+
+def journal_records(report, path, journal):
+    """The journal's records if it belongs to the report, else None with a warning: its
+    header's config and tool are the report's, its records are ids 0, 1, ... in order (a
+    torn last line is dropped), there are as many as the report's evaluations, and every
+    front point's gains are those of the record with its id."""
+    def refuse(why):
+        sys.stderr.write("ringtune_plot.py: warning: %s does not belong to %s (%s); "
+                         "hv_history.png is not drawn\n" % (journal, path, why))
+        return None
+    try:
+        text = reports.read_text(journal)
+    except (OSError, reports.ReportError) as e:
+        return refuse(str(e))
+    lines = text.split(b"\n")
+    if len(lines) < 2:
+        return refuse("no header line")
+    lines.pop()  # after the last newline: empty, or a torn last line
+    try:
+        header = reports.parse(lines[0], journal + " line 1")
+    except reports.ReportError as e:
+        return refuse(str(e))
+    if not isinstance(header, dict) or header.get("journal") != "ringtune.journal/1":
+        return refuse("line 1 is not a ringtune.journal/1 header")
+    if header.get("config") != report.get("config"):
+        return refuse("its header's config is not the report's")
+    if header.get("tool") != report.get("tool"):
+        return refuse("its header's tool is not the report's")
+    records = []
+    for n, line in enumerate(lines[1:], start=2):
+        try:
+            r = reports.parse(line, "%s line %d" % (journal, n))
+        except reports.ReportError as e:
+            return refuse(str(e))
+        if not (isinstance(r, dict) and r.get("id") == len(records)
+                and not isinstance(r.get("id"), bool)
+                and isinstance(r.get("aggregate"), list)
+                and len(r["aggregate"]) == len(METRIC_ORDER)
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                        for v in r["aggregate"])
+                and isinstance(r.get("settled"), int) and isinstance(r.get("gains"), dict)):
+            return refuse("line %d is not record id %d" % (n, len(records)))
+        records.append(r)
+    if len(records) != report.get("evaluations"):
+        return refuse("%d records, the report has %s evaluations"
+                      % (len(records), report.get("evaluations")))
+    for i, p in enumerate(report.get("pareto") or []):
+        if records[p["id"]]["gains"] != p["gains"]:
+            return refuse("pareto[%d] (id %d) has other gains than record %d"
+                          % (i, p["id"], p["id"]))
+    return records
+
+
+def fig_hv_history(report, names, path, journal, out_dir):
     """Hypervolume of the feasible archive against evaluations, from the report's journal
     (REPORT.journal, every evaluation in id order), normalised as the report is; the stretch
     of evaluations of each run (report["runs"], in order) in its own colour."""
@@ -648,17 +775,7 @@ def fig_hv_history(report, names, journal, out_dir):
         return
     ref = np.full(len(names), 1.1)
     constraints = report.get("constraints") or []
-    records = []
-    with open(journal, "r", encoding="utf-8") as f:
-        next(f, None)  # the header
-        for line in f:
-            try:
-                r = json.loads(line)
-            except ValueError:
-                break  # a torn last line
-            if isinstance(r, dict) and isinstance(r.get("aggregate"), list) and "id" in r:
-                records.append(r)
-    records.sort(key=lambda r: r["id"])
+    records = journal_records(report, path, journal)
     if not records:
         return
 
@@ -677,30 +794,32 @@ def fig_hv_history(report, names, journal, out_dir):
         return True
 
     n = len(records)
-    checkpoints = sorted(set([int(round(x)) for x in np.linspace(1, n, min(n, 80))]
-                             + [n]))
+    scale = np.array([scales[m] for m in names], dtype=float)
+    normalized = np.array([[(1.0 - metric(r, m)) if m == "settled_fraction" else metric(r, m)
+                            for m in names] for r in records], dtype=float) / scale
+    usable = np.array([feasible(r) for r in records]) & np.all(normalized < ref, axis=1)
+    checkpoints = set(int(round(x)) for x in np.linspace(1, n, min(n, HV_CHECKPOINTS)))
+    checkpoints.add(n)
     runs = [r for r in (report.get("runs") or []) if isinstance(r, dict)]
     bounds = np.cumsum([int(r.get("evaluations", 0)) for r in runs]) if runs else np.array([n])
     for b in bounds:
         if 0 < b <= n:
-            checkpoints.append(int(b))
-    checkpoints = sorted(set(checkpoints))
+            checkpoints.add(int(b))
+    checkpoints = sorted(checkpoints)
     front = np.zeros((0, len(names)))
     values = []
     done = 0
-    for c in checkpoints:
-        new = []
-        for r in records[done:c]:
-            if not feasible(r):
-                continue
-            f = np.array([(1.0 - metric(r, m)) if m == "settled_fraction" else metric(r, m)
-                          for m in names]) / np.array([scales[m] for m in names])
-            if np.all(f < ref):
-                new.append(f)
+    hv = 0.0
+    for k, c in enumerate(checkpoints):
+        new = normalized[done:c][usable[done:c]]
         done = c
-        if new:
-            front = nondominated(np.vstack([front] + [np.array(new)]))
-        values.append(hypervolume(front, ref))
+        if len(new):
+            front = nondominated(np.vstack([front, new]))
+            hv = hypervolume(front, ref)
+        values.append(hv)
+        sys.stderr.write("progress: hv_history: %d/%d (%d of %d evaluations, front %d)\n"
+                         % (k + 1, len(checkpoints), c, n, len(front)))
+        sys.stderr.flush()
     fig = new_figure(900, 500, layout="constrained")
     ax = fig.subplots()
     x = np.array(checkpoints)
@@ -813,8 +932,7 @@ def fig_parallel(report, names, path, out_dir):
 
 
 def plot_evaluate(path, out_dir):
-    with open(path, "r", encoding="utf-8") as f:
-        report = json.load(f)
+    report = load_report(path, "ringtune.evaluate/1")
     per = [p for p in (report.get("per_scenario") or []) if isinstance(p, dict)]
     if not per:
         raise PlotError("%s: the evaluate report has no per_scenario metrics" % path)
@@ -885,8 +1003,7 @@ def compare_families(report):
 
 
 def plot_compare(path, out_dir):
-    with open(path, "r", encoding="utf-8") as f:
-        report = json.load(f)
+    report = load_report(path, "ringtune.compare/1")
     fams = compare_families(report)
     names = report_objectives(report, [e for fam in fams for e in fam[1]])
     series, baselines = [], []
@@ -967,6 +1084,13 @@ def main(argv):
             plot_compare(args.inputs[0], args.out)
     except (PlotError, OSError, ValueError, KeyError) as exc:
         sys.stderr.write("ringtune_plot.py: %s\n" % (exc,))
+        return 1
+    except KeyboardInterrupt:
+        sys.stderr.write("ringtune_plot.py: interrupted\n")
+        return 130
+    except Exception as exc:  # noqa: BLE001  (one line, never a traceback)
+        sys.stderr.write("ringtune_plot.py: cannot draw %s: %s: %s\n"
+                         % (", ".join(args.inputs), type(exc).__name__, reports.clip(exc, 200)))
         return 1
     return 0
 
