@@ -164,7 +164,8 @@ py::dict PyConfig::Simulate(py::handle gains_arg, py::handle scenario, py::handl
                std::to_string(rows) + " rows of " + std::to_string(kSeriesColumns) +
                " numbers (" + std::to_string((rows * kSeriesColumns * 8) >> 20) +
                " MiB), more than the limit of " + std::to_string(kMaxSeriesRows) + " rows (" +
-               std::to_string(kMaxSeriesBytes >> 20) + " MiB); pass every=" + std::to_string(std::max(need, every + 1)) +
+               std::to_string(kMaxSeriesBytes >> 20) + " MiB); pass every=" +
+               std::to_string(std::max(need, every + 1)) +
                " or more to keep one row every that many steps");
   }
   Series series(rows);

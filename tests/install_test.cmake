@@ -16,6 +16,7 @@ endfunction()
 
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${CONFIG})
 foreach(f include/ringtune/ringtune.h bin/ringtune share/ringtune/ringtune_plot.py
+          share/ringtune/ringtune_reports.py share/ringtune/schemas/pareto.schema.json
           lib/cmake/ringtune/ringtuneConfig.cmake)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")
@@ -89,6 +90,9 @@ import sys
 import ringtune
 assert ringtune.__file__.startswith(sys.argv[1]), ringtune.__file__
 cfg = ringtune.load_config("builtin:paper_case2_damped")
+# read_report validates against the installed package's copy of the schemas.
+report = ringtune.load_config("builtin:ci_sanity", {"sim.T": 5}).tune(budget=4, threads=1)
+assert len(ringtune.read_report(report)["id"]) == len(report["pareto"])
 print("python:", ringtune.__file__, cfg.simulate()["metrics"]["overshoot"])
 ]=])
   run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON}

@@ -72,7 +72,8 @@ def test_deep_dicts_are_bounded_too():
     for _ in range(100000):
         inner["a"] = {}
         inner = inner["a"]
-    with pytest.raises(ringtune.ConfigError, match=r"^<dict>: description\.a\.a\.a.*\.\.\.: nested deeper than 64"):
+    with pytest.raises(ringtune.ConfigError,
+                       match=r"^<dict>: description\.a\.a\.a.*\.\.\.: nested deeper than 64"):
         ringtune.load_config({"description": d})
 
 
@@ -326,7 +327,8 @@ def test_ctrl_c_stops_simulate_promptly_and_keeps_the_rows():
     assert "latency" in out, out
     assert out["latency"] < 1.5, out
     assert out["rows"] > 0 and out["t_last"] == pytest.approx((out["rows"] - 1) * 10.0)
-    assert "metrics" not in out["keys"] and {"t", "pf", "u", "gains", "scenario"} <= set(out["keys"])
+    assert "metrics" not in out["keys"]
+    assert {"t", "pf", "u", "gains", "scenario"} <= set(out["keys"])
 
 
 # --- fork after threads --------------------------------------------------------------------
@@ -413,7 +415,8 @@ def tampered(report_text, tmp_path, edit):
 
 @pytest.mark.parametrize("edit,message", [
     (lambda d: d["pareto"][0].update(dominates_baseline="false"),
-     r": pareto\[0\]\.dominates_baseline: \"false\" must be true or false \(pareto\.schema\.json\)$"),
+     r": pareto\[0\]\.dominates_baseline: \"false\" must be true or false "
+     r"\(pareto\.schema\.json\)$"),
     (lambda d: d["pareto"][0].update(id=3.9),
      r": pareto\[0\]\.id: 3\.9 must be an integer \(pareto\.schema\.json\)$"),
     (lambda d: d["pareto"][0].update(settled=2.9),

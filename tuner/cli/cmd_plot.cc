@@ -408,7 +408,8 @@ ChildResult Run(const std::vector<std::string>& argv) {
     char buf[4096];
     std::string pending;  // the part of the current line not yet classified
     auto take = [&](bool flush) {
-      for (size_t eol; (eol = pending.find('\n')) != std::string::npos || (flush && !pending.empty());) {
+      for (size_t eol; (eol = pending.find('\n')) != std::string::npos ||
+                       (flush && !pending.empty());) {
         const size_t end = eol == std::string::npos ? pending.size() : eol + 1;
         const std::string line = pending.substr(0, end);
         pending.erase(0, end);

@@ -50,8 +50,9 @@ Every figure has a fixed size at 100 dpi, so its PNG size is known in advance.
 --unit gives the unit of a metric (ringtune passes its metric registry); the table below is
 the fallback when the script is run by hand.
 
-Exit status: 0 success, 1 an error (one message on stderr, never a traceback), 3 numpy or
-matplotlib cannot be imported (ringtune then tries the next interpreter, or says what to install).
+Exit status: 0 success, 1 an error (one message on stderr, never a traceback), 3 numpy,
+matplotlib or jsonschema cannot be imported (ringtune then tries the next interpreter, or
+says what to install).
 """
 
 import argparse
@@ -73,8 +74,10 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
+    import jsonschema  # noqa: F401  (ringtune_reports validates with it)
 except ImportError as exc:  # pragma: no cover - depends on the machine
-    sys.stderr.write("ringtune_plot.py: %s\n" % exc)
+    sys.stderr.write("ringtune_plot.py: %s%s\n"
+                     % (exc, " (python3-jsonschema)" if "jsonschema" in str(exc) else ""))
     sys.exit(EXIT_NO_MATPLOTLIB)
 
 DPI = 100
@@ -759,6 +762,9 @@ def journal_records(report, path, journal):
         return refuse("%d records, the report has %s evaluations"
                       % (len(records), report.get("evaluations")))
     for i, p in enumerate(report.get("pareto") or []):
+        if not 0 <= p["id"] < len(records):
+            return refuse("pareto[%d] has id %d, beyond its %d records"
+                          % (i, p["id"], len(records)))
         if records[p["id"]]["gains"] != p["gains"]:
             return refuse("pareto[%d] (id %d) has other gains than record %d"
                           % (i, p["id"], p["id"]))
