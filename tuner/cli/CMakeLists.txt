@@ -1,8 +1,41 @@
 # The command line: CLI11, stdout/stderr, progress, signals and plot. The only code that sees
 # CLI11. ringtune_cli holds the commands; the ringtune executable (main.cc) and ringtune-mpi
 # (tuner/mpi/) both run them.
-add_library(ringtune_cli STATIC cli.cc cmd_compare.cc cmd_evaluate.cc cmd_plot.cc cmd_sanity.cc
-  cmd_simulate.cc cmd_tune.cc cmd_pick.cc cmd_config.cc pick.cc simd_option.cc)
+# `ringtune html` inlines the plotly.js bundle pinned in html/package-lock.json, which
+# `npm ci` in html/ installs (.ci/deps.sh runs it). Without it the build cannot write pages.
+set(RINGTUNE_PLOTLY_DIR ${CMAKE_CURRENT_SOURCE_DIR}/html/node_modules/plotly.js-dist-min)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/html/package-lock.json RINGTUNE_PLOTLY_LOCK)
+string(JSON RINGTUNE_PLOTLY_PINNED GET "${RINGTUNE_PLOTLY_LOCK}" packages
+       node_modules/plotly.js-dist-min version)
+if(NOT EXISTS ${RINGTUNE_PLOTLY_DIR}/plotly.min.js OR NOT EXISTS ${RINGTUNE_PLOTLY_DIR}/package.json)
+  message(FATAL_ERROR "plotly.js-dist-min ${RINGTUNE_PLOTLY_PINNED}, which `ringtune html` "
+    "inlines, is not installed in ${RINGTUNE_PLOTLY_DIR}: run `npm ci` in "
+    "${CMAKE_CURRENT_SOURCE_DIR}/html (bash .ci/deps.sh does it)")
+endif()
+file(READ ${RINGTUNE_PLOTLY_DIR}/package.json RINGTUNE_PLOTLY_PACKAGE)
+string(JSON RINGTUNE_PLOTLY_INSTALLED GET "${RINGTUNE_PLOTLY_PACKAGE}" version)
+if(NOT RINGTUNE_PLOTLY_INSTALLED STREQUAL RINGTUNE_PLOTLY_PINNED)
+  message(FATAL_ERROR "plotly.js-dist-min ${RINGTUNE_PLOTLY_INSTALLED} is installed in "
+    "${RINGTUNE_PLOTLY_DIR}, but html/package-lock.json pins ${RINGTUNE_PLOTLY_PINNED}: run "
+    "`npm ci` in ${CMAKE_CURRENT_SOURCE_DIR}/html")
+endif()
+set(RINGTUNE_HTML_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/html_assets.cc)
+set(RINGTUNE_HTML_INPUTS ${RINGTUNE_PLOTLY_DIR}/plotly.min.js ${RINGTUNE_PLOTLY_DIR}/package.json
+  ${CMAKE_CURRENT_SOURCE_DIR}/html/page.html ${CMAKE_CURRENT_SOURCE_DIR}/html/page.css
+  ${CMAKE_CURRENT_SOURCE_DIR}/html/page.js)
+add_custom_command(OUTPUT ${RINGTUNE_HTML_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -DHTML_DIR=${CMAKE_CURRENT_SOURCE_DIR}/html
+          -DPLOTLY_DIR=${RINGTUNE_PLOTLY_DIR} -DOUTPUT=${RINGTUNE_HTML_ASSETS}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/html/embed_html.cmake
+  DEPENDS ${RINGTUNE_HTML_INPUTS} ${CMAKE_CURRENT_SOURCE_DIR}/html/embed_html.cmake
+  COMMENT "Embedding plotly.js ${RINGTUNE_PLOTLY_PINNED} and the html page")
+# The generated literals are long (the bundle is one line): built without the warning flags.
+add_library(ringtune_html_assets OBJECT ${RINGTUNE_HTML_ASSETS})
+target_include_directories(ringtune_html_assets PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_library(ringtune_cli STATIC cli.cc cmd_compare.cc cmd_evaluate.cc cmd_html.cc cmd_plot.cc
+  cmd_sanity.cc cmd_simulate.cc cmd_tune.cc cmd_pick.cc cmd_config.cc pick.cc simd_option.cc
+  $<TARGET_OBJECTS:ringtune_html_assets>)
 target_include_directories(ringtune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ringtune_cli PUBLIC ringtune_report CLI11::CLI11 fmt::fmt)
 target_compile_options(ringtune_cli PRIVATE ${RINGTUNE_WARNINGS})

@@ -217,6 +217,7 @@ int RunCli(int argc, char** argv, const CliRuntime& runtime) {
   AddEvaluateCommand(&app, &status);
   AddTuneCommand(&app, &status);
   if (!mpi) AddPlotCommand(&app, &status);
+  if (!mpi) AddHtmlCommand(&app, &status);
   AddCompareCommand(&app, &status);
   AddSanityCommand(&app, &status);
   if (!mpi) AddPickCommand(&app, &status);

@@ -96,6 +96,8 @@ int ThreadsOf(const SearchRunOptions& o);
 
 void AddTuneCommand(CLI::App* app, int* status);
 void AddPlotCommand(CLI::App* app, int* status);
+/// ringtune html REPORT: a self-contained interactive page of a report (tuner/cli/cmd_html.cc).
+void AddHtmlCommand(CLI::App* app, int* status);
 void AddCompareCommand(CLI::App* app, int* status);
 void AddSanityCommand(CLI::App* app, int* status);
 

@@ -1,0 +1,531 @@
+// The page of `ringtune html`: reads the report's points from #ringtune-data, draws parallel
+// coordinates (gains and objectives) and a scatter matrix (objectives) with plotly.js, links
+// their brushes, and shows a card for a clicked point. When it has drawn, the root element
+// gets data-ringtune-points="N" (N front points drawn); on any script error it gets
+// data-ringtune-error="message" instead.
+(function () {
+  'use strict';
+  var root = document.documentElement;
+  var started = performance.now();
+
+  function fail(message) {
+    root.removeAttribute('data-ringtune-points');
+    root.setAttribute('data-ringtune-error', String(message));
+    var el = document.getElementById('error');
+    if (el) {
+      el.textContent = 'The page failed: ' + message;
+      el.hidden = false;
+    }
+  }
+  window.onerror = function (message, source, line) {
+    fail(message + (line ? ' (line ' + line + ')' : ''));
+    return false;
+  };
+  window.addEventListener('unhandledrejection', function (e) {
+    var r = e.reason;
+    fail(r && r.message ? r.message : String(r));
+  });
+
+  var FAMILY_COLOURS = ['#1f77b4', '#2ca02c', '#9467bd', '#8c564b', '#17becf', '#bcbd22'];
+  var KNEE = '#d62728', BASELINE = '#000000', PENALISED = '#ff7f0e', FILTERED = '#d9d9d9';
+
+  var D, P, families, objectives, gainDims;
+  var state = { ranges: {}, splomSel: null, hidePenalised: false, log: false };
+  var pc, sp;
+
+  function $(id) { return document.getElementById(id); }
+  function el(tag, attrs, text) {
+    var e = document.createElement(tag);
+    for (var k in attrs || {}) e.setAttribute(k, attrs[k]);
+    if (text !== undefined) e.textContent = text;
+    return e;
+  }
+  function fmt(v) { return typeof v === 'number' ? Number(v.toPrecision(6)).toString() : String(v); }
+  function withUnit(v, unit) { return fmt(v) + (unit ? ' ' + unit : ''); }
+  function shellWord(s) {
+    return /^[A-Za-z0-9_\/.+=:,@%-]+$/.test(s) ? s : "'" + s.replace(/'/g, "'\\''") + "'";
+  }
+  function familyColour(f) {
+    return families.length === 1 ? FAMILY_COLOURS[0] : FAMILY_COLOURS[f % FAMILY_COLOURS.length];
+  }
+  function familyName(f) { return families[f].name; }
+  // The --gains text of a point, from the report's number text.
+  function gainsText(p) {
+    return D.gain_names.map(function (n) { return n + '=' + p.gains[n]; }).join(',');
+  }
+  function tick10(k) { return k >= -3 && k <= 3 ? String(Math.pow(10, k)) : '1e' + k; }
+
+  // The searched gains of any family, with bounds; a gain fixed in every family is left out.
+  function gainDimensions() {
+    var byName = {};
+    families.forEach(function (fam) {
+      fam.gains.forEach(function (g) {
+        if (g.fixed) return;
+        var d = byName[g.name];
+        if (!d) byName[g.name] = { name: g.name, min: g.min, max: g.max, log: g.log };
+        else { d.min = Math.min(d.min, g.min); d.max = Math.max(d.max, g.max); d.log = d.log && g.log; }
+      });
+    });
+    return D.gain_names.filter(function (n) { return byName[n]; }).map(function (n) { return byName[n]; });
+  }
+  function gainValue(p, d) {
+    var v = parseFloat(p.gains[d.name]);
+    return d.log ? Math.log10(v) : v;
+  }
+
+  // The parallel coordinates' axes: label, value of a point, range and ticks.
+  function axes() {
+    var list = gainDims.map(function (d) {
+      var a = { key: 'gain:' + d.name, label: d.name + (d.log ? ' (log)' : ''),
+                value: function (p) { return gainValue(p, d); } };
+      if (d.log) {
+        var lo = Math.log10(d.min), hi = Math.log10(d.max);
+        a.range = [lo, hi];
+        a.tickvals = [];
+        for (var k = Math.ceil(lo); k <= Math.floor(hi); ++k) a.tickvals.push(k);
+        a.ticktext = a.tickvals.map(tick10);
+      } else {
+        a.range = [d.min, d.max];
+      }
+      return a;
+    });
+    objectives.forEach(function (o, k) {
+      list.push({ key: 'objective:' + o.name, label: o.name + (o.unit ? ' (' + o.unit + ')' : ''),
+                  value: function (p) { return p.objectives[k]; } });
+    });
+    return list;
+  }
+
+  function inRanges(v, cr) {
+    if (!cr || cr.length === 0) return true;
+    if (typeof cr[0] === 'number') cr = [cr];
+    for (var i = 0; i < cr.length; ++i) if (v >= cr[i][0] && v <= cr[i][1]) return true;
+    return false;
+  }
+  var AX;
+  function passesParcoords(p) {
+    for (var a = 0; a < AX.length; ++a) {
+      if (!inRanges(AX[a].value(p), state.ranges[AX[a].key])) return false;
+    }
+    return true;
+  }
+  function visible(p) { return !(state.hidePenalised && p.penalised); }
+  function passes(p) {
+    return visible(p) && passesParcoords(p) && (state.splomSel === null || state.splomSel[p.i]);
+  }
+
+  // Parcoords rows: the visible front points, then the knees, then the baselines (drawn last,
+  // on top). Line colours are categories of a stepped colour scale.
+  var CATEGORIES = [FILTERED, BASELINE, KNEE, PENALISED].concat(FAMILY_COLOURS);
+  function category(p) {
+    if (p.knee) return 2;
+    if (p.penalised && families.length === 1) return 3;
+    return 4 + (families.length === 1 ? 0 : p.family % FAMILY_COLOURS.length);
+  }
+  function colourScale() {
+    var n = CATEGORIES.length, scale = [];
+    CATEGORIES.forEach(function (c, k) { scale.push([k / n, c]); scale.push([(k + 1) / n, c]); });
+    return scale;
+  }
+  var rows;
+  function parcoordsRows() {
+    rows = [];
+    P.forEach(function (p) { if (visible(p) && !p.knee) rows.push(p); });
+    P.forEach(function (p) { if (visible(p) && p.knee) rows.push(p); });
+    families.forEach(function (fam) { rows.push(fam.baseline); });
+  }
+  function rowColours() {
+    return rows.map(function (p) {
+      if (p.index < 0) return 1.5;
+      return (state.splomSel !== null && !state.splomSel[p.i] ? 0 : category(p)) + 0.5;
+    });
+  }
+  function parcoordsTrace() {
+    parcoordsRows();
+    return {
+      type: 'parcoords',
+      line: { color: rowColours(), colorscale: colourScale(), cmin: 0, cmax: CATEGORIES.length,
+              showscale: false },
+      unselected: { line: { color: '#e0e0e0', opacity: 0.5 } },
+      labelangle: -15,
+      dimensions: AX.map(function (a) {
+        var d = { label: a.label, values: rows.map(a.value) };
+        if (a.range) d.range = a.range;
+        if (a.tickvals) { d.tickvals = a.tickvals; d.ticktext = a.ticktext; }
+        if (state.ranges[a.key]) d.constraintrange = state.ranges[a.key];
+        return d;
+      })
+    };
+  }
+
+  // Splom: one trace per family, then the knees and the baselines.
+  function splomDimensions(list) {
+    return objectives.map(function (o, k) {
+      return { label: o.name + (o.unit ? ' (' + o.unit + ')' : ''),
+               values: list.map(function (p) { return p.objectives[k]; }) };
+    });
+  }
+  var splomTraces;
+  function splomData() {
+    var data = [];
+    splomTraces = [];
+    families.forEach(function (fam, f) {
+      var list = P.filter(function (p) { return p.family === f && visible(p); });
+      splomTraces.push(list);
+      data.push({
+        type: 'splom', name: families.length === 1 ? 'front points' : fam.name,
+        dimensions: splomDimensions(list),
+        customdata: list.map(function (p) { return p.i; }),
+        text: list.map(function (p) { return 'id ' + p.id + (p.penalised ? ' (penalised)' : ''); }),
+        hovertemplate: '%{text}<extra>' + (families.length === 1 ? '' : fam.name) + '</extra>',
+        marker: {
+          size: 6, line: { width: 0 },
+          color: list.map(function (p) { return p.penalised && families.length === 1 ? PENALISED : familyColour(f); }),
+          symbol: list.map(function (p) { return p.penalised ? 'x' : 'circle'; })
+        },
+        diagonal: { visible: false }, showupperhalf: false
+      });
+    });
+    var knees = P.filter(function (p) { return p.knee && visible(p); });
+    splomTraces.push(knees);
+    data.push({
+      type: 'splom', name: 'knee', dimensions: splomDimensions(knees),
+      customdata: knees.map(function (p) { return p.i; }),
+      text: knees.map(function (p) { return 'knee, id ' + p.id + (families.length > 1 ? ' (' + familyName(p.family) + ')' : ''); }),
+      hovertemplate: '%{text}<extra></extra>',
+      marker: { size: 14, symbol: 'star', color: KNEE, line: { width: 1, color: '#fff' } },
+      diagonal: { visible: false }, showupperhalf: false
+    });
+    var bases = families.map(function (fam) { return fam.baseline; });
+    splomTraces.push(bases);
+    data.push({
+      type: 'splom', name: 'baseline', dimensions: splomDimensions(bases),
+      customdata: bases.map(function (b) { return 'baseline:' + b.family; }),
+      text: bases.map(function (b) { return 'baseline' + (families.length > 1 ? ' (' + familyName(b.family) + ')' : ''); }),
+      hovertemplate: '%{text}<extra></extra>',
+      marker: { size: 12, symbol: 'diamond', color: BASELINE },
+      diagonal: { visible: false }, showupperhalf: false
+    });
+    return data;
+  }
+  function splomSelected() {
+    return splomTraces.map(function (list) {
+      var s = [];
+      list.forEach(function (p, j) { if (p.index < 0 || passesParcoords(p)) s.push(j); });
+      return s;
+    });
+  }
+  function splomLayout() {
+    var layout = { dragmode: 'select', clickmode: 'event', hovermode: 'closest',
+                   margin: { l: 70, r: 10, t: 10, b: 60 }, showlegend: true,
+                   legend: { orientation: 'h', y: 1.04, x: 0 } };
+    objectives.forEach(function (o, k) {
+      var suffix = k === 0 ? '' : String(k + 1);
+      layout['xaxis' + suffix] = { type: state.log ? 'log' : 'linear', automargin: true };
+      layout['yaxis' + suffix] = { type: state.log ? 'log' : 'linear', automargin: true };
+    });
+    return layout;
+  }
+
+  function updateCounter() {
+    var n = 0;
+    P.forEach(function (p) { if (passes(p)) ++n; });
+    var c = $('counter');
+    c.textContent = n + ' of ' + P.length + ' points';
+    c.setAttribute('data-shown', String(n));
+    var hidden = P.filter(function (p) { return !visible(p); }).length;
+    if (hidden > 0) c.textContent += ' (' + hidden + ' penalised hidden)';
+  }
+  // After a brush: grey the other view's points, recount.
+  function linkViews() {
+    updateCounter();
+    return Promise.all([
+      Plotly.restyle(pc, { 'line.color': [rowColours()] }, [0]),
+      Plotly.restyle(sp, { selectedpoints: splomSelected() })
+    ]);
+  }
+  function draw() {
+    updateCounter();
+    var data = splomData();
+    var sel = splomSelected();
+    data.forEach(function (t, k) { t.selectedpoints = sel[k]; });
+    return Promise.all([
+      Plotly.react(pc, [parcoordsTrace()], { margin: { l: 60, r: 60, t: 50, b: 20 } }, { responsive: true }),
+      Plotly.react(sp, data, splomLayout(), { responsive: true })
+    ]);
+  }
+
+  function readRanges() {
+    var dims = pc.data[0].dimensions;
+    AX.forEach(function (a, k) {
+      var cr = dims[k].constraintrange;
+      if (cr && cr.length) state.ranges[a.key] = JSON.parse(JSON.stringify(cr));
+      else delete state.ranges[a.key];
+    });
+  }
+
+  function table(head, body) {
+    var t = el('table');
+    if (head) {
+      var tr = el('tr');
+      head.forEach(function (h) { tr.appendChild(el('th', {}, h)); });
+      t.appendChild(tr);
+    }
+    body.forEach(function (r) {
+      var tr = el('tr', r.cls ? { 'class': r.cls } : {});
+      r.cells.forEach(function (c, k) { tr.appendChild(el('td', k > 0 ? { 'class': 'num' } : {}, c)); });
+      t.appendChild(tr);
+    });
+    return t;
+  }
+  function copyButton(target) {
+    var b = el('button', { type: 'button' }, 'copy');
+    b.addEventListener('click', function () {
+      var text = target.textContent;
+      var done = function () { b.textContent = 'copied'; setTimeout(function () { b.textContent = 'copy'; }, 1500); };
+      if (navigator.clipboard && navigator.clipboard.writeText) {
+        navigator.clipboard.writeText(text).then(done, function () { legacyCopy(target); done(); });
+      } else { legacyCopy(target); done(); }
+    });
+    return b;
+  }
+  function legacyCopy(target) {
+    var r = document.createRange();
+    r.selectNodeContents(target);
+    var s = window.getSelection();
+    s.removeAllRanges();
+    s.addRange(r);
+    document.execCommand('copy');
+  }
+
+  function traceOf(p) {
+    var key = p.index < 0 ? 'baseline' : p.index;
+    for (var i = 0; i < D.traces.length; ++i) if (D.traces[i].point === key) return D.traces[i];
+    return null;
+  }
+
+  function showCard(p) {
+    var card = $('card');
+    card.innerHTML = '';
+    card.hidden = false;
+    card.setAttribute('data-point', p.index < 0 ? 'baseline' : String(p.id));
+    var close = el('button', { type: 'button', 'class': 'close' }, 'close');
+    close.addEventListener('click', function () { card.hidden = true; });
+    card.appendChild(close);
+    var title = p.index < 0 ? 'The baseline' : 'Point id ' + p.id + ' (pareto[' + p.index + '])';
+    if (p.knee) title += ', the knee';
+    if (families.length > 1) title += ' of ' + familyName(p.family);
+    card.appendChild(el('h3', {}, title));
+    if (p.penalised) {
+      card.appendChild(el('p', { 'class': 'penalised' },
+        'Penalised: ' + p.reasons.join('; ') + '. Its objectives include the penalty values.'));
+    }
+
+    card.appendChild(el('h4', {}, 'Gains (full precision, as in the report) '));
+    var gains = el('pre', { id: 'card-gains' }, gainsText(p));
+    card.lastChild.appendChild(copyButton(gains));
+    card.appendChild(gains);
+    card.appendChild(table(null, D.gain_names.map(function (n) { return { cells: [n, p.gains[n]] }; })));
+
+    card.appendChild(el('h4', {}, 'Objectives'));
+    var rowsO = objectives.map(function (o, k) { return { cells: [o.name, withUnit(p.objectives[k], o.unit)] }; });
+    var total = families[p.family].scenarios;
+    rowsO.push({ cells: ['settled', p.settled + ' of ' + total + ' scenarios'], cls: p.settled < total ? 'unsettled' : '' });
+    rowsO.push({ cells: ['feasible', p.feasible ? 'yes' : 'no (violation ' + fmt(p.violation) + ')'] });
+    if (p.index >= 0) rowsO.push({ cells: ['dominates the baseline', p.dominates_baseline ? 'yes' : 'no'] });
+    if (p.flags.length) rowsO.push({ cells: ['flags', p.flags.join(', ')] });
+    card.appendChild(table(null, rowsO));
+
+    card.appendChild(el('h4', {}, 'Command '));
+    var command;
+    if (D.kind === 'pareto') {
+      command = 'ringtune pick ' + shellWord(D.report) + ' --point ' + (p.index < 0 ? 'baseline' : p.id);
+    } else {
+      command = "ringtune evaluate CONFIG --gains '" + gainsText(p) + "'";
+    }
+    var cmd = el('pre', { id: 'card-command' }, command);
+    card.lastChild.appendChild(copyButton(cmd));
+    card.appendChild(cmd);
+    if (D.kind !== 'pareto') {
+      card.appendChild(el('p', {}, 'CONFIG: the config of family ' + familyName(p.family) +
+        ' (pick reads the reports of tune and sanity; a compare report holds each family\'s front).'));
+    }
+
+    var trace = traceOf(p);
+    if (trace) {
+      card.appendChild(el('h4', {}, 'Base scenario ' + trace.scenario + ' (' + trace.termination +
+        '; every ' + trace.stride + ' of the samples at dt = ' + trace.dt + ' s)'));
+      var div = el('div', { id: 'card-trace', style: 'height: 340px' });
+      card.appendChild(div);
+      Plotly.newPlot(div, [
+        { x: trace.t, y: trace.ring_error, name: 'ring error (m)', line: { color: '#1f77b4', width: 1.2 } },
+        { x: trace.t, y: trace.saturation, name: 'max |u_d,i| / ubar_i', yaxis: 'y2',
+          line: { color: '#d62728', width: 1 } }
+      ], {
+        margin: { l: 50, r: 10, t: 10, b: 40 }, showlegend: true, legend: { orientation: 'h', y: 1.12 },
+        grid: { rows: 2, columns: 1, subplots: [['xy'], ['xy2']] },
+        xaxis: { title: { text: 't (s)' } },
+        yaxis: { title: { text: 'ring error (m)' } },
+        yaxis2: { title: { text: 'saturation' } },
+        shapes: [{ type: 'line', xref: 'paper', x0: 0, x1: 1, yref: 'y2', y0: 1, y1: 1,
+                   line: { dash: 'dot', color: '#888', width: 1 } }]
+      }, { displayModeBar: false });
+      card.appendChild(el('p', {}, 'Saturation: above the dotted line at 1 the designed control exceeds its limit on some axis.'));
+    } else if (D.kind === 'pareto') {
+      card.appendChild(el('p', {}, 'No trace embedded for this point: write the page with --traces ' +
+        (p.index < 0 ? 'baseline' : p.id) + ' to draw its base scenario.'));
+    }
+
+    if (p.per_scenario) {
+      card.appendChild(el('h4', {}, 'Per-scenario metrics (this build, on the report\'s config)'));
+      var head = ['scenario'].concat(D.metrics.map(function (m) { return m.name + (m.unit ? ' (' + m.unit + ')' : ''); }));
+      var body = p.per_scenario.map(function (r, s) {
+        var cells = [D.scenarios[s]];
+        for (var k = 0; k < D.metrics.length; ++k) cells.push(fmt(r[k]));
+        var settled = r[D.metrics.length], diverged = r[D.metrics.length + 1];
+        if (diverged) cells[0] += ' (diverged)';
+        else if (!settled) cells[0] += ' (not settled)';
+        return { cells: cells, cls: settled && !diverged ? '' : 'unsettled' };
+      });
+      var wrap = el('div', { 'class': 'scroll' });
+      wrap.appendChild(table(head, body));
+      card.appendChild(wrap);
+    }
+  }
+
+  function describe() {
+    $('kind').textContent = D.kind === 'pareto' ? 'Pareto front' : 'compare of ' + families.map(familyName).join(' and ');
+    $('report').textContent = D.report;
+    var pen = P.filter(function (p) { return p.penalised; }).length;
+    $('summary').textContent = P.length + ' front points, ' + objectives.length + ' objectives (' +
+      objectives.map(function (o) { return o.name; }).join(', ') + '), all minimised; ' + pen +
+      ' penalised (a scenario that did not settle or diverged, or infeasible), drawn as x.';
+    var hv = [];
+    families.forEach(function (fam) {
+      var h = fam.hypervolume;
+      if (!h || h.value === undefined) return;
+      hv.push((families.length > 1 ? fam.name + ': ' : '') + fmt(h.value));
+    });
+    var norm = D.normalization || (families[0].hypervolume || {}).normalization;
+    var text = 'Hypervolume ' + (hv.length ? hv.join(', ') : 'not in the report');
+    if (D.hypervolume_verdict && D.hypervolume_verdict.winner) text += ' (larger: ' + D.hypervolume_verdict.winner + ')';
+    if (norm) {
+      text += ', of the normalised objectives: ' + norm.rule;
+      if (norm.scales) {
+        text += ' Scales: ' + objectives.map(function (o) { return o.name + ' ' + withUnit(norm.scales[o.name], o.unit); }).join(', ') + '.';
+      }
+    }
+    var ref = (families[0].hypervolume || {}).reference_point_units;
+    if (ref) text += ' Reference point: ' + objectives.map(function (o) { return o.name + ' ' + withUnit(ref[o.name], o.unit); }).join(', ') + '.';
+    $('hypervolume').textContent = text;
+    if (D.warning) { $('warning').textContent = D.warning; $('warning').hidden = false; }
+    var legend = $('legend');
+    var items = families.length === 1 ? [['front point', FAMILY_COLOURS[0]], ['penalised', PENALISED]]
+      : families.map(function (fam, f) { return [fam.name, familyColour(f)]; });
+    items = items.concat([['knee', KNEE], ['baseline', BASELINE], ['filtered by the other view', FILTERED]]);
+    items.forEach(function (it) {
+      var s = el('span');
+      s.appendChild(el('i', { style: 'background:' + it[1] }));
+      s.appendChild(document.createTextNode(it[0]));
+      legend.appendChild(s);
+    });
+  }
+
+  function prepare() {
+    D = JSON.parse($('ringtune-data').textContent);
+    families = D.families;
+    objectives = D.objectives;
+    families.forEach(function (fam, f) {
+      fam.scenarios = D.kind === 'pareto' ? D.scenarios_total : fam.scenarios;
+      fam.baseline.family = f;
+    });
+    P = D.points;
+    P.forEach(function (p, i) {
+      p.i = i;
+      p.knee = families[p.family].knee === p.index;
+    });
+    P.concat(families.map(function (fam) { return fam.baseline; })).forEach(function (p) {
+      var total = families[p.family].scenarios;
+      p.reasons = [];
+      if (p.settled < total) p.reasons.push(total - p.settled + ' of ' + total + ' scenarios did not settle');
+      p.flags.forEach(function (f) { if (/^diverged/.test(f)) p.reasons.push(f.replace(':', ': ') + ' scenarios diverged'); });
+      if (!p.feasible) p.reasons.push('infeasible (violation ' + fmt(p.violation) + ')');
+      p.penalised = p.reasons.length > 0;
+    });
+    gainDims = gainDimensions();
+    AX = axes();
+  }
+
+  function pointOf(customdata) {
+    if (typeof customdata === 'string' && customdata.indexOf('baseline:') === 0) {
+      return families[Number(customdata.slice(9))].baseline;
+    }
+    return P[customdata];
+  }
+
+  function main() {
+    prepare();
+    describe();
+    pc = $('parcoords');
+    sp = $('splom');
+    return draw().then(function () {
+      pc.on('plotly_restyle', function (ev) {
+        var keys = Object.keys((ev && ev[0]) || {});
+        if (!keys.some(function (k) { return k.indexOf('dimensions') === 0; })) return;
+        readRanges();
+        linkViews();
+      });
+      sp.on('plotly_selected', function (ev) {
+        if (!ev || !ev.points) return;
+        state.splomSel = {};
+        ev.points.forEach(function (pt) {
+          if (typeof pt.customdata === 'number') state.splomSel[pt.customdata] = true;
+        });
+        updateCounter();
+        Plotly.restyle(pc, { 'line.color': [rowColours()] }, [0]);
+      });
+      sp.on('plotly_deselect', function () {
+        state.splomSel = null;
+        linkViews();
+      });
+      sp.on('plotly_click', function (ev) {
+        if (ev && ev.points && ev.points.length) showCard(pointOf(ev.points[0].customdata));
+      });
+      $('hide-penalised').addEventListener('change', function (e) {
+        state.hidePenalised = e.target.checked;
+        draw();
+      });
+      $('log-axes').addEventListener('change', function (e) {
+        state.log = e.target.checked;
+        var update = {};
+        Object.keys(sp._fullLayout).forEach(function (k) {
+          if (/^[xy]axis\d*$/.test(k)) update[k + '.type'] = state.log ? 'log' : 'linear';
+        });
+        Plotly.relayout(sp, update);
+      });
+      $('reset').addEventListener('click', function () {
+        state.ranges = {};
+        state.splomSel = null;
+        Plotly.purge(pc);
+        draw();
+      });
+      $('goto').addEventListener('change', function (e) {
+        var v = e.target.value.trim();
+        if (v === 'baseline') return showCard(families[0].baseline);
+        for (var i = 0; i < P.length; ++i) if (String(P[i].id) === v) return showCard(P[i]);
+        e.target.value = v + ' (no such id)';
+      });
+      if (!root.hasAttribute('data-ringtune-error')) {
+        root.setAttribute('data-ringtune-render-ms', String(Math.round(performance.now() - started)));
+        root.setAttribute('data-ringtune-points', String(P.length));
+      }
+    });
+  }
+
+  window.ringtunePage = { showCard: function (i) { showCard(P[i]); }, state: state };
+  try {
+    main().catch(function (e) { fail(e && e.message ? e.message : String(e)); });
+  } catch (e) {
+    fail(e && e.message ? e.message : String(e));
+  }
+})();
