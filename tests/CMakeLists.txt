@@ -129,3 +129,11 @@ add_test(NAME Bench.PeerHypervolumeSmoke
 r[m]['12']['1']['evaluations'] != 12 or (m != 'ringtune' and r[m]['6']['1']['hv'] > r[m]['12']['1']['hv'])]\" $j; rm -f $j")
 set_tests_properties(Bench.PeerHypervolumeSmoke PROPERTIES TIMEOUT 300 LABELS e2e)
 
+
+# The page of `ringtune html` in headless chromium (tests/browser/html_page_test.py): drawn
+# points, brushing against the report's values, a real click on the knee and the card's gains
+# bit for bit, for a tune and a compare report. Screenshots: build/tests/browser/*.png.
+add_test(NAME Browser.HtmlPage
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/html_page_test.py
+          --ringtune $<TARGET_FILE:ringtune> --artefacts ${CMAKE_CURRENT_BINARY_DIR}/browser)
+set_tests_properties(Browser.HtmlPage PROPERTIES TIMEOUT 900 LABELS browser)

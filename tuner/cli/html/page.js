@@ -8,6 +8,12 @@
   var root = document.documentElement;
   var started = performance.now();
 
+  // An error's message and where it was raised (the first frame of its stack).
+  function describeError(e) {
+    if (!e || !e.message) return String(e);
+    var frame = String(e.stack || '').split('\n')[1];
+    return e.message + (frame ? ' (' + frame.trim() + ')' : '');
+  }
   function fail(message) {
     root.removeAttribute('data-ringtune-points');
     root.setAttribute('data-ringtune-error', String(message));
@@ -17,13 +23,12 @@
       el.hidden = false;
     }
   }
-  window.onerror = function (message, source, line) {
-    fail(message + (line ? ' (line ' + line + ')' : ''));
+  window.onerror = function (message, source, line, column, error) {
+    fail(error ? describeError(error) : message + (line ? ' (line ' + line + ')' : ''));
     return false;
   };
   window.addEventListener('unhandledrejection', function (e) {
-    var r = e.reason;
-    fail(r && r.message ? r.message : String(r));
+    fail(describeError(e.reason));
   });
 
   var FAMILY_COLOURS = ['#1f77b4', '#2ca02c', '#9467bd', '#8c564b', '#17becf', '#bcbd22'];
@@ -68,7 +73,9 @@
     });
     return D.gain_names.filter(function (n) { return byName[n]; }).map(function (n) { return byName[n]; });
   }
+  // A null gain (vref_max: no cap) is drawn at the top of its axis.
   function gainValue(p, d) {
+    if (p.gains[d.name] === 'null') return d.log ? Math.log10(d.max) : d.max;
     var v = parseFloat(p.gains[d.name]);
     return d.log ? Math.log10(v) : v;
   }
@@ -76,7 +83,8 @@
   // The parallel coordinates' axes: label, value of a point, range and ticks.
   function axes() {
     var list = gainDims.map(function (d) {
-      var a = { key: 'gain:' + d.name, label: d.name + (d.log ? ' (log)' : ''),
+      var a = { key: 'gain:' + d.name,
+                label: d.name + (d.log ? ' (log)' : '') + (d.name === 'vref_max' ? ', null at the top' : ''),
                 value: function (p) { return gainValue(p, d); } };
       if (d.log) {
         var lo = Math.log10(d.min), hi = Math.log10(d.max);
@@ -394,7 +402,7 @@
   }
 
   function describe() {
-    $('kind').textContent = D.kind === 'pareto' ? 'Pareto front' : 'compare of ' + families.map(familyName).join(' and ');
+    $('kind').textContent = D.kind === 'pareto' ? 'Pareto front' : 'compare of ' + families.map(function (f) { return f.name; }).join(' and ');
     $('report').textContent = D.report;
     var pen = P.filter(function (p) { return p.penalised; }).length;
     $('summary').textContent = P.length + ' front points, ' + objectives.length + ' objectives (' +
@@ -524,8 +532,8 @@
 
   window.ringtunePage = { showCard: function (i) { showCard(P[i]); }, state: state };
   try {
-    main().catch(function (e) { fail(e && e.message ? e.message : String(e)); });
+    main().catch(function (e) { fail(describeError(e)); });
   } catch (e) {
-    fail(e && e.message ? e.message : String(e));
+    fail(describeError(e));
   }
 })();

@@ -1,0 +1,241 @@
+"""The page of `ringtune html` in a real browser (Debian's chromium, headless, by selenium).
+
+For a tune report and a compare report, written here by the binary under test, the test writes
+the page, loads it from file:// with the network off, and checks:
+  - it fetched nothing (every script and the data are inline) and raised no script error;
+  - data-ringtune-points on the root element equals the number of front points in the report;
+  - a brush on one objective's axis of the parallel coordinates leaves the counter, and the
+    scatter matrix's selection, at the number of points this test counts in the report;
+  - "clear the brushes" brings the counter back to every point, and "hide penalised points"
+    to the points that settled every scenario, diverged in none and are feasible;
+  - a real mouse click on the knee in the scatter matrix opens its card, whose gains are the
+    report's number text bit for bit, whose command `ringtune pick` gives the same doubles, and
+    which draws the knee's embedded trace;
+  - the card of another point (opened through plotly's click event) shows its gains bit for bit.
+It saves a screenshot of each page into --artefacts.
+
+usage: html_page_test.py --ringtune BIN --artefacts DIR
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+
+GAINS = ["mu1", "mu2", "k", "k2", "k3", "vref_max"]
+
+
+def fail(message):
+    print("FAIL: " + message, file=sys.stderr)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+
+
+def run(args, cwd):
+    r = subprocess.run(args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        fail("%s exited %d:\n%s" % (" ".join(args), r.returncode, r.stderr))
+    return r.stdout
+
+
+def raw_report(path):
+    """The report with every number as its text in the file."""
+    with open(path) as f:
+        return json.load(f, parse_float=str, parse_int=str)
+
+
+def gains_text(point):
+    return ",".join("%s=%s" % (n, "null" if point["gains"][n] is None else point["gains"][n])
+                    for n in GAINS)
+
+
+def browser():
+    o = webdriver.ChromeOptions()
+    for a in ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
+              "--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--window-size=1600,1300",
+              "--disable-background-networking", "--no-first-run"]:
+        o.add_argument(a)
+    o.binary_location = "/usr/bin/chromium"
+    d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+    d.set_script_timeout(120)
+    return d
+
+
+def load(d, page):
+    d.set_network_conditions(offline=True, latency=0, download_throughput=0, upload_throughput=0)
+    d.get("file://" + os.path.abspath(page))
+    deadline = time.time() + 240
+    while time.time() < deadline:
+        points, error = d.execute_script(
+            "var r = document.documentElement; return [r.getAttribute('data-ringtune-points'), "
+            "r.getAttribute('data-ringtune-error')];")
+        if points is not None or error is not None:
+            break
+        time.sleep(0.25)
+    check(error is None, "%s: script error: %s" % (page, error))
+    check(points is not None, "%s: data-ringtune-points was not set in 240 s" % page)
+    resources = d.execute_script(
+        "return performance.getEntriesByType('resource').map(function (e) { return e.name; });")
+    check(resources == [], "%s: the page fetched %s" % (page, resources))
+    return int(points)
+
+
+def counter(d):
+    return int(d.find_element(By.ID, "counter").get_attribute("data-shown"))
+
+
+def settle(d):
+    """Waits for plotly's pending redraws (two animation frames)."""
+    d.execute_async_script(
+        "var done = arguments[0]; requestAnimationFrame(function () { "
+        "requestAnimationFrame(function () { setTimeout(done, 50); }); });")
+
+
+def splom_selected(d, traces):
+    """Points selected (not greyed) in the first `traces` traces of the scatter matrix."""
+    return d.execute_script(
+        "var g = document.getElementById('splom'); var n = 0;"
+        "for (var t = 0; t < arguments[0]; ++t) { var s = g.data[t].selectedpoints;"
+        "  n += s === undefined || s === null ? g.data[t].customdata.length : s.length; }"
+        "return n;", traces)
+
+
+def brush(d, report_points, objectives, families):
+    """Brushes the middle half of the second objective's values and checks both views."""
+    k = 1 if len(objectives) > 1 else 0
+    name = objectives[k]
+    values = sorted(set(float(p["objectives"][name]) for p in report_points))
+    check(len(values) >= 4, "too few distinct %s values to brush" % name)
+    a, b = len(values) // 4, (3 * len(values)) // 4
+    lo = (values[a - 1] + values[a]) / 2 if a > 0 else values[0]
+    hi = (values[b - 1] + values[b]) / 2
+    expected = sum(1 for p in report_points if lo <= float(p["objectives"][name]) <= hi)
+    check(0 < expected < len(report_points), "the brush [%r, %r] keeps %d" % (lo, hi, expected))
+    d.execute_async_script(
+        "var done = arguments[2]; var g = document.getElementById('parcoords');"
+        "var name = arguments[0]; var k = g.data[0].dimensions.findIndex(function (x) {"
+        "  return x.label === name || x.label.indexOf(name + ' (') === 0; });"
+        "var u = {}; u['dimensions[' + k + '].constraintrange'] = [[arguments[1][0], arguments[1][1]]];"
+        "Plotly.restyle(g, u, [0]).then(function () { done(); });", name, [lo, hi])
+    settle(d)
+    check(counter(d) == expected, "brush %s in [%r, %r]: counter %d, the report has %d" %
+          (name, lo, hi, counter(d), expected))
+    shown = splom_selected(d, families)
+    check(shown == expected, "brush: the scatter matrix keeps %d points, expected %d" % (shown, expected))
+    text = d.find_element(By.ID, "counter").text
+    check(text.startswith("%d of %d points" % (expected, len(report_points))), "counter text %r" % text)
+
+
+def click_knee(d, knee_trace):
+    """A real mouse click on the knee's star in the scatter matrix's first subplot."""
+    x, y = d.execute_script(
+        "var g = document.getElementById('splom'), L = g._fullLayout, t = g.data[arguments[0]];"
+        "var xa = L.xaxis, ya = L.yaxis2, r = g.getBoundingClientRect();"
+        "return [xa._offset + xa.d2p(t.dimensions[0].values[0]) - r.width / 2,"
+        "        ya._offset + ya.d2p(t.dimensions[1].values[0]) - r.height / 2];",
+        knee_trace)
+    splom = d.find_element(By.ID, "splom")
+    d.execute_script("arguments[0].scrollIntoView({block: 'center'});", splom)
+    settle(d)
+    ActionChains(d).move_to_element_with_offset(splom, int(round(x)), int(round(y))).pause(0.5).click().perform()
+    deadline = time.time() + 30
+    while time.time() < deadline and not d.find_element(By.ID, "card").is_displayed():
+        time.sleep(0.2)
+
+
+def check_card(d, point, what):
+    card = d.find_element(By.ID, "card")
+    check(card.is_displayed(), "%s: no card shown" % what)
+    check(card.get_attribute("data-point") == str(point["id"]),
+          "%s: the card is of point %s, expected id %s" % (what, card.get_attribute("data-point"), point["id"]))
+    shown = d.find_element(By.ID, "card-gains").text
+    check(shown == gains_text(point), "%s: card gains %r, report %r" % (what, shown, gains_text(point)))
+
+
+def check_page(d, bin_, work, report, name, artefacts):
+    r = raw_report(os.path.join(work, report))
+    compare = r["schema"] == "ringtune.compare/1"
+    families = r["families"] if compare else [r]
+    points = [p for f in families for p in f["pareto"]]
+    page = name + ".html"
+    run([bin_, "html", report, "--out", page], work)
+    drawn = load(d, os.path.join(work, page))
+    check(drawn == len(points), "%s: %d points drawn, the report has %d" % (page, drawn, len(points)))
+    check(counter(d) == len(points), "%s: counter %d before any brush" % (page, counter(d)))
+
+    brush(d, points, r["objectives"], len(families))
+    d.find_element(By.ID, "reset").click()
+    settle(d)
+    check(counter(d) == len(points), "%s: after clearing, counter %d" % (page, counter(d)))
+
+    # The knee of the first family, by a real click; its gains, its command and its trace.
+    fam = families[0]
+    knee = fam["pareto"][int(fam["knee"]["index"])]
+    click_knee(d, len(families))
+    check_card(d, knee, page + " knee click")
+    if not compare:
+        command = d.find_element(By.ID, "card-command").text
+        check(command == "ringtune pick %s --point %s" % (report, knee["id"]), "command %r" % command)
+        picked = run([bin_] + command.split()[1:], work).strip()
+        as_doubles = lambda text: [float("inf") if v == "null" else float(v)
+                                   for v in (kv.split("=")[1] for kv in text.split(","))]
+        check(as_doubles(picked) == as_doubles(gains_text(knee)), "pick gives %r" % picked)
+        n = d.execute_script("var t = document.getElementById('card-trace');"
+                             "return t && t.data ? t.data[0].x.length : -1;")
+        check(0 < n <= 2000, "the knee's card draws %d trace samples" % n)
+
+    # Another point (the last of the last family) through plotly's click event.
+    other = families[-1]["pareto"][-1]
+    index = len(points) - 1
+    d.execute_script("document.getElementById('splom').emit('plotly_click', "
+                     "{points: [{customdata: arguments[0]}]});", index)
+    check_card(d, other, page + " plotly_click")
+
+    total = None if compare else int(r["scenarios"])
+    if not compare:
+        settled_ok = sum(1 for p in points if int(p["settled"]) == total and p["feasible"]
+                         and not any(f.startswith("diverged") for f in p["flags"]))
+        d.find_element(By.ID, "hide-penalised").click()
+        settle(d)
+        check(counter(d) == settled_ok, "hide penalised: counter %d, expected %d" % (counter(d), settled_ok))
+        d.find_element(By.ID, "hide-penalised").click()
+        settle(d)
+    # Scroll the card into view for the screenshot; keep the page for the artefact.
+    d.save_screenshot(os.path.join(artefacts, name + ".png"))
+    print("%s: %d points, brush, clicks and card checked; screenshot %s" %
+          (page, drawn, os.path.join(artefacts, name + ".png")))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--ringtune", required=True)
+    ap.add_argument("--artefacts", required=True)
+    a = ap.parse_args()
+    bin_ = os.path.abspath(a.ringtune)
+    os.makedirs(a.artefacts, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="ringtune-html-")
+    run([bin_, "tune", "builtin:ci_sanity", "--budget", "60", "--threads", "2", "--out", "tune.json"], work)
+    run([bin_, "compare", "builtin:ci_sanity", "--budget", "40", "--threads", "2", "--out",
+         "compare.json"], work)
+    d = browser()
+    try:
+        check_page(d, bin_, work, "tune.json", "html-tune", a.artefacts)
+        check_page(d, bin_, work, "compare.json", "html-compare", a.artefacts)
+    finally:
+        d.quit()
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
