@@ -49,6 +49,28 @@ def run(args, cwd):
     return r.stdout
 
 
+def refused(args, cwd, message):
+    r = subprocess.run(args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    check(r.returncode == 2, "%s: exit %d, expected 2" % (" ".join(args), r.returncode))
+    check(message in r.stderr, "%s: stderr %r lacks %r" % (" ".join(args), r.stderr, message))
+
+
+def check_refusals(bin_, work):
+    """An existing page needs --force; the report and unknown trace points are refused."""
+    run([bin_, "html", "tune.json"], work)  # the default FILE: tune.html
+    check(os.path.exists(os.path.join(work, "tune.html")), "html wrote no tune.html")
+    before = os.path.getmtime(os.path.join(work, "tune.html"))
+    refused([bin_, "html", "tune.json"], work, "'tune.html' exists; use --force")
+    check(os.path.getmtime(os.path.join(work, "tune.html")) == before, "a refused run touched tune.html")
+    run([bin_, "html", "tune.json", "--force"], work)
+    refused([bin_, "html", "tune.json", "--out", "tune.json", "--force"], work, "input")
+    refused([bin_, "html", "tune.json", "--out", "x.html", "--traces", "knee,987654"], work,
+            "no front point has evaluation id 987654")
+    refused([bin_, "html", "compare.json", "--out", "x.html", "--traces", "knee"], work,
+            "is a compare report")
+    check(not os.path.exists(os.path.join(work, "x.html")), "a refused run wrote x.html")
+
+
 def raw_report(path):
     """The report with every number as its text in the file."""
     with open(path) as f:
@@ -228,6 +250,7 @@ def main():
     run([bin_, "tune", "builtin:ci_sanity", "--budget", "60", "--threads", "2", "--out", "tune.json"], work)
     run([bin_, "compare", "builtin:ci_sanity", "--budget", "40", "--threads", "2", "--out",
          "compare.json"], work)
+    check_refusals(bin_, work)
     d = browser()
     try:
         check_page(d, bin_, work, "tune.json", "html-tune", a.artefacts)

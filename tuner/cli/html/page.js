@@ -418,7 +418,7 @@
     var text = 'Hypervolume ' + (hv.length ? hv.join(', ') : 'not in the report');
     if (D.hypervolume_verdict && D.hypervolume_verdict.winner) text += ' (larger: ' + D.hypervolume_verdict.winner + ')';
     if (norm) {
-      text += ', of the normalised objectives: ' + norm.rule;
+      text += ', of the normalised objectives: ' + norm.rule + (/\.\s*$/.test(norm.rule) ? '' : '.');
       if (norm.scales) {
         text += ' Scales: ' + objectives.map(function (o) { return o.name + ' ' + withUnit(norm.scales[o.name], o.unit); }).join(', ') + '.';
       }
