@@ -122,13 +122,15 @@
     return visible(p) && passesParcoords(p) && (state.splomSel === null || state.splomSel[p.i]);
   }
 
-  // Parcoords rows: the visible front points, then the knees, then the baselines (drawn last,
-  // on top). Line colours are categories of a stepped colour scale.
-  var CATEGORIES = [FILTERED, BASELINE, KNEE, PENALISED].concat(FAMILY_COLOURS);
+  // Parcoords rows: the visible front points, then the knees, then the baselines. Line colours
+  // are categories of a stepped colour scale.
+  // The baseline and the knee come last: parcoords draws higher colour values on top.
+  var CATEGORIES = [FILTERED, PENALISED].concat(FAMILY_COLOURS, [BASELINE, KNEE]);
+  var BASELINE_CATEGORY = CATEGORIES.length - 2, KNEE_CATEGORY = CATEGORIES.length - 1;
   function category(p) {
-    if (p.knee) return 2;
-    if (p.penalised && families.length === 1) return 3;
-    return 4 + (families.length === 1 ? 0 : p.family % FAMILY_COLOURS.length);
+    if (p.knee) return KNEE_CATEGORY;
+    if (p.penalised && families.length === 1) return 1;
+    return 2 + (families.length === 1 ? 0 : p.family % FAMILY_COLOURS.length);
   }
   function colourScale() {
     var n = CATEGORIES.length, scale = [];
@@ -144,7 +146,7 @@
   }
   function rowColours() {
     return rows.map(function (p) {
-      if (p.index < 0) return 1.5;
+      if (p.index < 0) return BASELINE_CATEGORY + 0.5;
       return (state.splomSel !== null && !state.splomSel[p.i] ? 0 : category(p)) + 0.5;
     });
   }
