@@ -20,6 +20,14 @@ void RINGTUNE_CAT(SimulateGroup, RINGTUNE_LANE_NAME)(const GroupShared& s,
                                                  totals);
 }
 
+void RINGTUNE_CAT(SimulateResiduals, RINGTUNE_LANE_NAME)(
+    const GroupShared& s, const LaneScenario* const* lanes, const double* tol, int count,
+    LaneCheckFn check, const double* forcing, LaneStatus* status, MetricTotals* totals,
+    LaneResiduals* r) {
+  lane::SimulateResidualsGroup<RINGTUNE_LANE_TYPE>(s, lanes, tol, count, check, forcing, status,
+                                                   totals, r);
+}
+
 size_t RINGTUNE_CAT(BuildForcing, RINGTUNE_LANE_NAME)(const GroupShared& s,
                                                       const LaneScenario* const* lanes, int count,
                                                       double* out) {

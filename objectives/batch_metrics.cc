@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "core/lane_setup.h"
 #include "objectives/batch_group.h"
@@ -28,16 +29,20 @@ struct WidthKernels {
   int lanes;
   decltype(&internal::SimulateGroupScalar) simulate;
   decltype(&internal::BuildForcingScalar) forcing;  ///< the table's size; filled given `out`
+  decltype(&internal::SimulateResidualsScalar) residuals;
 };
 
 /// A resolved width's kernels.
 const WidthKernels& KernelsOf(SimdWidth w) {
   static const WidthKernels scalar{1, &internal::SimulateGroupScalar,
-                                   &internal::BuildForcingScalar};
+                                   &internal::BuildForcingScalar,
+                                   &internal::SimulateResidualsScalar};
 #if defined(RINGTUNE_X86_LANES)
-  static const WidthKernels avx2{4, &internal::SimulateGroupAvx2, &internal::BuildForcingAvx2};
+  static const WidthKernels avx2{4, &internal::SimulateGroupAvx2, &internal::BuildForcingAvx2,
+                                 &internal::SimulateResidualsAvx2};
   static const WidthKernels avx512{8, &internal::SimulateGroupAvx512,
-                                   &internal::BuildForcingAvx512};
+                                   &internal::BuildForcingAvx512,
+                                   &internal::SimulateResidualsAvx512};
   if (w == SimdWidth::kAvx2) return avx2;
   if (w == SimdWidth::kAvx512) return avx512;
 #endif
@@ -47,13 +52,28 @@ const WidthKernels& KernelsOf(SimdWidth w) {
 
 /// Runs `count` lanes in groups of the width's lanes (at the scalar width one at a time), each
 /// group reading its part of the forcing table (the groups' tables one after another).
+/// With `r`, the residuals' samples and sums of lane j in r's lane j.
 void RunGroup(SimdWidth w, const GroupShared& s, const LaneScenario* const* lanes,
               const double* tol, int count, const double* forcing, LaneStatus* status,
-              MetricTotals* totals) {
+              MetricTotals* totals, internal::LaneResiduals* r = nullptr) {
   const WidthKernels& k = KernelsOf(w);
   for (int j = 0; j < count; j += k.lanes) {
     const int n = std::min(k.lanes, count - j);
-    k.simulate(s, lanes + j, tol + j, n, &internal::CheckLane, forcing, status + j, totals + j);
+    if (r == nullptr) {
+      k.simulate(s, lanes + j, tol + j, n, &internal::CheckLane, forcing, status + j, totals + j);
+    } else {
+      internal::LaneResiduals part;  // lanes j .. j + n of r
+      part.stride = r->stride;
+      part.samples = r->samples;
+      part.saturation_steps = r->saturation_steps;
+      for (int l = 0; l < n; ++l) part.errors[l] = r->errors[j + l];
+      k.residuals(s, lanes + j, tol + j, n, &internal::CheckLane, forcing, status + j,
+                  totals + j, &part);
+      for (int l = 0; l < n; ++l) {
+        r->saturation_sum[j + l] = part.saturation_sum[l];
+        r->finite[j + l] = part.finite[l];
+      }
+    }
     if (forcing != nullptr) forcing += k.forcing(s, lanes + j, n, nullptr);
   }
 }
@@ -141,9 +161,13 @@ void BuildForcingTable(SimdWidth width, const Plant* const* plants, int count, d
   }
 }
 
-void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
-                          const MetricSettings* const* settings, int count, const Gains& gains,
-                          Metrics* out, const double* forcing) {
+namespace {
+
+/// SimulateMetricsLanes() and SimulateResidualsLanes(): with `rs`, the residuals too.
+void SimulateLanesOf(SimdWidth width, const Plant* const* plants,
+                     const MetricSettings* const* settings, int count, const Gains& gains,
+                     const ResidualSettings* rs, double* const* residuals, Metrics* out,
+                     const double* forcing) {
   const SimdWidth w = ResolveSimdWidth(width);
   LaneScenario lanes[8];
   const LaneScenario* ptr[8];
@@ -152,15 +176,28 @@ void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
   MetricTotals totals[8];
   GroupShared shared;
   internal::FillShared(*plants[0], gains, &shared);
+  // The residuals' accumulators (each zeroes its output) and what the kernel records for them.
+  std::optional<ResidualAccumulator> acc[8];
+  internal::LaneResiduals rec;
   bool uniform = true;
   for (int j = 0; j < count; ++j) {
     internal::FillLane(*plants[j], gains, &lanes[j]);
     ptr[j] = &lanes[j];
     tol[j] = settings[j]->tol;
     uniform = uniform && internal::SameShared(*plants[0], *plants[j]);
+    if (rs != nullptr) {
+      acc[j].emplace(*rs, *plants[j], residuals[j]);
+      rec.errors[j] = residuals[j];
+    }
   }
+  auto plan = [&](int j, internal::LaneResiduals* r) {
+    r->stride = acc[j]->stride();
+    r->samples = acc[j]->samples();
+    r->saturation_steps = acc[j]->saturation_steps();
+  };
+  if (rs != nullptr) plan(0, &rec);  // the sim settings decide it, and a uniform group shares them
   if (uniform) {
-    RunGroup(w, shared, ptr, tol, count, forcing, status, totals);
+    RunGroup(w, shared, ptr, tol, count, forcing, status, totals, rs != nullptr ? &rec : nullptr);
   } else {
     // One lane at a time, each with its own shared part (the same per-lane arithmetic).
     for (int j = 0; j < count; ++j) {
@@ -168,9 +205,17 @@ void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
       internal::FillShared(*plants[j], gains, &sj);
       LaneStatus one[8];
       MetricTotals one_totals[8];
-      RunGroup(w, sj, ptr + j, tol + j, 1, nullptr, one, one_totals);
+      internal::LaneResiduals r1;
+      if (rs != nullptr) {
+        plan(j, &r1);
+        r1.errors[0] = residuals[j];
+      }
+      RunGroup(w, sj, ptr + j, tol + j, 1, nullptr, one, one_totals,
+               rs != nullptr ? &r1 : nullptr);
       status[j] = one[0];
       totals[j] = one_totals[0];
+      rec.saturation_sum[j] = r1.saturation_sum[0];
+      rec.finite[j] = r1.finite[0];
     }
   }
   for (int j = 0; j < count; ++j) {
@@ -179,7 +224,26 @@ void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
     st.steps = status[j].steps;
     st.t_end = status[j].t_end;
     out[j] = MetricsAccumulator::FromTotals(*settings[j], st, totals[j]);
+    if (rs != nullptr) {
+      acc[j]->SetSums(rec.saturation_sum[j], rec.finite[j]);
+      acc[j]->Finish(st, out[j]);
+    }
   }
+}
+
+}  // namespace
+
+void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
+                          const MetricSettings* const* settings, int count, const Gains& gains,
+                          Metrics* out, const double* forcing) {
+  SimulateLanesOf(width, plants, settings, count, gains, nullptr, nullptr, out, forcing);
+}
+
+void SimulateResidualsLanes(SimdWidth width, const Plant* const* plants,
+                            const MetricSettings* const* settings, int count, const Gains& gains,
+                            const ResidualSettings& rs, double* const* residuals, Metrics* out,
+                            const double* forcing) {
+  SimulateLanesOf(width, plants, settings, count, gains, &rs, residuals, out, forcing);
 }
 
 }  // namespace ringtune

@@ -6,6 +6,7 @@
 
 #include "ringtune/core/model.h"
 #include "ringtune/objectives/metrics.h"
+#include "ringtune/objectives/residuals.h"
 #include "ringtune/objectives/simd.h"
 
 namespace ringtune {
@@ -22,6 +23,14 @@ namespace ringtune {
 void SimulateMetricsLanes(SimdWidth width, const Plant* const* plants,
                           const MetricSettings* const* settings, int count, const Gains& gains,
                           Metrics* out, const double* forcing = nullptr);
+
+/// SimulateMetricsLanes() with each lane's residuals too: ResidualAccumulator's (settings rs,
+/// plants[j]) into residuals[j] (ResidualCount() doubles), the bits it gets from Simulate().
+/// Allocates nothing. @pre SimdWidthSupported(width).
+void SimulateResidualsLanes(SimdWidth width, const Plant* const* plants,
+                            const MetricSettings* const* settings, int count, const Gains& gains,
+                            const ResidualSettings& rs, double* const* residuals, Metrics* out,
+                            const double* forcing = nullptr);
 
 /// The leader and the wind do not depend on the gains, so a caller that runs the same group
 /// many times can tabulate them once: ForcingTableSize() doubles (0 where nothing is tabulated:

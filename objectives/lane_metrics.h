@@ -9,6 +9,7 @@
 #include "core/kernel.h"
 #include "core/lane_data.h"
 #include "core/lane_math.h"
+#include "objectives/batch_group.h"
 #include "ringtune/objectives/totals.h"
 
 namespace ringtune {
@@ -117,8 +118,16 @@ class LaneMetrics {
   inline void Observe(long k, const SampleLanes<V>& s, const Leader&) {
     V radial, e;
     RingChannels<V>(s.q, radius_, &radial, &e);
+    Add(k, s, radial, e);
+  }
+
+  /// Sample k into the totals, given its ring channels (RingChannels()).
+  inline void Add(long k, const SampleLanes<V>& s, V radial, V e) {
     Accumulate<V>(&totals_, k, n_, tol_, ubar_, s.q[0], radial, s.f2, e, s.ud, s.u, s.x + 6);
   }
+
+  V radius() const { return radius_; }
+  const V* ubar() const { return ubar_; }
 
   /// Lane j's totals.
   void Finish(int j, MetricTotals* r) const {
@@ -154,6 +163,69 @@ void SimulateMetricsGroup(const GroupShared& s, const LaneScenario* const* lanes
                           const double* tol, int count, LaneCheckFn check, const double* forcing,
                           LaneStatus* status, MetricTotals* totals) {
   LaneMetrics<V> obs(lanes, tol, count, s.steps);
+  SimulateLanes<V>(s, lanes, count, check, forcing, obs, status);
+  for (int j = 0; j < count; ++j) obs.Finish(j, &totals[j]);
+}
+
+/// LaneMetrics, plus what ResidualAccumulator needs of each lane's samples (its operator()):
+/// the ring error at every tracking sample (into r->errors[j]), the sum of the squared relative
+/// excesses of the designed control over k < r->saturation_steps, and whether every ring error
+/// was finite. The same comparisons and the same order of operations, so the same bits. A lane
+/// that stops keeps being observed (reset to its initial state); its residuals are the
+/// penalties whatever was recorded, as for ResidualAccumulator.
+template <class V>
+class LaneMetricsResiduals : public LaneMetrics<V> {
+ public:
+  using T = Traits<V>;
+
+  LaneMetricsResiduals(const LaneScenario* const* lanes, const double* tol, int count, long steps,
+                       internal::LaneResiduals* r)
+      : LaneMetrics<V>(lanes, tol, count, steps), r_(r), count_(count) {
+    sat_ = fin_ = T::Splat(0.0);
+  }
+
+  template <class Leader>
+  inline void Observe(long k, const SampleLanes<V>& s, const Leader&) {
+    V radial, e;
+    RingChannels<V>(s.q, this->radius(), &radial, &e);
+    this->Add(k, s, radial, e);
+    if (k % r_->stride == 0) {
+      const long j = k / r_->stride;
+      if (j < r_->samples) {
+        for (int l = 0; l < count_; ++l) r_->errors[l][j] = T::Get(e, l);
+      }
+    }
+    if (k < r_->saturation_steps) {
+      const V zero = T::Splat(0.0);
+      const V* ubar = this->ubar();
+      for (int i = 0; i < 3; ++i) {
+        const V excess = Max<V>(zero, Abs<V>(s.ud[i]) / ubar[i] - 1.0);
+        sat_ = sat_ + excess * excess;
+      }
+    }
+    fin_ = fin_ + e * 0.0;  // NaN, and stays NaN, once a ring error is not finite
+  }
+
+  /// Lane j's totals and residual sums.
+  void Finish(int j, MetricTotals* t) const {
+    LaneMetrics<V>::Finish(j, t);
+    r_->saturation_sum[j] = T::Get(sat_, j);
+    r_->finite[j] = T::Get(fin_, j) == 0.0;
+  }
+
+ private:
+  internal::LaneResiduals* r_;
+  int count_;
+  V sat_, fin_;
+};
+
+/// SimulateMetricsGroup() with the residuals' samples and sums (LaneMetricsResiduals) in *r.
+template <class V>
+void SimulateResidualsGroup(const GroupShared& s, const LaneScenario* const* lanes,
+                            const double* tol, int count, LaneCheckFn check,
+                            const double* forcing, LaneStatus* status, MetricTotals* totals,
+                            internal::LaneResiduals* r) {
+  LaneMetricsResiduals<V> obs(lanes, tol, count, s.steps, r);
   SimulateLanes<V>(s, lanes, count, check, forcing, obs, status);
   for (int j = 0; j < count; ++j) obs.Finish(j, &totals[j]);
 }

@@ -30,17 +30,14 @@ ResidualAccumulator::ResidualAccumulator(const ResidualSettings& rs, const Plant
   std::fill(out_, out_ + k_count_ + 2, 0.0);
 }
 
+long ResidualAccumulator::saturation_steps() const { return std::lround(T_ / dt_); }
+
 void ResidualAccumulator::operator()(const Sample& s) {
-  if (s.k == 0) e0_ = s.ring_error;
   if (s.k % stride_ == 0) {
     const long j = s.k / stride_;
-    if (j < k_count_) {
-      const double desired = e0_ * lane::Exp(-s.t / rs_.decay_time);
-      out_[j] = rs_.weight_tracking * std::max(0.0, s.ring_error - desired) /
-                (radius_ * std::sqrt(static_cast<double>(k_count_)));
-    }
+    if (j < k_count_) out_[j] = s.ring_error;
   }
-  if (s.k < std::lround(T_ / dt_)) {
+  if (s.k < saturation_steps()) {
     for (int i = 0; i < 3; ++i) {
       const double excess = std::max(0.0, std::fabs(s.out.ud[i]) / ubar_[i] - 1.0);
       sat_sum_ += excess * excess;
@@ -50,6 +47,14 @@ void ResidualAccumulator::operator()(const Sample& s) {
 }
 
 void ResidualAccumulator::Finish(const SimStatus& status, const Metrics& metrics) {
+  // Tracking: sample j at t_j = (j stride) dt against e(0) exp(-t_j / tau).
+  const double e0 = out_[0];
+  for (long j = 0; j < k_count_; ++j) {
+    const double t = static_cast<double>(j * stride_) * dt_;
+    const double desired = e0 * lane::Exp(-t / rs_.decay_time);
+    out_[j] = rs_.weight_tracking * std::max(0.0, out_[j] - desired) /
+              (radius_ * std::sqrt(static_cast<double>(k_count_)));
+  }
   double* sat = out_ + k_count_;
   double* f2 = out_ + k_count_ + 1;
   *sat = rs_.weight_saturation * std::sqrt(dt_ / T_ * sat_sum_);

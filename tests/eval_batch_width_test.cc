@@ -14,6 +14,9 @@
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/scenarios.h"
 #include "objectives/batch_metrics.h"
+#include "core/lane_math.h"
+#include "ringtune/core/simulate.h"
+#include "ringtune/objectives/residuals.h"
 
 namespace ringtune {
 namespace {
@@ -223,6 +226,101 @@ TEST_P(BatchWidths, ABatchTabulatesOncePerWidthAndSlice) {
   EXPECT_EQ(leader.forcing_bytes(), 0u);
   EXPECT_TRUE(SameBits(el.per_scenario[0], SimulateMetrics(leader.plant(0), lf.gains,
                                                            leader.metric_settings(0).tol)));
+}
+
+/// One scenario's residuals by objectives/residuals.h's formulas, sample by sample from
+/// Simulate(): the reference the batched residuals must match bit for bit.
+std::vector<double> ResidualsByFormula(const Plant& p, const MetricSettings& ms, const Gains& g,
+                                       const ResidualSettings& rs) {
+  const long stride = std::max(1L, std::lround(rs.sample_every / p.sim.dt));
+  const int k_count = ResidualCount(rs, p.sim) - 2;
+  std::vector<double> r(static_cast<size_t>(k_count + 2), 0.0);
+  double e0 = 0.0, sat = 0.0;
+  bool finite = true;
+  MetricsAccumulator acc(ms, p.ring);
+  const SimStatus st = Simulate(p, g, [&](const Sample& x) {
+    acc(x);
+    if (x.k == 0) e0 = x.ring_error;
+    if (x.k % stride == 0 && x.k / stride < k_count) {
+      const double desired = e0 * lane::Exp(-x.t / rs.decay_time);
+      r[static_cast<size_t>(x.k / stride)] =
+          rs.weight_tracking * std::max(0.0, x.ring_error - desired) /
+          (p.ring.radius * std::sqrt(static_cast<double>(k_count)));
+    }
+    if (x.k < std::lround(p.sim.T / p.sim.dt)) {
+      for (int i = 0; i < 3; ++i) {
+        const double excess = std::max(0.0, std::fabs(x.out.ud[i]) / p.controller.ubar[i] - 1.0);
+        sat += excess * excess;
+      }
+    }
+    if (!std::isfinite(x.ring_error)) finite = false;
+  });
+  const Metrics m = acc.Finish(st);
+  r[k_count] = rs.weight_saturation * std::sqrt(p.sim.dt / p.sim.T * sat);
+  r[k_count + 1] = rs.weight_f2 * std::sqrt(m.f2_oscillation_energy / p.sim.T) /
+                   (p.ring.radius * p.ring.radius);
+  bool ok = finite && !st.diverged() && !m.diverged;
+  for (double v : r) ok = ok && std::isfinite(v);
+  if (!ok) {
+    for (int j = 0; j < k_count; ++j) r[j] = rs.weight_tracking * kResidualPenalty;
+    r[k_count] = rs.weight_saturation * kResidualPenalty;
+    r[k_count + 1] = rs.weight_f2 * kResidualPenalty;
+  }
+  return r;
+}
+
+// Residuals (Ceres' evaluations) run in the lanes too: every scenario's residuals and Metrics,
+// at this width, 1 and 2 threads, and in a slice, are the formulas' bits from the scalar
+// simulator, with the forcing tables and without, in the general kernel's options, and for
+// gains under which scenarios saturate or diverge (the penalties).
+TEST_P(BatchWidths, ResidualsEqualTheScalarSimulatorsFormulas) {
+  ResidualSettings rs;
+  rs.decay_time = 4.0;
+  rs.sample_every = 0.37;
+  rs.weight_saturation = 2.0;
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{}, std::vector<std::string>{"reference.feedforward=true"},
+        std::vector<std::string>{"controller.switching=\"sign\"", "filter.rate_limit=15"}}) {
+    const Config c = MixedPaperTune(o, 21);
+    Batch batch(c);
+    batch.set_simd(GetParam());
+    const long per = batch.ResidualsPerScenario(rs);
+    long penalised = 0, saturating = 0, mismatches = 0, metric_mismatches = 0;
+    for (const Gains& g : {c.gains, Gains{4.0, 0.5, 1.2, 1.0, 2.0, 15.0},
+                           Gains{1e-9, 1e-9, 1.0, 1e4, 0.0, kInf}}) {
+      std::vector<std::vector<double>> ref(batch.size());
+      for (size_t i = 0; i < batch.size(); ++i) {
+        ref[i] = ResidualsByFormula(batch.plant(i), batch.metric_settings(i), g, rs);
+        ASSERT_EQ(static_cast<long>(ref[i].size()), per);
+        penalised += ref[i][0] == rs.weight_tracking * kResidualPenalty ? 1 : 0;
+        saturating += ref[i][per - 2] > 0.0 && ref[i][0] != rs.weight_tracking * kResidualPenalty;
+      }
+      for (int run = 0; run < 3; ++run) {  // computed, tabulated, and once more
+        const int threads = run == 0 ? 1 : 2;
+        std::vector<Metrics> m(batch.size());
+        std::vector<double> r(batch.size() * static_cast<size_t>(per), -1.0);
+        batch.Run(g, threads, &m, &rs, &r);
+        for (size_t i = 0; i < batch.size(); ++i) {
+          mismatches += std::memcmp(r.data() + i * per, ref[i].data(), per * sizeof(double)) != 0;
+          metric_mismatches +=
+              SameBits(m[i], SimulateMetrics(batch.plant(i), g, batch.metric_settings(i).tol))
+                  ? 0
+                  : 1;
+        }
+      }
+      std::vector<Metrics> slice(9);
+      std::vector<double> rslice(9 * static_cast<size_t>(per));
+      batch.RunRange(g, 2, 5, 14, slice.data(), &rs, rslice.data());
+      for (size_t i = 0; i < slice.size(); ++i) {
+        mismatches += std::memcmp(rslice.data() + i * per, ref[5 + i].data(),
+                                  per * sizeof(double)) != 0;
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << (o.empty() ? "paper_tune" : o[0]);
+    EXPECT_EQ(metric_mismatches, 0);
+    EXPECT_GT(penalised, 0) << "some scenario diverges";
+    EXPECT_GT(saturating, 0) << "some scenario saturates";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Widths, BatchWidths,

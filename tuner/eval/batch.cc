@@ -144,65 +144,49 @@ void Batch::RunRange(const Gains& gains, int threads, size_t first, size_t last,
   if (n <= 0) return;
   const long per = residual_settings ? ResidualsPerScenario(*residual_settings) : 0;
   if (residual_settings == nullptr) res = nullptr;
-  if (res == nullptr) {
-    // Groups of W scenarios in SIMD lanes, in lane_order(): the slice's scenarios [first, last)
-    // in that order, lane j of group g = the slice's (g * W + j)-th. The grouping does not
-    // depend on the thread count, and each group writes only its scenarios' out[]. (A lane's
-    // Metrics do not depend on the group either: any grouping gives the same bits.)
-    const SimdWidth width = ResolveSimdWidth(simd_);
-    const long w = SimdLanes(width);
-    const size_t* order = order_.data();
-    std::vector<size_t> slice;
-    if (first != 0 || last != plants_.size()) {
-      slice.reserve(static_cast<size_t>(n));
-      for (size_t i : order_)
-        if (i >= first && i < last) slice.push_back(i);
-      order = slice.data();
-    }
-    const long groups = (n + w - 1) / w;
-    const ForcingEntry* forcing = Forcing(width, first, last, order, n, w);
-    const int gteam =
-        static_cast<int>(std::min<long>({static_cast<long>(threads), groups, kMaxThreads}));
-#pragma omp parallel for num_threads(std::max(1, gteam)) schedule(dynamic, 1)
-    for (long g = 0; g < groups; ++g) {
-      const Plant* plants[8];
-      const MetricSettings* settings[8];
-      Metrics m[8];
-      const long begin = g * w;
-      const long end = std::min(begin + w, n);
-      const int count = static_cast<int>(end - begin);
-      for (int j = 0; j < count; ++j) {
-        const size_t s = order[begin + j];
-        plants[j] = &plants_[s];
-        settings[j] = &settings_[s];
-      }
-      const size_t at = forcing ? forcing->offset[static_cast<size_t>(g)] : ForcingEntry::kNone;
-      SimulateMetricsLanes(width, plants, settings, count, gains, m,
-                           at == ForcingEntry::kNone ? nullptr : forcing->data.get() + at);
-      for (int j = 0; j < count; ++j) out[order[begin + j] - first] = m[j];
-    }
-    return;
+  // Groups of W scenarios in SIMD lanes, in lane_order(): the slice's scenarios [first, last) in
+  // that order, lane j of group g = the slice's (g * W + j)-th. The grouping does not depend on
+  // the thread count, and each group writes only its scenarios' out[] (and residual slices). (A
+  // lane's Metrics and residuals do not depend on the group either: any grouping gives the same
+  // bits, those of Simulate() with MetricsAccumulator and ResidualAccumulator.)
+  const SimdWidth width = ResolveSimdWidth(simd_);
+  const long w = SimdLanes(width);
+  const size_t* order = order_.data();
+  std::vector<size_t> slice;
+  if (first != 0 || last != plants_.size()) {
+    slice.reserve(static_cast<size_t>(n));
+    for (size_t i : order_)
+      if (i >= first && i < last) slice.push_back(i);
+    order = slice.data();
   }
-  // With residuals: one scenario at a time through Simulate(), which computes the same Metrics.
-  // No more threads than scenarios (or than kMaxThreads): extra ones would only cost memory.
-  const int team = static_cast<int>(std::min<long>({static_cast<long>(threads), n, kMaxThreads}));
-  // The one parallel loop. Each iteration owns its accumulators (the per-thread workspace,
-  // on the stack) and writes only out[i] and its residual slice; nothing is reduced here.
-#pragma omp parallel for num_threads(team) schedule(dynamic, 1)
-  for (long i = 0; i < n; ++i) {
-    const size_t s = first + static_cast<size_t>(i);
-    MetricsAccumulator acc(settings_[s], plants_[s].ring);
-    if (res == nullptr) {
-      out[i] = acc.Finish(Simulate(plants_[s], gains, acc));
-    } else {
-      ResidualAccumulator racc(*residual_settings, plants_[s], res + i * per);
-      const SimStatus status = Simulate(plants_[s], gains, [&](const Sample& x) {
-        acc(x);
-        racc(x);
-      });
-      out[i] = acc.Finish(status);
-      racc.Finish(status, out[i]);
+  const long groups = (n + w - 1) / w;
+  const ForcingEntry* forcing = Forcing(width, first, last, order, n, w);
+  const int gteam =
+      static_cast<int>(std::min<long>({static_cast<long>(threads), groups, kMaxThreads}));
+#pragma omp parallel for num_threads(std::max(1, gteam)) schedule(dynamic, 1)
+  for (long g = 0; g < groups; ++g) {
+    const Plant* plants[8];
+    const MetricSettings* settings[8];
+    double* lane_res[8];
+    Metrics m[8];
+    const long begin = g * w;
+    const long end = std::min(begin + w, n);
+    const int count = static_cast<int>(end - begin);
+    for (int j = 0; j < count; ++j) {
+      const size_t s = order[begin + j];
+      plants[j] = &plants_[s];
+      settings[j] = &settings_[s];
+      lane_res[j] = res != nullptr ? res + static_cast<long>(s - first) * per : nullptr;
     }
+    const size_t at = forcing ? forcing->offset[static_cast<size_t>(g)] : ForcingEntry::kNone;
+    const double* table = at == ForcingEntry::kNone ? nullptr : forcing->data.get() + at;
+    if (res == nullptr) {
+      SimulateMetricsLanes(width, plants, settings, count, gains, m, table);
+    } else {
+      SimulateResidualsLanes(width, plants, settings, count, gains, *residual_settings, lane_res,
+                             m, table);
+    }
+    for (int j = 0; j < count; ++j) out[order[begin + j] - first] = m[j];
   }
 }
 

@@ -39,14 +39,26 @@ class ResidualAccumulator {
   /// Completes the residuals given the run's status and its metrics (for the f2 energy).
   void Finish(const SimStatus& status, const Metrics& metrics);
 
+  /// What operator() keeps, for a caller that computes it elsewhere (the batched simulator):
+  /// it writes the ring error of every tracking sample k = j * stride() (j < samples()) to
+  /// out[j], sums max(0, |u_d,i| / ubar_i - 1)^2 over the samples k < saturation_steps(), and
+  /// notes whether every ring error is finite; SetSums() hands over the sum and that flag.
+  /// Finish() then gives operator()'s residuals.
+  long stride() const { return stride_; }
+  long samples() const { return k_count_; }
+  long saturation_steps() const;
+  void SetSums(double saturation_sum, bool finite) {
+    sat_sum_ = saturation_sum;
+    finite_ = finite;
+  }
+
  private:
   ResidualSettings rs_;
   double dt_, T_, radius_;
   long stride_;   // steps between tracking samples
   int k_count_;   // K
   Vec3 ubar_;
-  double* out_;
-  double e0_ = 0.0;
+  double* out_;  // the ring errors of the tracking samples until Finish()
   double sat_sum_ = 0.0;
   bool finite_ = true;
 };
