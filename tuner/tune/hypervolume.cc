@@ -180,8 +180,19 @@ double Hypervolume(const std::vector<std::vector<double>>& points,
   }
 }
 
-double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
-                              const std::vector<double>& p, const std::vector<double>& ref) {
+namespace {
+
+/// The points of a list but one (ExclusiveContributions' "others", without copying them).
+struct AllBut {
+  const std::vector<std::vector<double>>& all;
+  std::size_t skip;  // all.size(): none
+  std::size_t size() const { return skip < all.size() ? all.size() - 1 : all.size(); }
+  const std::vector<double>& operator[](std::size_t i) const { return all[i < skip ? i : i + 1]; }
+};
+
+/// HypervolumeImprovement() of p over `points` (AllBut), the projections in one flat array.
+double ImprovementOver(const AllBut& points, const std::vector<double>& p,
+                       const std::vector<double>& ref) {
   const std::size_t d = ref.size();
   if (p.size() != d) {
     throw InvalidArgument("HypervolumeImprovement: point of size " +
@@ -192,65 +203,74 @@ double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
   for (std::size_t i = 0; i < d; ++i) used = used && p[i] < ref[i];
   if (!used) return 0.0;
   // The used points projected onto [p, ref]; a point that weakly dominates p leaves nothing.
-  std::vector<std::vector<double>> projected;
-  for (const std::vector<double>& q : points) {
+  std::vector<double> projected;  // row a: projected[a * d .. a * d + d)
+  projected.reserve(points.size() * d);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::vector<double>& q = points[k];
     if (q.size() != d) {
       throw InvalidArgument("HypervolumeImprovement: point of size " +
                                   std::to_string(q.size()) + " with a reference point of size " +
                                   std::to_string(d));
     }
     bool q_used = true, covers = true;
-    std::vector<double> m(d);
     for (std::size_t i = 0; i < d; ++i) {
       q_used = q_used && q[i] < ref[i];
       covers = covers && q[i] <= p[i];
-      m[i] = std::max(p[i], q[i]);
     }
     if (!q_used) continue;
     if (covers) return 0.0;
-    projected.push_back(std::move(m));
+    for (std::size_t i = 0; i < d; ++i) projected.push_back(std::max(p[i], q[i]));
   }
+  const std::size_t count = d > 0 ? projected.size() / d : 0;
+  auto row = [&](std::size_t a) { return projected.data() + a * d; };
   // Keep the non-dominated projections (a dominated one adds nothing to the volume). In the
   // order of their sums (then lexicographic), a dominator comes before what it dominates, so
   // a projection is dominated iff one already kept weakly dominates it.
   std::vector<std::pair<double, std::size_t>> order;
-  for (std::size_t a = 0; a < projected.size(); ++a) {
+  order.reserve(count);
+  for (std::size_t a = 0; a < count; ++a) {
     double s = 0.0;
-    for (double v : projected[a]) s += v;
+    for (std::size_t i = 0; i < d; ++i) s += row(a)[i];
     order.emplace_back(s, a);
   }
   std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
     if (x.first != y.first) return x.first < y.first;
-    return projected[x.second] < projected[y.second];
+    return std::lexicographical_compare(row(x.second), row(x.second) + d, row(y.second),
+                                        row(y.second) + d);
   });
-  std::vector<std::vector<double>> kept;
+  std::vector<std::size_t> kept_rows;
   for (const auto& [s, a] : order) {
     bool dominated = false;
-    for (const std::vector<double>& k : kept) {
+    for (std::size_t k : kept_rows) {
       bool le = true;
-      for (std::size_t i = 0; i < d && le; ++i) le = k[i] <= projected[a][i];
+      for (std::size_t i = 0; i < d && le; ++i) le = row(k)[i] <= row(a)[i];
       if (le) {
         dominated = true;
         break;
       }
     }
-    if (!dominated) kept.push_back(projected[a]);
+    if (!dominated) kept_rows.push_back(a);
   }
+  std::vector<std::vector<double>> kept;
+  kept.reserve(kept_rows.size());
+  for (std::size_t a : kept_rows) kept.emplace_back(row(a), row(a) + d);
   double box = 1.0;
   for (std::size_t i = 0; i < d; ++i) box *= ref[i] - p[i];
   return std::max(0.0, box - Hypervolume(kept, ref));
 }
 
+}  // namespace
+
+double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
+                              const std::vector<double>& p, const std::vector<double>& ref) {
+  return ImprovementOver(AllBut{points, points.size()}, p, ref);
+}
+
 std::vector<double> ExclusiveContributions(const std::vector<std::vector<double>>& points,
                                            const std::vector<double>& ref) {
   std::vector<double> out(points.size(), 0.0);
-  std::vector<std::vector<double>> others;
   for (std::size_t k = 0; k < points.size(); ++k) {
-    others.clear();
-    for (std::size_t j = 0; j < points.size(); ++j) {
-      if (j != k) others.push_back(points[j]);
-    }
-    out[k] = HypervolumeImprovement(others, points[k], ref);
+    out[k] = ImprovementOver(AllBut{points, k}, points[k], ref);
   }
   return out;
 }

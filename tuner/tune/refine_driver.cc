@@ -115,12 +115,13 @@ std::vector<size_t> WorkingFront(const TuningProblem& p, const SearchOptions& o)
 
 /// Indices into the archive's entries of the feasible points inside the reference box, by
 /// exclusive hypervolume contribution (largest first; ties: lower index).
-std::vector<size_t> RankedParents(const TuningProblem& p, const SearchOptions& o) {
+/// `working`: WorkingFront(p, .).
+std::vector<size_t> RankedParents(const TuningProblem& p, const std::vector<size_t>& working) {
   const auto& entries = p.archive().entries();
   if (!p.archive().has_feasible()) return {};  // the infeasible phase: see LeastViolating
   std::vector<size_t> inside;
   std::vector<std::vector<double>> pts;
-  for (size_t i : WorkingFront(p, o)) {
+  for (size_t i : working) {
     if (!entries[i].feasible) continue;
     std::vector<double> f = p.Normalized(entries[i].f);
     if (!InReferenceBox(f)) continue;
@@ -185,33 +186,47 @@ double SquaredDistance(const std::vector<double>& a, const std::vector<double>& 
 class Screen {
  public:
   /// `scales`: each objective's coordinate scales, carried from batch to batch; relearned
-  /// from them when `relearn`.
-  Screen(const TuningProblem& p, const SearchOptions& o, std::vector<std::vector<double>>* scales,
+  /// from them when `relearn`. `working`: WorkingFront(p, o). `modelled`: the history's
+  /// objectives in the model's space (empty where not finite), carried from batch to batch and
+  /// extended here to the whole history (the scales of Normalized() are fixed, so an entry
+  /// never changes).
+  Screen(const TuningProblem& p, const SearchOptions& o, const std::vector<size_t>& working,
+         std::vector<std::vector<double>>* scales, std::vector<std::vector<double>>* modelled,
          bool relearn)
       : p_(p), o_(o) {
     const SearchSpace& space = p.space();
     const auto& entries = p.archive().entries();
-    std::vector<std::vector<double>> front;
-    for (size_t i : WorkingFront(p, o)) {
-      std::vector<double> z = p.Normalized(entries[i].f);
-      for (double& v : z) v = ToModel(v);
-      front.push_back(std::move(z));
+    // The working front in the model's space, one row of `width` after another.
+    const size_t width = p.scales().size();
+    std::vector<double> front;
+    front.reserve(working.size() * width);
+    for (size_t i : working) {
+      for (double v : p.Normalized(entries[i].f)) front.push_back(ToModel(v));
+    }
+    const size_t fronts = width > 0 ? front.size() / width : 0;
+    const auto& history = p.history();
+    for (size_t k = modelled->size(); k < history.size(); ++k) {
+      const ScoredEvaluation& e = history[k];
+      std::vector<double> z;
+      if (!e.objectives.empty()) {
+        z = p.Normalized(e.objectives);
+        bool finite = true;
+        for (double& v : z) {
+          finite = finite && std::isfinite(v);
+          v = ToModel(v);
+        }
+        if (!finite) z.clear();
+      }
+      modelled->push_back(std::move(z));
     }
     std::vector<std::pair<double, size_t>> behind;  // (lag, history index)
-    std::vector<std::vector<double>> modelled(p.history().size());  // by history index
-    const auto& history = p.history();
     for (size_t k = 0; k < history.size(); ++k) {
       const ScoredEvaluation& e = history[k];
-      if (e.objectives.empty()) continue;
-      std::vector<double> z = p.Normalized(e.objectives);
-      bool finite = true;
-      for (double& v : z) {
-        finite = finite && std::isfinite(v);
-        v = ToModel(v);
-      }
-      if (!finite) continue;
+      const std::vector<double>& z = (*modelled)[k];
+      if (z.empty()) continue;
       double lag = std::numeric_limits<double>::infinity();
-      for (const std::vector<double>& a : front) {
+      const double* a = front.data();
+      for (size_t f = 0; f < fronts; ++f, a += width) {
         double worst = -std::numeric_limits<double>::infinity();
         for (size_t i = 0; i < z.size(); ++i) worst = std::max(worst, z[i] - a[i]);
         lag = std::min(lag, worst);
@@ -219,7 +234,6 @@ class Screen {
       // An infeasible point is as far behind as it is from feasibility, too.
       if (!e.feasible) lag += o.violation_lag * std::min(e.violation, o.surrogate_clip);
       behind.emplace_back(lag, k);
-      modelled[k] = std::move(z);
     }
     std::stable_sort(behind.begin(), behind.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -238,7 +252,7 @@ class Screen {
       }
       if (near) continue;
       x.push_back(std::move(s));
-      y.push_back(std::move(modelled[k]));
+      y.push_back((*modelled)[k]);
       if (constraints > 0) {
         std::vector<double> excess(constraints);
         for (size_t j = 0; j < constraints; ++j) {
@@ -390,15 +404,17 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
   long made = 0;
   int idle = 0;
   std::vector<std::vector<double>> scales;
+  std::vector<std::vector<double>> modelled;  // the Screen's history in the model's space
   long batches = 0;
   while (made < count) {
     // The parents: the feasible front ranked by contribution or, while no point is feasible,
     // the evaluations of the least violation.
     const bool feasible_phase = problem->archive().has_feasible();
     const auto& entries = problem->archive().entries();
+    const std::vector<size_t> working = WorkingFront(*problem, o);
     std::vector<std::vector<double>> ys;  // the ranked parents, in the search coordinates
     if (feasible_phase) {
-      for (size_t r : RankedParents(*problem, o)) {
+      for (size_t r : RankedParents(*problem, working)) {
         ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
       }
     } else {
@@ -444,11 +460,12 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     // The screen: of screen_draws draws per slot, the one whose predicted objectives add the
     // most hypervolume to the front (with the batch's earlier picks believed), else the one
     // nearest to not being dominated.
-    const Screen screen(*problem, o, &scales, batches++ % o.relearn_every == 0);
+    const Screen screen(*problem, o, working, &scales, &modelled,
+                        batches++ % o.relearn_every == 0);
     std::vector<std::vector<double>> believed;
     const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
     if (screen.fitted()) {
-      for (size_t k : WorkingFront(*problem, o)) believed.push_back(problem->Normalized(entries[k].f));
+      for (size_t k : working) believed.push_back(problem->Normalized(entries[k].f));
     }
     // A draw's predicted standing: predicted feasible first (with the feasible front's
     // hypervolume gain, then the margin), else the least predicted violation. While no point

@@ -89,7 +89,10 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
   // Gaussian elimination with partial pivoting, then back substitution.
   double scale = 0.0;
   for (int r = 0; r < size; ++r) {
-    for (int c = 0; c < size + m; ++c) scale = std::fmax(scale, std::fabs(at(r, c)));
+    for (int c = 0; c < size + m; ++c) {
+      const double v = std::fabs(at(r, c));  // fmax(scale, v): the entries are never NaN
+      scale = v > scale ? v : scale;
+    }
   }
   const double tiny = 1e-13 * (scale > 0.0 ? scale : 1.0);
   // Blocked by panels of kPanel columns, with every element's sequence of operations that of
