@@ -6,7 +6,7 @@
 #include <array>
 #include <cmath>
 #include <iterator>
-#include <map>
+#include <vector>
 #include <string>
 #include <utility>
 
@@ -52,37 +52,47 @@ double Hv2Sorted(const std::vector<P4>& pts, const double* ref) {
 }
 
 // The non-dominated (f1, f2) staircase of a growing point set and the area it dominates up to
-// (rx, ry). Keys f1 increase, values f2 strictly decrease.
+// (rx, ry). Keys f1 increase, values f2 strictly decrease. The steps are held in a sorted
+// vector (the staircases here have at most a few hundred steps).
 class Staircase {
  public:
   Staircase(double rx, double ry) : rx_(rx), ry_(ry) {}
 
   double area() const { return area_; }
 
-  // Adds (x, y), x < rx, y < ry, updating the area. Amortised O(log n).
+  // Adds (x, y), x < rx, y < ry, updating the area.
   void Add(double x, double y) {
-    auto it = front_.upper_bound(x);
+    using Step = std::pair<double, double>;
+    auto it = std::upper_bound(front_.begin(), front_.end(), x,
+                               [](double v, const Step& s) { return v < s.first; });
     if (it != front_.begin() && std::prev(it)->second <= y) return;  // weakly dominated
-    it = front_.lower_bound(x);
+    it = std::lower_bound(front_.begin(), front_.end(), x,
+                          [](const Step& s, double v) { return s.first < v; });
     double floor = (it == front_.begin()) ? ry_ : std::prev(it)->second;  // > y
     double cur_x = x;
     double added = 0.0;
-    while (it != front_.end() && it->second >= y) {  // points dominated by (x, y)
-      added += (it->first - cur_x) * (floor - y);
-      cur_x = it->first;
-      floor = it->second;
-      it = front_.erase(it);
+    auto last = it;
+    while (last != front_.end() && last->second >= y) {  // points dominated by (x, y)
+      added += (last->first - cur_x) * (floor - y);
+      cur_x = last->first;
+      floor = last->second;
+      ++last;
     }
-    const double next_x = (it == front_.end()) ? rx_ : it->first;
+    const double next_x = (last == front_.end()) ? rx_ : last->first;
     added += (next_x - cur_x) * (floor - y);
-    front_.emplace_hint(it, x, y);
+    if (it == last) {
+      front_.insert(it, Step(x, y));
+    } else {  // (x, y) replaces the steps it dominates
+      *it = Step(x, y);
+      front_.erase(it + 1, last);
+    }
     area_ += added;
   }
 
  private:
   double rx_, ry_;
   double area_ = 0.0;
-  std::map<double, double> front_;
+  std::vector<std::pair<double, double>> front_;
 };
 
 // pts sorted by f3 (KeyLess{2, ...}).
