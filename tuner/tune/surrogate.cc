@@ -56,10 +56,18 @@ __attribute__((always_inline)) inline void SubtractRows(double* __restrict row, 
 /// for this one by RbfSurrogate.TheBlockedEliminationGivesThePlainOnesBits, whose plain
 /// reference is built without clones, so on an AVX2 or AVX-512 CPU it compares that clone
 /// with the baseline instruction set.
+///
+/// The identity's columns are `lazy` (Solve() below): column j is exactly +0 in every row but
+/// row j's 1 until row j becomes a pivot (an earlier pivot row holds +0 there, and
+/// a - f * (+0) is a for a finite multiplier f), so it takes part in the elimination only from
+/// that step on. Lazily, the columns are stored in the order their rows become pivots, from
+/// that step on, and each step updates only those stored so far: the same operations on the
+/// same values, less the ones that leave +0 or 1 unchanged. A non-finite multiplier (f * 0 is
+/// NaN) returns false with *poisoned set, and Solve() eliminates again without it.
 __attribute__((target_clones("avx512f", "avx2", "default")))
-bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y,
-           const std::vector<double>* scales, std::vector<double>* sol,
-           std::vector<double>* inverse_diagonal, int probes) {
+bool SolveWith(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y,
+               const std::vector<double>* scales, std::vector<double>* sol,
+               std::vector<double>* inverse_diagonal, int probes, bool lazy, bool* poisoned) {
   const int n = static_cast<int>(x.size());
   const int d = static_cast<int>(x.front().size());
   const int m = static_cast<int>(y.front().size());
@@ -84,8 +92,15 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
       at(n + 1 + i, r) = row[r * d + i];
     }
     for (int j = 0; j < m; ++j) at(r, size + j) = y[r][j];
-    if (r < extra) at(r, size + m + r) = 1.0;
+    if (r < extra && !lazy) at(r, size + m + r) = 1.0;
   }
+  // Lazily: row r's original index, the identity column stored for original row j, and how
+  // many are stored (the columns beyond are +0 in every row).
+  std::vector<int> original(static_cast<size_t>(size));
+  for (int r = 0; r < size; ++r) original[static_cast<size_t>(r)] = r;
+  std::vector<int> stored_at(static_cast<size_t>(extra), 0);
+  int stored = lazy ? 0 : extra;
+  auto live = [&] { return size + m + stored; };  // the columns that can be nonzero
   // Gaussian elimination with partial pivoting, then back substitution.
   double scale = 0.0;
   for (int r = 0; r < size; ++r) {
@@ -113,12 +128,23 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
       }
       if (!(std::fabs(at(pivot, c)) > tiny)) return false;
       if (pivot != c) {
-        for (int k = c0; k < cols; ++k) std::swap(at(c, k), at(pivot, k));
+        for (int k = c0, end = live(); k < end; ++k) std::swap(at(c, k), at(pivot, k));
+        std::swap(original[static_cast<size_t>(c)], original[static_cast<size_t>(pivot)]);
+      }
+      const int o = original[static_cast<size_t>(c)];
+      if (lazy && o < extra) {  // row o's identity column joins: its 1, +0 elsewhere
+        stored_at[static_cast<size_t>(o)] = stored;
+        at(c, size + m + stored) = 1.0;
+        ++stored;
       }
       const double inv = 1.0 / at(c, c);
       for (int r = c + 1; r < size; ++r) {
         const double f = at(r, c) * inv;
         at(r, c) = f;
+        if (lazy && !std::isfinite(f)) {
+          *poisoned = true;
+          return false;
+        }
         if (f == 0.0) continue;
         for (int k = c + 1; k < c1; ++k) at(r, k) -= f * at(c, k);
       }
@@ -133,7 +159,7 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
         f[q] = row_r[c];
         from[q++] = &at(c, 0);
       }
-      SubtractRows(row_r, f, from, q, c1, cols);
+      SubtractRows(row_r, f, from, q, c1, live());
     }
   }
   const int rhs = m + extra;
@@ -168,10 +194,22 @@ bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vec
   if (inverse_diagonal != nullptr) {
     inverse_diagonal->resize(static_cast<size_t>(extra));
     for (int r = 0; r < extra; ++r) {
-      (*inverse_diagonal)[static_cast<size_t>(r)] = all[static_cast<size_t>(r) * rhs + m + r];
+      const int column = lazy ? stored_at[static_cast<size_t>(r)] : r;
+      (*inverse_diagonal)[static_cast<size_t>(r)] =
+          all[static_cast<size_t>(r) * rhs + m + column];
     }
   }
   return true;
+}
+
+/// SolveWith(), the identity's columns lazily unless a multiplier is not finite.
+bool Solve(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y,
+           const std::vector<double>* scales, std::vector<double>* sol,
+           std::vector<double>* inverse_diagonal, int probes) {
+  bool poisoned = false;
+  const bool lazy = inverse_diagonal != nullptr && probes > 0;
+  if (SolveWith(x, y, scales, sol, inverse_diagonal, probes, lazy, &poisoned)) return true;
+  return poisoned && SolveWith(x, y, scales, sol, inverse_diagonal, probes, false, &poisoned);
 }
 
 /// Whether Fit() can take these data at all: sizes, finiteness, enough points.
