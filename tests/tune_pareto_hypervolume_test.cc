@@ -387,5 +387,83 @@ TEST(ParetoImprovementTest, ExclusiveContributionsAreTheHypervolumeEachPointAlon
   }
 }
 
+/// HypervolumeImprovement() by the definition's steps with the all-pairs filter: the points
+/// projected onto [p, ref], the non-dominated projections kept once each (by sum, then
+/// lexicographic), and the box less their hypervolume.
+double ImprovementByAllPairs(const std::vector<std::vector<double>>& pts,
+                             const std::vector<double>& p, const std::vector<double>& ref) {
+  const size_t d = ref.size();
+  for (size_t i = 0; i < d; ++i) {
+    if (!(p[i] < ref[i])) return 0.0;
+  }
+  std::vector<std::vector<double>> projected;
+  for (const std::vector<double>& q : pts) {
+    bool used = true, covers = true;
+    std::vector<double> m(d);
+    for (size_t i = 0; i < d; ++i) {
+      used = used && q[i] < ref[i];
+      covers = covers && q[i] <= p[i];
+      m[i] = std::max(p[i], q[i]);
+    }
+    if (!used) continue;
+    if (covers) return 0.0;
+    projected.push_back(m);
+  }
+  std::sort(projected.begin(), projected.end(), [](const auto& a, const auto& b) {
+    double sa = 0.0, sb = 0.0;
+    for (double v : a) sa += v;
+    for (double v : b) sb += v;
+    return sa != sb ? sa < sb : a < b;
+  });
+  std::vector<std::vector<double>> kept;
+  for (const std::vector<double>& a : projected) {
+    bool dominated = false;
+    for (const std::vector<double>& k : kept) {
+      bool le = true;
+      for (size_t i = 0; i < d; ++i) le = le && k[i] <= a[i];
+      dominated = dominated || le;
+    }
+    if (!dominated) kept.push_back(a);
+  }
+  double box = 1.0;
+  for (size_t i = 0; i < d; ++i) box *= ref[i] - p[i];
+  return std::max(0.0, box - Hypervolume(kept, ref));
+}
+
+// The improvement (and so every exclusive contribution) is the all-pairs definition's bits, in
+// three objectives too, where the dominated projections are found by a staircase: fronts with
+// exact duplicates, equal coordinates (a coarse grid), dominated and outside points.
+TEST(ParetoImprovementTest, TheSameBitsAsTheAllPairsFilter) {
+  std::mt19937 rng(19u);
+  std::uniform_int_distribution<int> grid(0, 12);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long compared = 0, positive = 0;
+  for (int m = 2; m <= 4; ++m) {
+    const std::vector<double> ref(m, 1.1);
+    for (int trial = 0; trial < 80; ++trial) {
+      std::vector<std::vector<double>> pts;
+      const int n = 5 + trial % 60;
+      for (int k = 0; k < n; ++k) {
+        std::vector<double> q(m);
+        for (double& v : q) v = trial % 2 == 0 ? grid(rng) / 10.0 : 1.15 * u(rng);
+        pts.push_back(q);
+        if (k % 9 == 4) pts.push_back(q);  // an exact duplicate
+      }
+      const std::vector<double> c = ExclusiveContributions(pts, ref);
+      for (size_t k = 0; k < pts.size(); ++k) {
+        std::vector<std::vector<double>> others = pts;
+        others.erase(others.begin() + static_cast<long>(k));
+        EXPECT_EQ(c[k], ImprovementByAllPairs(others, pts[k], ref)) << m << " " << trial;
+        positive += c[k] > 0.0 ? 1 : 0;
+      }
+      std::vector<double> p(m);
+      for (double& v : p) v = u(rng);
+      EXPECT_EQ(HypervolumeImprovement(pts, p, ref), ImprovementByAllPairs(pts, p, ref));
+      compared += static_cast<long>(pts.size()) + 1;
+    }
+  }
+  EXPECT_GT(positive, compared / 20);
+}
+
 }  // namespace
 }  // namespace ringtune

@@ -233,33 +233,65 @@ double ImprovementOver(const AllBut& points, const std::vector<double>& p,
   }
   const std::size_t count = d > 0 ? projected.size() / d : 0;
   auto row = [&](std::size_t a) { return projected.data() + a * d; };
-  // Keep the non-dominated projections (a dominated one adds nothing to the volume). In the
-  // order of their sums (then lexicographic), a dominator comes before what it dominates, so
-  // a projection is dominated iff one already kept weakly dominates it.
-  std::vector<std::pair<double, std::size_t>> order;
-  order.reserve(count);
-  for (std::size_t a = 0; a < count; ++a) {
-    double s = 0.0;
-    for (std::size_t i = 0; i < d; ++i) s += row(a)[i];
-    order.emplace_back(s, a);
-  }
-  std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
-    if (x.first != y.first) return x.first < y.first;
-    return std::lexicographical_compare(row(x.second), row(x.second) + d, row(y.second),
-                                        row(y.second) + d);
-  });
+  // Keep the non-dominated projections, once each (a dominated one adds nothing to the
+  // volume). Which are kept does not depend on the order they are found in, and Hypervolume()
+  // sorts them in its own total order: the same set gives the same bits.
   std::vector<std::size_t> kept_rows;
-  for (const auto& [s, a] : order) {
-    bool dominated = false;
-    for (std::size_t k : kept_rows) {
-      bool le = true;
-      for (std::size_t i = 0; i < d && le; ++i) le = row(k)[i] <= row(a)[i];
-      if (le) {
-        dominated = true;
-        break;
+  if (d == 3) {
+    // In lexicographic order, a dominator comes before what it dominates: a projection is
+    // dominated iff a kept one has f2 <= and f3 <=, which the kept ones' (f2, f3) staircase
+    // (f2 increasing, f3 strictly decreasing) answers with one search.
+    std::vector<std::size_t> lex(count);
+    for (std::size_t a = 0; a < count; ++a) lex[a] = a;
+    std::sort(lex.begin(), lex.end(), [&](std::size_t x, std::size_t y) {
+      return std::lexicographical_compare(row(x), row(x) + 3, row(y), row(y) + 3);
+    });
+    using Step = std::pair<double, double>;
+    std::vector<Step> stairs;
+    for (std::size_t a : lex) {
+      const double y1 = row(a)[1], y2 = row(a)[2];
+      auto it = std::upper_bound(stairs.begin(), stairs.end(), y1,
+                                 [](double v, const Step& t) { return v < t.first; });
+      if (it != stairs.begin() && std::prev(it)->second <= y2) continue;  // weakly dominated
+      kept_rows.push_back(a);
+      auto lo = std::lower_bound(stairs.begin(), stairs.end(), y1,
+                                 [](const Step& t, double v) { return t.first < v; });
+      auto hi = lo;
+      while (hi != stairs.end() && hi->second >= y2) ++hi;  // the steps it dominates
+      if (lo == hi) {
+        stairs.insert(lo, Step(y1, y2));
+      } else {
+        *lo = Step(y1, y2);
+        stairs.erase(lo + 1, hi);
       }
     }
-    if (!dominated) kept_rows.push_back(a);
+  } else {
+    // In the order of their sums (then lexicographic), a dominator comes before what it
+    // dominates, so a projection is dominated iff one already kept weakly dominates it.
+    std::vector<std::pair<double, std::size_t>> order;
+    order.reserve(count);
+    for (std::size_t a = 0; a < count; ++a) {
+      double s = 0.0;
+      for (std::size_t i = 0; i < d; ++i) s += row(a)[i];
+      order.emplace_back(s, a);
+    }
+    std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
+      if (x.first != y.first) return x.first < y.first;
+      return std::lexicographical_compare(row(x.second), row(x.second) + d, row(y.second),
+                                          row(y.second) + d);
+    });
+    for (const auto& [s, a] : order) {
+      bool dominated = false;
+      for (std::size_t k : kept_rows) {
+        bool le = true;
+        for (std::size_t i = 0; i < d && le; ++i) le = row(k)[i] <= row(a)[i];
+        if (le) {
+          dominated = true;
+          break;
+        }
+      }
+      if (!dominated) kept_rows.push_back(a);
+    }
   }
   std::vector<std::vector<double>> kept;
   kept.reserve(kept_rows.size());
