@@ -39,14 +39,19 @@ class ResidualAccumulator {
   /// Completes the residuals given the run's status and its metrics (for the f2 energy).
   void Finish(const SimStatus& status, const Metrics& metrics);
 
-  /// What operator() keeps, for a caller that computes it elsewhere (the batched simulator):
-  /// it writes the ring error of every tracking sample k = j * stride() (j < samples()) to
-  /// out[j], sums max(0, |u_d,i| / ubar_i - 1)^2 over the samples k < saturation_steps(), and
-  /// notes whether every ring error is finite; SetSums() hands over the sum and that flag.
-  /// Finish() then gives operator()'s residuals.
+  // What operator() keeps, for a caller that computes it elsewhere (the batched simulator):
+  // it writes the ring error of every tracking sample k = j * stride() (j < samples()) to
+  // out[j], sums max(0, |u_d,i| / ubar_i - 1)^2 over the samples k < saturation_steps(), and
+  // notes whether every ring error is finite; SetSums() hands over the sum and that flag.
+  // Finish() then gives operator()'s residuals.
+
+  /// Steps between tracking samples.
   long stride() const { return stride_; }
+  /// The tracking samples, K.
   long samples() const { return k_count_; }
+  /// The samples k < saturation_steps() enter the saturation residual.
   long saturation_steps() const;
+  /// The saturation sum and whether every ring error was finite, as operator() would keep them.
   void SetSums(double saturation_sum, bool finite) {
     sat_sum_ = saturation_sum;
     finite_ = finite;
