@@ -6,7 +6,7 @@
 #include <array>
 #include <cmath>
 #include <iterator>
-#include <map>
+#include <vector>
 #include <string>
 #include <utility>
 
@@ -52,37 +52,47 @@ double Hv2Sorted(const std::vector<P4>& pts, const double* ref) {
 }
 
 // The non-dominated (f1, f2) staircase of a growing point set and the area it dominates up to
-// (rx, ry). Keys f1 increase, values f2 strictly decrease.
+// (rx, ry). Keys f1 increase, values f2 strictly decrease. The steps are held in a sorted
+// vector (the staircases here have at most a few hundred steps).
 class Staircase {
  public:
   Staircase(double rx, double ry) : rx_(rx), ry_(ry) {}
 
   double area() const { return area_; }
 
-  // Adds (x, y), x < rx, y < ry, updating the area. Amortised O(log n).
+  // Adds (x, y), x < rx, y < ry, updating the area.
   void Add(double x, double y) {
-    auto it = front_.upper_bound(x);
+    using Step = std::pair<double, double>;
+    auto it = std::upper_bound(front_.begin(), front_.end(), x,
+                               [](double v, const Step& s) { return v < s.first; });
     if (it != front_.begin() && std::prev(it)->second <= y) return;  // weakly dominated
-    it = front_.lower_bound(x);
+    it = std::lower_bound(front_.begin(), front_.end(), x,
+                          [](const Step& s, double v) { return s.first < v; });
     double floor = (it == front_.begin()) ? ry_ : std::prev(it)->second;  // > y
     double cur_x = x;
     double added = 0.0;
-    while (it != front_.end() && it->second >= y) {  // points dominated by (x, y)
-      added += (it->first - cur_x) * (floor - y);
-      cur_x = it->first;
-      floor = it->second;
-      it = front_.erase(it);
+    auto last = it;
+    while (last != front_.end() && last->second >= y) {  // points dominated by (x, y)
+      added += (last->first - cur_x) * (floor - y);
+      cur_x = last->first;
+      floor = last->second;
+      ++last;
     }
-    const double next_x = (it == front_.end()) ? rx_ : it->first;
+    const double next_x = (last == front_.end()) ? rx_ : last->first;
     added += (next_x - cur_x) * (floor - y);
-    front_.emplace_hint(it, x, y);
+    if (it == last) {
+      front_.insert(it, Step(x, y));
+    } else {  // (x, y) replaces the steps it dominates
+      *it = Step(x, y);
+      front_.erase(it + 1, last);
+    }
     area_ += added;
   }
 
  private:
   double rx_, ry_;
   double area_ = 0.0;
-  std::map<double, double> front_;
+  std::vector<std::pair<double, double>> front_;
 };
 
 // pts sorted by f3 (KeyLess{2, ...}).
@@ -180,8 +190,19 @@ double Hypervolume(const std::vector<std::vector<double>>& points,
   }
 }
 
-double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
-                              const std::vector<double>& p, const std::vector<double>& ref) {
+namespace {
+
+/// The points of a list but one (ExclusiveContributions' "others", without copying them).
+struct AllBut {
+  const std::vector<std::vector<double>>& all;
+  std::size_t skip;  // all.size(): none
+  std::size_t size() const { return skip < all.size() ? all.size() - 1 : all.size(); }
+  const std::vector<double>& operator[](std::size_t i) const { return all[i < skip ? i : i + 1]; }
+};
+
+/// HypervolumeImprovement() of p over `points` (AllBut), the projections in one flat array.
+double ImprovementOver(const AllBut& points, const std::vector<double>& p,
+                       const std::vector<double>& ref) {
   const std::size_t d = ref.size();
   if (p.size() != d) {
     throw InvalidArgument("HypervolumeImprovement: point of size " +
@@ -192,65 +213,106 @@ double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
   for (std::size_t i = 0; i < d; ++i) used = used && p[i] < ref[i];
   if (!used) return 0.0;
   // The used points projected onto [p, ref]; a point that weakly dominates p leaves nothing.
-  std::vector<std::vector<double>> projected;
-  for (const std::vector<double>& q : points) {
+  std::vector<double> projected;  // row a: projected[a * d .. a * d + d)
+  projected.reserve(points.size() * d);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::vector<double>& q = points[k];
     if (q.size() != d) {
       throw InvalidArgument("HypervolumeImprovement: point of size " +
                                   std::to_string(q.size()) + " with a reference point of size " +
                                   std::to_string(d));
     }
     bool q_used = true, covers = true;
-    std::vector<double> m(d);
     for (std::size_t i = 0; i < d; ++i) {
       q_used = q_used && q[i] < ref[i];
       covers = covers && q[i] <= p[i];
-      m[i] = std::max(p[i], q[i]);
     }
     if (!q_used) continue;
     if (covers) return 0.0;
-    projected.push_back(std::move(m));
+    for (std::size_t i = 0; i < d; ++i) projected.push_back(std::max(p[i], q[i]));
   }
-  // Keep the non-dominated projections (a dominated one adds nothing to the volume). In the
-  // order of their sums (then lexicographic), a dominator comes before what it dominates, so
-  // a projection is dominated iff one already kept weakly dominates it.
-  std::vector<std::pair<double, std::size_t>> order;
-  for (std::size_t a = 0; a < projected.size(); ++a) {
-    double s = 0.0;
-    for (double v : projected[a]) s += v;
-    order.emplace_back(s, a);
-  }
-  std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
-    if (x.first != y.first) return x.first < y.first;
-    return projected[x.second] < projected[y.second];
-  });
-  std::vector<std::vector<double>> kept;
-  for (const auto& [s, a] : order) {
-    bool dominated = false;
-    for (const std::vector<double>& k : kept) {
-      bool le = true;
-      for (std::size_t i = 0; i < d && le; ++i) le = k[i] <= projected[a][i];
-      if (le) {
-        dominated = true;
-        break;
+  const std::size_t count = d > 0 ? projected.size() / d : 0;
+  auto row = [&](std::size_t a) { return projected.data() + a * d; };
+  // Keep the non-dominated projections, once each (a dominated one adds nothing to the
+  // volume). Which are kept does not depend on the order they are found in, and Hypervolume()
+  // sorts them in its own total order: the same set gives the same bits.
+  std::vector<std::size_t> kept_rows;
+  if (d == 3) {
+    // In lexicographic order, a dominator comes before what it dominates: a projection is
+    // dominated iff a kept one has f2 <= and f3 <=, which the kept ones' (f2, f3) staircase
+    // (f2 increasing, f3 strictly decreasing) answers with one search.
+    std::vector<std::size_t> lex(count);
+    for (std::size_t a = 0; a < count; ++a) lex[a] = a;
+    std::sort(lex.begin(), lex.end(), [&](std::size_t x, std::size_t y) {
+      return std::lexicographical_compare(row(x), row(x) + 3, row(y), row(y) + 3);
+    });
+    using Step = std::pair<double, double>;
+    std::vector<Step> stairs;
+    for (std::size_t a : lex) {
+      const double y1 = row(a)[1], y2 = row(a)[2];
+      auto it = std::upper_bound(stairs.begin(), stairs.end(), y1,
+                                 [](double v, const Step& t) { return v < t.first; });
+      if (it != stairs.begin() && std::prev(it)->second <= y2) continue;  // weakly dominated
+      kept_rows.push_back(a);
+      auto lo = std::lower_bound(stairs.begin(), stairs.end(), y1,
+                                 [](const Step& t, double v) { return t.first < v; });
+      auto hi = lo;
+      while (hi != stairs.end() && hi->second >= y2) ++hi;  // the steps it dominates
+      if (lo == hi) {
+        stairs.insert(lo, Step(y1, y2));
+      } else {
+        *lo = Step(y1, y2);
+        stairs.erase(lo + 1, hi);
       }
     }
-    if (!dominated) kept.push_back(projected[a]);
+  } else {
+    // In the order of their sums (then lexicographic), a dominator comes before what it
+    // dominates, so a projection is dominated iff one already kept weakly dominates it.
+    std::vector<std::pair<double, std::size_t>> order;
+    order.reserve(count);
+    for (std::size_t a = 0; a < count; ++a) {
+      double s = 0.0;
+      for (std::size_t i = 0; i < d; ++i) s += row(a)[i];
+      order.emplace_back(s, a);
+    }
+    std::sort(order.begin(), order.end(), [&](const auto& x, const auto& y) {
+      if (x.first != y.first) return x.first < y.first;
+      return std::lexicographical_compare(row(x.second), row(x.second) + d, row(y.second),
+                                          row(y.second) + d);
+    });
+    for (const auto& [s, a] : order) {
+      bool dominated = false;
+      for (std::size_t k : kept_rows) {
+        bool le = true;
+        for (std::size_t i = 0; i < d && le; ++i) le = row(k)[i] <= row(a)[i];
+        if (le) {
+          dominated = true;
+          break;
+        }
+      }
+      if (!dominated) kept_rows.push_back(a);
+    }
   }
+  std::vector<std::vector<double>> kept;
+  kept.reserve(kept_rows.size());
+  for (std::size_t a : kept_rows) kept.emplace_back(row(a), row(a) + d);
   double box = 1.0;
   for (std::size_t i = 0; i < d; ++i) box *= ref[i] - p[i];
   return std::max(0.0, box - Hypervolume(kept, ref));
 }
 
+}  // namespace
+
+double HypervolumeImprovement(const std::vector<std::vector<double>>& points,
+                              const std::vector<double>& p, const std::vector<double>& ref) {
+  return ImprovementOver(AllBut{points, points.size()}, p, ref);
+}
+
 std::vector<double> ExclusiveContributions(const std::vector<std::vector<double>>& points,
                                            const std::vector<double>& ref) {
   std::vector<double> out(points.size(), 0.0);
-  std::vector<std::vector<double>> others;
   for (std::size_t k = 0; k < points.size(); ++k) {
-    others.clear();
-    for (std::size_t j = 0; j < points.size(); ++j) {
-      if (j != k) others.push_back(points[j]);
-    }
-    out[k] = HypervolumeImprovement(others, points[k], ref);
+    out[k] = ImprovementOver(AllBut{points, k}, points[k], ref);
   }
   return out;
 }
