@@ -66,12 +66,15 @@ namespace ringtune_test {
 /// Validates JSON files against schemas/ with Debian's python3-jsonschema
 /// (tests/validate_json.py ARGS: files, optionally --schema NAME and --lines). The exit
 /// status: 0 valid, 1 invalid, 2 the validator could not run (a failure, not a skip).
-inline int ValidateJson(const std::string& args) {
+inline int ValidateJsonIn(const std::string& schema_dir, const std::string& args) {
   const std::string cmd = std::string("/usr/bin/python3 ") + RINGTUNE_SOURCE_DIR +
-                          "/tests/validate_json.py " + RINGTUNE_SOURCE_DIR + "/schemas " + args +
-                          " >/dev/null";
+                          "/tests/validate_json.py " + schema_dir + " " + args + " >/dev/null";
   const int raw = std::system(cmd.c_str());
   return (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+}
+
+inline int ValidateJson(const std::string& args) {
+  return ValidateJsonIn(std::string(RINGTUNE_SOURCE_DIR) + "/schemas", args);
 }
 
 }  // namespace ringtune_test

@@ -9,6 +9,7 @@ add_custom_command(OUTPUT ${RINGTUNE_EMBEDDED}
   COMMENT "Embedding configs/*.json")
 
 ringtune_add_library(config builtin.cc config_io.cc gains.cc io.cc json_text.cc load.cc overrides.cc
+  schema.cc
   nlopt_names.cc validate.cc version.cc ${RINGTUNE_EMBEDDED})
 target_link_libraries(ringtune_config PUBLIC ringtune_objectives nlohmann_json::nlohmann_json)
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS

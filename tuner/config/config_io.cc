@@ -131,12 +131,12 @@ double JsonReader::ReadNumber(const std::string& path, const nlohmann::json& v,
   return x;
 }
 
-void JsonReader::Number(const std::string& key, double* x, const Rule& rule) {
+void JsonReader::Number(const std::string& key, double* x, const Rule& rule, const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v != nullptr) *x = ReadNumber(PathOf(key), *v, rule);
 }
 
-void JsonReader::Integer(const std::string& key, long* x, const Rule& rule) {
+void JsonReader::Integer(const std::string& key, long* x, const Rule& rule, const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) return;
   Rule r = rule;
@@ -144,21 +144,38 @@ void JsonReader::Integer(const std::string& key, long* x, const Rule& rule) {
   *x = static_cast<long>(ReadNumber(PathOf(key), *v, r));
 }
 
-void JsonReader::Bool(const std::string& key, bool* x) {
+void JsonReader::Bool(const std::string& key, bool* x, const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) return;
   if (!v->is_boolean()) Fail(key, Show(*v) + " must be true or false");
   *x = v->get<bool>();
 }
 
-void JsonReader::String(const std::string& key, std::string* x) {
+void JsonReader::String(const std::string& key, std::string* x, const StringRule&,
+                        const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) return;
   if (!v->is_string()) Fail(key, Show(*v) + " must be a string");
   *x = v->get<std::string>();
 }
 
-void JsonReader::Vector3(const std::string& key, Vec3* x, const Rule& rule) {
+void JsonReader::StringList(const std::string& key, std::vector<std::string>* x,
+                            const StringRule&, const ListRule&, const KeyDoc&) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return;
+  if (!v->is_array() || v->empty()) Fail(key, Show(*v) + " must be a non-empty array of names");
+  std::vector<std::string> out;
+  for (size_t i = 0; i < v->size(); ++i) {
+    if (!(*v)[i].is_string()) {
+      throw ConfigError(PathOf(key) + "[" + std::to_string(i) + "]: " + Show((*v)[i]) +
+                        " must be a string");
+    }
+    out.push_back((*v)[i].get<std::string>());
+  }
+  *x = out;
+}
+
+void JsonReader::Vector3(const std::string& key, Vec3* x, const Rule& rule, const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) return;
   if (!v->is_array() || v->size() != 3) Fail(key, Show(*v) + " must be an array of 3 numbers");
@@ -166,7 +183,7 @@ void JsonReader::Vector3(const std::string& key, Vec3* x, const Rule& rule) {
     (*x)[i] = ReadNumber(PathOf(key) + "[" + std::to_string(i) + "]", (*v)[i], rule);
 }
 
-void JsonReader::Interval(const std::string& key, Range* x, const Rule& rule) {
+void JsonReader::Interval(const std::string& key, Range* x, const Rule& rule, const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) return;
   const std::string path = PathOf(key);
@@ -184,7 +201,8 @@ void JsonReader::Interval(const std::string& key, Range* x, const Rule& rule) {
   x->hi = hi;
 }
 
-void JsonReader::Interval3(const std::string& key, Range3* x, const Rule& rule) {
+void JsonReader::Interval3(const std::string& key, Range3* x, const Rule& rule,
+                           const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) return;
   if (!v->is_object()) Fail(key, Show(*v) + " must be an object {\"min\": [x, y, z], \"max\": [x, y, z]}");
@@ -205,7 +223,8 @@ void JsonReader::Interval3(const std::string& key, Range3* x, const Rule& rule) 
   *x = r;
 }
 
-void JsonReader::Object(const std::string& key, const std::function<void(JsonReader*)>& visit) {
+void JsonReader::Object(const std::string& key, const std::function<void(JsonReader*)>& visit,
+                        const KeyDoc&) {
   const nlohmann::json* v = Find(key);
   if (v != nullptr && !v->is_object()) Fail(key, Show(*v) + " must be an object");
   JsonReader sub(v, PathOf(key));
@@ -223,7 +242,7 @@ void JsonReader::Finish() const {
   }
 }
 
-void JsonWriter::Number(const std::string& key, double* x, const Rule& rule) {
+void JsonWriter::Number(const std::string& key, double* x, const Rule& rule, const KeyDoc&) {
   if (std::isinf(*x) && rule.null_is_inf) {
     (*object_)[key] = nullptr;
   } else {
@@ -231,11 +250,11 @@ void JsonWriter::Number(const std::string& key, double* x, const Rule& rule) {
   }
 }
 
-void JsonWriter::Vector3(const std::string& key, Vec3* x, const Rule&) {
+void JsonWriter::Vector3(const std::string& key, Vec3* x, const Rule&, const KeyDoc&) {
   (*object_)[key] = nlohmann::json::array({(*x)[0], (*x)[1], (*x)[2]});
 }
 
-void JsonWriter::Interval(const std::string& key, Range* x, const Rule&) {
+void JsonWriter::Interval(const std::string& key, Range* x, const Rule&, const KeyDoc&) {
   if (x->lo == x->hi) {
     (*object_)[key] = x->lo;
   } else {
@@ -243,12 +262,13 @@ void JsonWriter::Interval(const std::string& key, Range* x, const Rule&) {
   }
 }
 
-void JsonWriter::Interval3(const std::string& key, Range3* x, const Rule&) {
+void JsonWriter::Interval3(const std::string& key, Range3* x, const Rule&, const KeyDoc&) {
   (*object_)[key] = {{"min", {x->lo[0], x->lo[1], x->lo[2]}},
                      {"max", {x->hi[0], x->hi[1], x->hi[2]}}};
 }
 
-void JsonWriter::Object(const std::string& key, const std::function<void(JsonWriter*)>& visit) {
+void JsonWriter::Object(const std::string& key, const std::function<void(JsonWriter*)>& visit,
+                        const KeyDoc&) {
   nlohmann::json sub = nlohmann::json::object();
   JsonWriter w(&sub);
   visit(&w);
