@@ -96,7 +96,8 @@ const char* const kRegenerate =
 TEST(ConfigSchema, TheCommittedSchemaIsTheGeneratedOne) {
   const auto r = RunRingtune("config schema");
   ASSERT_EQ(r.status, 0) << r.err;
-  const std::string committed = ReadAll(std::string(RINGTUNE_SOURCE_DIR) + "/schemas/config.schema.json");
+  const std::string committed =
+      ReadAll(std::string(RINGTUNE_SOURCE_DIR) + "/schemas/config.schema.json");
   ASSERT_FALSE(committed.empty());
   EXPECT_TRUE(r.out == committed) << "schemas/config.schema.json differs from `ringtune config "
                                      "schema`" << kRegenerate;
@@ -194,7 +195,8 @@ TEST(ConfigSchema, TheSchemaAndTheLoaderGiveTheSameVerdict) {
       {true, R"({})"},
       {true, R"({"leader": {"kind": "sturn", "amplitude": 0.3, "period": 20}})"},
       {true, R"({"gains": {"vref_max": null}, "aggregation": {"default": "cvar:0.25"}})"},
-      {true, R"({"tuner": {"budget": 3.0, "constraints": [{"metric": "settled_fraction", "min": 1}]}})"},
+      {true, R"({"tuner": {"budget": 3.0,
+                           "constraints": [{"metric": "settled_fraction", "min": 1}]}})"},
       {true, R"({"compare": {"families": ["damped", "gradient_ff", "gradient"]}})"},
       {true, R"({"scenarios": {"generators": [{"count": 2, "ring_radius": [5, 10],
                  "ubar": {"min": [1, 1, 1], "max": [2, 2, 2]}}]}})"},

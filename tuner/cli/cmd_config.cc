@@ -1,13 +1,10 @@
 // ringtune config show SOURCE [--resolved] [--set k=v ...]
 // ringtune config list
-// ringtune config schema | reference
 //
 // `show builtin:NAME` prints an embedded config's text as shipped (configs/NAME.json), to copy
 // and edit; `show FILE` prints the file. --resolved (or any --set) prints the fully resolved
 // config instead: every field, defaults included, as reports record it. `list` prints the
-// names of the embedded configs. `schema` prints the config's JSON Schema
-// (schemas/config.schema.json) and `reference` its Markdown reference (docs/config.md), both
-// generated from the loader's section visitors.
+// names of the embedded configs.
 #include <fmt/format.h>
 
 #include <fstream>
@@ -50,8 +47,7 @@ int RunShow(const ConfigShowOptions& o) {
 }  // namespace
 
 void AddConfigCommand(CLI::App* app, int* status) {
-  CLI::App* cmd = app->add_subcommand(
-      "config", "Show a config (builtin:NAME or a file), list the builtins, print its schema or reference");
+  CLI::App* cmd = app->add_subcommand("config", "Show a config (builtin:NAME or a file), list the builtins");
   cmd->require_subcommand(1);
   auto o = std::make_shared<ConfigShowOptions>();
   CLI::App* show = cmd->add_subcommand("show", "Print a config: builtin:NAME as shipped, or a file");
@@ -64,6 +60,8 @@ void AddConfigCommand(CLI::App* app, int* status) {
     for (const std::string& n : BuiltinConfigNames()) std::printf("builtin:%s\n", n.c_str());
     *status = kExitOk;
   });
+  // The config's JSON Schema and its Markdown reference, both generated from the loader's
+  // section visitors: schemas/config.schema.json and docs/config.md are their output.
   cmd->add_subcommand("schema", "Print the config's JSON Schema (schemas/config.schema.json)")
       ->callback([status]() {
         std::fputs(ConfigSchemaText().c_str(), stdout);

@@ -79,7 +79,9 @@ std::string Join(const std::vector<std::string>& parts, const std::string& sep) 
 /// algorithms) is left to the schema and the KeyDoc's rule.
 std::string NamesText(const std::vector<std::string>& names) {
   if (names.empty()) return "";
-  if (names.size() > 12) return "one of " + std::to_string(names.size()) + " names (the schema lists them)";
+  if (names.size() > 12) {
+    return "one of " + std::to_string(names.size()) + " names (the schema lists them)";
+  }
   std::vector<std::string> quoted;
   for (const std::string& n : names) quoted.push_back("`" + n + "`");
   if (quoted.size() == 1) return quoted[0];
@@ -136,7 +138,9 @@ std::string RuleText(const Rule& r) {
 }
 
 namespace {
-bool type_is_object(const std::string& type) { return type == "object" || type == "array of objects"; }
+bool type_is_object(const std::string& type) {
+  return type == "object" || type == "array of objects";
+}
 }  // namespace
 
 size_t SchemaWriter::AddRow(const std::string& key, const std::string& type,
@@ -240,9 +244,9 @@ void SchemaWriter::Interval(const std::string& key, Range* x, const Rule& rule,
 void SchemaWriter::Interval3(const std::string& key, Range3* x, const Rule& rule,
                              const KeyDoc& doc) {
   const std::string r = RuleText(rule);
-  const size_t row = AddRow(
-      key, "object", "—", Join({"both `min` and `max`, min <= max on each axis", r.empty() ? "" : "each " + r}, "; "),
-      doc);
+  const std::string box_rule = Join(
+      {"both `min` and `max`, min <= max on each axis", r.empty() ? "" : "each " + r}, "; ");
+  const size_t row = AddRow(key, "object", "—", box_rule, doc);
   (*rows_)[row].object = true;
   SchemaWriter box(PathOf(key), rows_);
   box.items_default_ = items_default_;

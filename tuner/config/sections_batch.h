@@ -35,7 +35,8 @@ void VisitGenerator(A* a, GeneratorSpec* g) {
   a->Integer("count", &g->count, Rule::Count(1, 100000),
              {"", "how many scenarios it draws", "all scenarios together at most 100000"});
   a->Integer("seed", &g->seed, Rule::Count(0, 9007199254740992.0),
-             {"", "the seed of its counter-based draws (scenario i is the same whatever the count)"});
+             {"", "the seed of its counter-based draws (scenario i is the same whatever the "
+                  "count)"});
   a->Object("follower", [&](auto* f) {
     f->Interval3("offset", &g->offset, Rule::Any(), {"m", "p_f(0) − p_l(0), in the leader frame"});
     f->Interval("speed", &g->speed, Rule::NonNegative(), {"m/s", "the follower's initial speed"});
@@ -50,7 +51,8 @@ void VisitGenerator(A* a, GeneratorSpec* g) {
                 {"rad", "the leader's initial course"});
     l->Interval("amplitude", &g->amplitude, Rule::Closed(-M_PI, M_PI),
                 {"rad", "the S-turn's amplitude (kind `sturn`)"});
-    l->Interval("period", &g->period, Rule::Positive(), {"s", "the S-turn's period (kind `sturn`)"});
+    l->Interval("period", &g->period, Rule::Positive(),
+                {"s", "the S-turn's period (kind `sturn`)"});
     l->Interval("turn_rate", &g->turn_rate, Rule::Closed(-10, 10),
                 {"rad/s", "the turn's course rate (kind `turn`)"});
   }, {"", "the leader's draws"});
@@ -60,7 +62,8 @@ void VisitGenerator(A* a, GeneratorSpec* g) {
     w->Interval3("gust_amplitude", &g->gust_amplitude, Rule::NonNegative(),
                  {"m/s²", "the gusts' amplitudes"});
     w->Interval("gust_frequency", &g->gust_frequency, Rule::NonNegative(),
-                {"Hz", "the gusts' frequency, drawn per axis; the gusts' phases are drawn in [0, 2π)"});
+                {"Hz", "the gusts' frequency, drawn per axis; the gusts' phases are drawn in "
+                       "[0, 2π)"});
   }, {"", "the disturbance's draws"});
   if constexpr (A::kReading || A::kSchema) {
     a->Interval("ring_radius", &g->ring_radius, Rule::Positive(),

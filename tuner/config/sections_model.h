@@ -16,7 +16,8 @@ namespace ringtune {
 /// The unit and meaning of gain i (mu1, mu2, k, k2, k3, vref_max): model.md's (11) and (20).
 inline KeyDoc GainDoc(int i) {
   switch (i) {
-    case 0: return {"", "mu1, the reference's regularisation: v_ref = -(mu1 I + mu2 J^T J)^-1 J^T f"};
+    case 0:
+      return {"", "mu1, the reference's regularisation: v_ref = -(mu1 I + mu2 J^T J)^-1 J^T f"};
     case 1: return {"", "mu2, the reference's damping (0: the gradient reference)"};
     case 2: return {"1/s", "k, the anti-windup decay"};
     case 3: return {"1/s", "k2, the linear sliding gain"};
@@ -26,7 +27,8 @@ inline KeyDoc GainDoc(int i) {
 }
 
 inline KeyDoc GammaDoc() {
-  return {"rad", "gamma(0), the flight-path angle; with the paper's Ry a positive gamma points e1 down",
+  return {"rad",
+          "gamma(0), the flight-path angle; with the paper's Ry a positive gamma points e1 down",
           "kind `straight` or `turn` (kind `sturn` flies level: 0 only)"};
 }
 
@@ -110,7 +112,8 @@ void VisitFollower(A* a, FollowerSpec* f) {
 template <class A>
 void VisitRing(A* a, RingParams* r) {
   a->Number("radius", &r->radius, Rule::Positive(), {"m", "Rr, the ring's radius"});
-  a->Vector3("center", &r->center, Rule::Any(), {"m", "c^L, the ring's centre in the leader frame"});
+  a->Vector3("center", &r->center, Rule::Any(),
+             {"m", "c^L, the ring's centre in the leader frame"});
   a->Enum("frame", &r->frame, {{"inertial", RingFrame::kInertial}, {"leader", RingFrame::kLeader}},
           {"", "`inertial`: q = p_d − R c^L (the paper); `leader`: q = R^T p_d − c^L"});
 }
@@ -124,7 +127,8 @@ void VisitReference(A* a, ReferenceParams* r) {
 
 template <class A>
 void VisitController(A* a, ControllerParams* c) {
-  a->Vector3("ubar", &c->ubar, Rule::Positive(), {"m/s²", "ubar, the per-axis acceleration limits"});
+  a->Vector3("ubar", &c->ubar, Rule::Positive(),
+             {"m/s²", "ubar, the per-axis acceleration limits"});
   a->Enum("switching", &c->switching, {{"tanh", Switching::kTanh}, {"sign", Switching::kSign}},
           {"", "sw(s) of the switching term: tanh(beta s) or sign(s)"});
   a->Number("beta", &c->beta, Rule::Positive(), {"s/m", "beta, the slope of tanh(beta s)"});
@@ -132,7 +136,8 @@ void VisitController(A* a, ControllerParams* c) {
 
 template <class A>
 void VisitFilter(A* a, FilterParams* f) {
-  a->Number("wn", &f->wn, Rule::Positive(), {"rad/s", "wn, the command filter's natural frequency"});
+  a->Number("wn", &f->wn, Rule::Positive(),
+            {"rad/s", "wn, the command filter's natural frequency"});
   a->Number("zeta", &f->zeta, Rule::Positive(), {"", "zeta, the command filter's damping ratio"});
   a->Number("magnitude_limit", &f->magnitude_limit, Rule::PositiveOrNone(),
             {"m/s", "S_M, the magnitude limit of v_ref in the filter; null: off"});

@@ -206,7 +206,8 @@ void VisitTuner(A* a, TunerSpec* t) {
               {"", "w_t, the tracking residuals' weight"});
     c->Number("weight_saturation", &s.weight_saturation, Rule::NonNegative(),
               {"", "w_s, the saturation residual's weight"});
-    c->Number("weight_f2", &s.weight_f2, Rule::NonNegative(), {"", "w_f, the f2 residual's weight"});
+    c->Number("weight_f2", &s.weight_f2, Rule::NonNegative(),
+              {"", "w_f, the f2 residual's weight"});
     c->Number("relative_step", &s.relative_step, Rule::OpenClosed(0.0, 0.5),
               {"", "the relative step of the central differences"});
   }, {"", "the Ceres polish of the knee"});
@@ -239,7 +240,8 @@ void VisitCompare(A* a, CompareSpec* c) {
   // The resolved config writes the families only when they are not the default, so that a
   // default comparison's report does not carry the key.
   const ListRule families{kMinCompareFamilies, kMaxCompareFamilies, true};
-  const KeyDoc families_doc{"", "the families `ringtune compare` puts side by side, in table order"};
+  const KeyDoc families_doc{"",
+                            "the families `ringtune compare` puts side by side, in table order"};
   if constexpr (A::kReading || A::kSchema) {
     a->EnumList("families", &c->families, kCompareFamilies, families, families_doc);
   } else {
