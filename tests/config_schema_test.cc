@@ -124,6 +124,9 @@ TEST(ConfigSchemaWriter, DefaultsAreTheLoadersDefaults) {
   EXPECT_EQ(def("compare.gradient.vref_max"), "20");
   EXPECT_EQ(def("gains.vref_max"), "null");
   EXPECT_EQ(def("scenarios.explicit[].leader.speed"), "the top level's");
+  EXPECT_EQ(def("scenarios.explicit[].follower.offset"), "the top level's");
+  EXPECT_EQ(def("scenarios.explicit[].name"), "explicit-INDEX");
+  EXPECT_EQ(def("follower.offset"), "— (`position` is given)");
   EXPECT_EQ(def("scenarios.generators[].count"), "16");
 }
 

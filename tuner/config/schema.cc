@@ -152,7 +152,11 @@ size_t SchemaWriter::AddRow(const std::string& key, const std::string& type,
   row.unit = doc.unit;
   row.default_value = doc.default_text.empty() ? def : doc.default_text;
   row.default_words = !doc.default_text.empty() || def == "—";
-  if (doc.default_text.empty() && !items_default_.empty() && !type_is_object(type)) {
+  // Below an array whose items take their defaults from elsewhere (the explicit scenarios,
+  // from the top level), that is every key's default, but for a direct key of the items
+  // that says its own.
+  const bool direct = path_.size() >= 2 && path_.compare(path_.size() - 2, 2, "[]") == 0;
+  if (!items_default_.empty() && !type_is_object(type) && !(direct && !doc.default_text.empty())) {
     row.default_value = items_default_;
     row.default_words = true;
   }
