@@ -200,6 +200,13 @@ TEST(ConfigSchema, TheSchemaAndTheLoaderGiveTheSameVerdict) {
       {true, R"({"compare": {"families": ["damped", "gradient_ff", "gradient"]}})"},
       {true, R"({"scenarios": {"generators": [{"count": 2, "ring_radius": [5, 10],
                  "ubar": {"min": [1, 1, 1], "max": [2, 2, 2]}}]}})"},
+      // A leader key of its own kind, or of the kind it inherits from the top level.
+      {true, R"({"leader": {"kind": "sturn", "gamma0": 0}})"},
+      {true, R"({"leader": {"kind": "sturn"},
+                 "scenarios": {"explicit": [{"leader": {"amplitude": 0.2}}]}})"},
+      {false, R"({"leader": {"kind": "turn", "amplitude": 0.3}})"},
+      {false, R"({"leader": {"kind": "sturn", "gamma0": 0.1}})"},
+      {false, R"({"scenarios": {"explicit": [{"leader": {"kind": "straight", "turn_rate": 0.1}}]}})"},
       // Unknown keys, at every depth.
       {false, R"({"tuner": {"budgte": 10}})"},
       {false, R"({"leader": {"sped": 3}})"},

@@ -283,6 +283,7 @@ SchemaWriter::Json SchemaWriter::Finish() const {
   for (const auto& e : exclusive_) {
     conditions.push_back({{"not", {{"required", {e.first, e.second}}}}});
   }
+  for (const Json& c : conditions_) conditions.push_back(c);
   if (conditions.size() == 1) {
     for (auto it = conditions[0].begin(); it != conditions[0].end(); ++it) s[it.key()] = *it;
   } else if (conditions.size() > 1) {
@@ -351,8 +352,8 @@ and error messages write it in brackets (`tuner.constraints[0].metric`).
 
 **Columns.** *type* is the JSON type, `[3 numbers]` an array of three (x, y, z: the inertial
 frame has z up). *rule* is what the loader accepts for the key alone, then the rules between
-keys, which `schemas/config.schema.json` does not express (the loader checks both). *default*
-is the value of a key that a config leaves out.
+keys, most of which `schemas/config.schema.json` does not express (the loader checks all).
+*default* is the value of a key that a config leaves out.
 
 This page and `schemas/config.schema.json` are generated from the loader's section visitors
 (`tuner/config/sections*.h`) by `ringtune config reference` and `ringtune config schema`, and

@@ -114,6 +114,22 @@ class SchemaWriter {
     exclusive_.push_back({first, second});
   }
 
+  /// Where `selector` is given and is not `value`, `key` must be absent. The schema states
+  /// such a rule of a visitor where it can: on the object's own `selector` (a value that an
+  /// object inherits, as a scenario's leader kind, is not in the object).
+  void OnlyWhen(const std::string& key, const std::string& selector, const std::string& value) {
+    conditions_.push_back(
+        {{"if", {{"required", {selector}}, {"properties", {{selector, {{"not", {{"const", value}}}}}}}}},
+         {"then", {{"not", {{"required", {key}}}}}}});
+  }
+  /// Where `selector` is given and is `value`, `key` can only be `constant`.
+  void ConstWhen(const std::string& key, const std::string& selector, const std::string& value,
+                 const Json& constant) {
+    conditions_.push_back(
+        {{"if", {{"required", {selector}}, {"properties", {{selector, {{"const", value}}}}}}},
+         {"then", {{"properties", {{key, {{"const", constant}}}}}}}});
+  }
+
   /// The schema of the object visited: its properties, no other key, the required ones.
   Json Finish() const;
 
@@ -140,6 +156,7 @@ class SchemaWriter {
   std::vector<std::string> required_;
   std::vector<Json> any_of_;
   std::vector<std::pair<std::string, std::string>> exclusive_;
+  std::vector<Json> conditions_;  ///< OnlyWhen, ConstWhen
 };
 
 }  // namespace ringtune

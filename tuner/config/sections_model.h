@@ -66,7 +66,14 @@ void VisitLeader(A* a, LeaderParams* p) {
       }
     }
   }
-  // The schema and the reference describe every kind's keys (their values' defaults).
+  // The schema and the reference describe every kind's keys (their values' defaults); the
+  // schema states the rules above where the object gives its own kind.
+  if constexpr (A::kSchema) {
+    a->OnlyWhen("amplitude", "kind", "sturn");
+    a->OnlyWhen("period", "kind", "sturn");
+    a->OnlyWhen("turn_rate", "kind", "turn");
+    a->ConstWhen("gamma0", "kind", "sturn", 0);
+  }
   constexpr bool all = A::kSchema;
   if (all || p->kind != LeaderKind::kSturn) {
     a->Number("gamma0", &p->gamma0, Rule::Closed(-1.5, 1.5), GammaDoc());
