@@ -1,10 +1,15 @@
-// One visitor per config section, two archives: JsonReader validates while it reads, JsonWriter
-// writes the fully resolved config. A section's fields, defaults, units and rules are therefore
-// written once, in its Visit() function (after Drake's simulator_config).
+// One visitor per config section, three archives: JsonReader validates while it reads,
+// JsonWriter writes the fully resolved config, and SchemaWriter (schema_writer.h) records the
+// config's JSON Schema and reference. A section's fields, defaults, units and rules are
+// therefore written once, in its Visit() function (after Drake's simulator_config):
 //
 //   template <class Archive> void Visit(Archive* a, SimSettings* s) {
-//     a->Number("dt", &s->dt, Rule::Positive());  // s, RK4 step
+//     a->Number("dt", &s->dt, Rule::Positive(), {"s", "the RK4 step", "<= `sim.T`"});
 //   }
+//
+// The KeyDoc (unit, meaning, a rule that spans keys) is for the reference and the schema's
+// descriptions; the readers and writers ignore it. Code that only one archive runs is under
+// `if constexpr (A::kReading)` or `(A::kSchema)`.
 //
 // Every error names the JSON path, the offending value and the rule it breaks, e.g.
 //   sim.dt: -0.01 must be > 0

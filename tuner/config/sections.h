@@ -1,6 +1,7 @@
 // The config's section visitors: the one place where each field's name, default and rule are
 // written (after Drake's simulator_config). Each Visit() runs with a JsonReader (load.cc:
-// validate while reading), a JsonWriter (load.cc: the resolved config) or both (gains.cc).
+// validate while reading), a JsonWriter (load.cc: the resolved config) or both (gains.cc), and
+// with a SchemaWriter (schema.cc: schemas/config.schema.json and docs/config.md).
 // Rules that span several fields are not here but in validate.cc, one IsValid() per spec struct.
 // The sections are in sections_model.h (the simulated model), sections_batch.h (the scenario
 // batch) and sections_tuner.h (tuner, compare, sanity); this header includes them all and holds
