@@ -13,6 +13,7 @@
 #include "ringtune/config/json.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
+#include "tuner/config/schema.h"
 
 namespace ringtune {
 
@@ -57,6 +58,18 @@ void AddConfigCommand(CLI::App* app, int* status) {
     for (const std::string& n : BuiltinConfigNames()) std::printf("builtin:%s\n", n.c_str());
     *status = kExitOk;
   });
+  // The config's JSON Schema and its Markdown reference, both generated from the loader's
+  // section visitors: schemas/config.schema.json and docs/config.md are their output.
+  cmd->add_subcommand("schema", "Print the config's JSON Schema (schemas/config.schema.json)")
+      ->callback([status]() {
+        std::fputs(ConfigSchemaText().c_str(), stdout);
+        *status = kExitOk;
+      });
+  cmd->add_subcommand("reference", "Print the config reference in Markdown (docs/config.md)")
+      ->callback([status]() {
+        std::fputs(ConfigReferenceText().c_str(), stdout);
+        *status = kExitOk;
+      });
 }
 
 }  // namespace ringtune
