@@ -56,6 +56,7 @@ class ResumeError : public Error {
 /// the line and the field; the journal is left as it was.
 class DamagedJournalError : public ResumeError {
  public:
+  /// An error whose what() is `what`, the whole message.
   explicit DamagedJournalError(const std::string& what) : ResumeError(what) {}
 };
 

@@ -48,7 +48,7 @@ std::string Clip(const std::string& text, size_t max_bytes = 80);
 
 /// `text` made safe to show on a terminal: each control character (U+0000 to U+001F, U+007F
 /// and U+0080 to U+009F, which can move the cursor or change a terminal's state) becomes its
-/// JSON escape (\u001b); everything else is kept. Config and scenario names go through it
+/// JSON escape (`\u001b` for ESC); everything else is kept. Config and scenario names go through it
 /// wherever they are printed.
 std::string Printable(const std::string& text);
 
