@@ -8,6 +8,8 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -486,3 +488,189 @@ TEST(CliResultsDir, TuneCreatesResultsWhenMissingAndRefusesAFileBeforeTheSearch)
 }
 
 }  // namespace
+
+namespace {
+
+/// The significant digits of a number as text: its digits without the exponent, the sign, the
+/// leading zeros and the trailing zeros.
+int SignificantDigits(const std::string& text) {
+  std::string digits;
+  for (char c : text.substr(0, text.find_first_of("eE"))) {
+    if (c >= '0' && c <= '9') digits += c;
+  }
+  const size_t first = digits.find_first_not_of('0');
+  if (first == std::string::npos) return 0;
+  digits = digits.substr(first);
+  while (!digits.empty() && digits.back() == '0') digits.pop_back();
+  return static_cast<int>(digits.size());
+}
+
+/// NAME=VALUE,... as a map of the texts.
+std::vector<std::pair<std::string, std::string>> GainTexts(const std::string& list) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const size_t eq = item.find('=');
+    out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+  }
+  return out;
+}
+
+/// The words of the line of `text` whose first word is `first`; empty if none.
+std::vector<std::string> RowOf(const std::string& text, const std::string& first) {
+  for (const std::string& line : Lines(text)) {
+    std::istringstream in(line);
+    std::vector<std::string> words;
+    std::string w;
+    while (in >> w) words.push_back(w);
+    if (!words.empty() && words[0] == first) return words;
+  }
+  return {};
+}
+
+}  // namespace
+
+// --round 3: the gains printed have at most 3 significant digits, and the objectives the
+// table shows for them are, bit for bit, those `evaluate` gives the same gains.
+TEST(CliPickRound, RoundsTheGainsAndReEvaluatesThemAsEvaluateDoes) {
+  const nlohmann::json report = ReportJson();
+  ASSERT_FALSE(report.at("knee").is_null());
+  const auto r = RunRingtune("pick " + Report() + " --round 3 --threads 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string gains = Trimmed(r.out);
+  ASSERT_EQ(Lines(r.out).size(), 1u) << r.out;
+  bool any_changed = false;
+  for (const auto& [name, value] : GainTexts(gains)) {
+    if (value == "null") {
+      EXPECT_TRUE(report.at("knee").at("gains").at(name).is_null()) << name;
+      continue;
+    }
+    EXPECT_LE(SignificantDigits(value), 3) << name << "=" << value;
+    any_changed = any_changed ||
+                  std::strtod(value.c_str(), nullptr) != report.at("knee").at("gains").at(name).get<double>();
+  }
+  EXPECT_TRUE(any_changed) << gains;  // the knee's gains are not all of 3 digits
+
+  const nlohmann::json e = EvaluateJson(kConfig + " --gains '" + gains + "'");
+  for (const auto& name : report.at("objectives")) {
+    const std::string n = name.get<std::string>();
+    const std::vector<std::string> row = RowOf(r.err, n);
+    ASSERT_GE(row.size(), 4u) << n << "\n" << r.err;
+    EXPECT_EQ(std::strtod(row[1].c_str(), nullptr), report.at("knee").at("objectives").at(n).get<double>()) << n;
+    EXPECT_EQ(std::strtod(row[2].c_str(), nullptr), e.at("aggregate").at(n).get<double>()) << n;
+  }
+  const std::vector<std::string> settled = RowOf(r.err, "settled");
+  ASSERT_EQ(settled.size(), 7u) << r.err;  // settled N of S M of S
+  EXPECT_EQ(settled[1], std::to_string(report.at("knee").at("settled").get<long>()));
+  EXPECT_EQ(settled[4], std::to_string(e.at("settled").get<long>()));
+
+  // --format json and config write the rounded gains.
+  const auto json = RunRingtune("pick " + Report() + " --round 3 --threads 2 --format json");
+  ASSERT_EQ(json.status, 0) << json.err;
+  EXPECT_EQ(nlohmann::json::parse(json.out), e.at("gains"));
+  const std::string cfg = ScratchDir("pick-round") + "/picked.json";
+  const auto config = RunRingtune("pick " + Report() + " --round 3 --threads 2 --format config --out " + cfg);
+  ASSERT_EQ(config.status, 0) << config.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadAll(cfg)).at("gains"), e.at("gains"));
+
+  // Out of range, or with --all: refused.
+  EXPECT_NE(RunRingtune("pick " + Report() + " --round 0").status, 0);
+  EXPECT_NE(RunRingtune("pick " + Report() + " --round 18").status, 0);
+  const auto all = RunRingtune("pick " + Report() + " --round 3 --all");
+  EXPECT_EQ(all.status, 2) << all.err;
+  EXPECT_NE(all.err.find("--round"), std::string::npos) << all.err;
+}
+
+// A rounded gain outside its tuner.bounds is clamped to the bound, and said.
+TEST(CliPickRound, ClampsARoundedGainToItsBoundAndSaysSo) {
+  nlohmann::json report = ReportJson();
+  const nlohmann::json& knee = report.at("pareto").at(report.at("knee").at("index").get<size_t>());
+  const double k = knee.at("gains").at("k").get<double>();
+  char one[32];
+  std::snprintf(one, sizeof one, "%.0e", k);
+  ASSERT_NE(std::strtod(one, nullptr), k);  // k is not of 1 digit: rounding moves it
+  report["config"]["tuner"]["bounds"]["k"] = {{"min", k}, {"max", k}, {"log", true}};
+  const std::string path = ScratchDir("pick-clamp") + "/r.json";
+  WriteText(path, report.dump());
+  const auto r = RunRingtune("pick " + path + " --round 1 --threads 2 --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("k").get<double>(), k);
+  EXPECT_NE(r.err.find("outside tuner.bounds.k"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("clamped"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("outside tuner.bounds.mu1"), std::string::npos) << r.err;
+}
+
+// --format config records where the gains come from: the report, the evaluation id, the rule.
+TEST(CliPickProvenance, TheConfigsDescriptionNamesTheReportThePointAndTheRule) {
+  const nlohmann::json report = ReportJson();
+  const std::string dir = ScratchDir("pick-prov");
+  auto description = [&](const std::string& args) {
+    const std::string cfg = dir + "/c.json";
+    std::remove(cfg.c_str());
+    const auto r = RunRingtune("pick " + Report() + " " + args + " --format config --out " + cfg);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(ValidateJson("--schema config.schema.json " + cfg), 0);
+    return nlohmann::json::parse(ReadAll(cfg)).at("description").get<std::string>();
+  };
+  const std::string knee_id = std::to_string(report.at("knee").at("id").get<long>());
+  const std::string d1 = description("");
+  EXPECT_NE(d1.find("report '" + Report() + "'"), std::string::npos) << d1;
+  EXPECT_NE(d1.find("evaluation id " + knee_id + " "), std::string::npos) << d1;
+  EXPECT_NE(d1.find("the knee rule"), std::string::npos) << d1;
+  EXPECT_EQ(d1.find("rounded"), std::string::npos) << d1;
+
+  const std::string d2 = description("--where 'settled>=0' --minimise overshoot");
+  EXPECT_NE(d2.find("--where 'settled>=0' --minimise overshoot"), std::string::npos) << d2;
+  EXPECT_EQ(d2.find("knee rule"), std::string::npos) << d2;
+
+  const long last = report.at("pareto").back().at("id").get<long>();
+  const std::string d3 = description("--point " + std::to_string(last) + " --round 4 --threads 2");
+  EXPECT_NE(d3.find("evaluation id " + std::to_string(last) + " "), std::string::npos) << d3;
+  EXPECT_NE(d3.find("--point " + std::to_string(last)), std::string::npos) << d3;
+  EXPECT_NE(d3.find("rounded to 4 digits"), std::string::npos) << d3;
+}
+
+// pick without a selector says on stderr the knee rule and why this point: its normalised
+// distance, computed here from the report's scales, and the settled-count filter.
+TEST(CliPickKnee, ExplainsTheRuleAndThePointOnStderr) {
+  const nlohmann::json report = ReportJson();
+  ASSERT_FALSE(report.at("knee").is_null());
+  const auto r = RunRingtune("pick " + Report());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Lines(r.out).size(), 1u) << r.out;
+  EXPECT_NE(r.err.find("pick: knee rule: " + report.at("knee").at("rule").get<std::string>()),
+            std::string::npos)
+      << r.err;
+  const nlohmann::json& scales = report.at("hypervolume").at("normalization").at("scales");
+  double d2 = 0.0;
+  for (const auto& name : report.at("objectives")) {
+    const std::string n = name.get<std::string>();  // all minimised in ci_sanity
+    const double v = report.at("knee").at("objectives").at(n).get<double>() / scales.at(n).get<double>();
+    d2 += v * v;
+  }
+  const std::string key = "normalised distance ";
+  const size_t at = r.err.find(key);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const double shown = std::strtod(r.err.c_str() + at + key.size(), nullptr);
+  EXPECT_NEAR(shown, std::sqrt(d2), 1e-5 * std::sqrt(d2)) << r.err;
+  long most = -1, feasible = 0;
+  for (const auto& p : report.at("pareto")) {
+    if (!p.at("feasible").get<bool>()) continue;
+    ++feasible;
+    most = std::max(most, p.at("settled").get<long>());
+  }
+  EXPECT_NE(r.err.find(std::to_string(feasible) + " of the " +
+                       std::to_string(report.at("pareto").size()) + " front points are feasible"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the most scenarios (" + std::to_string(most) + " of " +
+                       std::to_string(report.at("scenarios").get<long>()) + ")"),
+            std::string::npos)
+      << r.err;
+  // Another point: no knee note.
+  const long last = report.at("pareto").back().at("id").get<long>();
+  const auto other = RunRingtune("pick " + Report() + " --point " + std::to_string(last));
+  ASSERT_EQ(other.status, 0) << other.err;
+  EXPECT_EQ(other.err.find("knee rule"), std::string::npos) << other.err;
+}

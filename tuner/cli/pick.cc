@@ -296,6 +296,31 @@ PointReport ParsePointReport(const std::string& text, const std::string& path) {
     r.knee = IntegerField(r, knee, "knee.", "index", 0, static_cast<long long>(r.front.size()) - 1,
                           "an index into pareto");
     r.front[static_cast<size_t>(r.knee)].knee = true;
+    // The rule and the scales only explain the knee (pick's note on stderr): read when they
+    // are of their type, otherwise left out of the note.
+    if (knee.contains("rule") && knee.at("rule").is_string()) {
+      r.knee_rule = knee.at("rule").get<std::string>();
+    }
+  }
+  if (doc.contains("hypervolume") && doc.at("hypervolume").is_object()) {
+    const nlohmann::json& hv = doc.at("hypervolume");
+    const nlohmann::json* scales = nullptr;
+    if (hv.contains("normalization") && hv.at("normalization").is_object() &&
+        hv.at("normalization").contains("scales")) {
+      scales = &hv.at("normalization").at("scales");
+    }
+    if (scales != nullptr && scales->is_object()) {
+      std::vector<double> s;
+      for (const std::string& n : r.objectives) {
+        if (!scales->contains(n) || !scales->at(n).is_number() ||
+            !(scales->at(n).get<double>() > 0.0)) {
+          s.clear();
+          break;
+        }
+        s.push_back(scales->at(n).get<double>());
+      }
+      if (s.size() == r.objectives.size()) r.scales = s;
+    }
   }
   return r;
 }

@@ -40,6 +40,10 @@ struct PointReport {
   ReportPoint baseline;
   std::vector<ReportPoint> front;
   long knee = -1;         ///< index into front, -1 if none
+  std::string knee_rule;  ///< knee.rule, "" if the report has none
+  /// hypervolume.normalization.scales in objectives order (the knee's normalisation: a
+  /// minimised objective f over its scale); empty if the report has none.
+  std::vector<double> scales;
 };
 
 /// Reads (bounded, ReadInputFile) and checks a report; UsageError naming the file and the field
