@@ -12,13 +12,14 @@ include(GoogleTest)
 #   e2e      the real binaries end to end (cli, integration, bench smoke runs)
 #   slow     end-to-end runs sized for a Release build (hundreds of evaluations, the shipped
 #            paper_tune): the sanitizer build leaves them to the Release stage
-#   release  meaningful only in a plain Release build: an RSS bound (the sanitizers' shadow
-#            memory breaks it) and the install test (its example links no sanitizer runtime)
+#   release  meaningful only in a plain Release build: an RSS bound and the readers' tests under
+#            `ulimit -v` (the sanitizers' shadow memory breaks both), and the install test (its
+#            example links no sanitizer runtime)
 #   mpi      ringtune-mpi under mpirun
 #   python   the Python package's pytest files
 set(RINGTUNE_SLOW_TESTS
   "CliFaults.*:CliSanity.PassesOnTheShippedConfig:CliOutput.ASecondTuneOnTheSameOut*:PaperTune.*")
-set(RINGTUNE_RELEASE_TESTS "Hostile.SimulateCsvDoesNotHoldTheSeriesInMemory")
+set(RINGTUNE_RELEASE_TESTS "Hostile.SimulateCsvDoesNotHoldTheSeriesInMemory:HostileReaders.*")
 
 function(ringtune_test_executable name pattern)
   set(sources)
