@@ -278,7 +278,22 @@ std::string StemOf(const std::string& source) {
 std::string CleanJsonError(const std::string& what) {
   // "[json.exception.parse_error.101] parse error at line 1, ..." -> "parse error at line 1, ..."
   const size_t close = what.find("] ");
-  return close == std::string::npos ? what : what.substr(close + 2);
+  std::string s = close == std::string::npos ? what : what.substr(close + 2);
+  // The parser quotes the whole token it was reading ("last read: '...'"), which can be as long
+  // as the input. The message keeps its last kMaxToken bytes, the ones next to the error, so
+  // that a refusal stays a line a person can read.
+  constexpr size_t kMaxToken = 40;
+  const std::string mark = "last read: '";
+  const size_t begin = s.find(mark);
+  if (begin != std::string::npos) {
+    const size_t from = begin + mark.size();
+    size_t end = s.find("'; ", from);
+    if (end == std::string::npos) end = s.rfind('\'');
+    if (end != std::string::npos && end > from && end - from > kMaxToken) {
+      s = s.substr(0, from) + "..." + s.substr(end - kMaxToken);
+    }
+  }
+  return s;
 }
 
 /// A hint when a parse error is at a bare NaN or Infinity (as Python's json.dump writes them).
