@@ -287,8 +287,9 @@ std::string CleanJsonError(const std::string& what) {
   const size_t begin = s.find(mark);
   if (begin != std::string::npos) {
     const size_t from = begin + mark.size();
-    size_t end = s.find("'; ", from);
-    if (end == std::string::npos) end = s.rfind('\'');
+    // The token may hold quotes itself: its end is the last "'; expected", or the final quote.
+    size_t end = s.rfind("'; expected");
+    if (end == std::string::npos || end < from) end = s.rfind('\'');
     if (end != std::string::npos && end > from && end - from > kMaxToken) {
       s = s.substr(0, from) + "..." + s.substr(end - kMaxToken);
     }
