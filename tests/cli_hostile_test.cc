@@ -653,6 +653,40 @@ TEST_F(HostileReport, EditedGainsAreEvaluatedWithAWarningThatTheObjectivesDiffer
   EXPECT_NE(r.err.find("edited"), std::string::npos) << r.err;
 }
 
+TEST(HostileReportRoundTrip, AMaximisedObjectiveEvaluatedAgainEqualsTheReportsValue) {
+  // settled_fraction is minimised as 1 - v and reported as 1 - (1 - v), which is not always v
+  // (0.2 is reported 0.19999999999999996). Every reader that evaluates a report's point again
+  // compares the report's value with the same transformation, so no edit is seen.
+  const std::string dir = ScratchDir("hroundtrip");
+  const std::string report = dir + "/r.json";
+  const auto r = RunRingtune("tune " + kSmall +
+                             " --set 'tuner.objectives=[\"saturation_duration\","
+                             "\"settled_fraction\"]' --budget 30 --out " + report);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(ReadAll(report));
+  long inexact = 0;
+  for (const auto& p : doc.at("pareto")) {
+    const double reported = p.at("objectives").at("settled_fraction").get<double>();
+    const double fraction = static_cast<double>(p.at("settled").get<long>()) /
+                            static_cast<double>(doc.at("scenarios").get<long>());
+    if (reported != fraction) ++inexact;
+    SCOPED_TRACE(p.at("id").dump());
+    const auto e = RunRingtune("evaluate --from-report " + report + " --point " + p.at("id").dump());
+    EXPECT_EQ(e.status, 0) << e.err;
+    EXPECT_EQ(e.err.find("warning"), std::string::npos) << e.err;
+    const auto k = RunRingtune("pick " + report + " --point " + p.at("id").dump() + " --round 17");
+    EXPECT_EQ(k.status, 0) << k.err;
+    EXPECT_NE(k.err.find("settled_fraction"), std::string::npos) << k.err;
+    EXPECT_EQ(k.err.find("e-14 %"), std::string::npos) << "a change on an unchanged objective: "
+                                                       << k.err;
+  }
+  EXPECT_GT(inexact, 0) << "no front point whose reported settled_fraction differs from its "
+                           "fraction: the case this test is about did not occur";
+  const auto h = RunRingtune("html " + report + " --out " + dir + "/r.html");
+  EXPECT_EQ(h.status, 0) << h.err;
+  EXPECT_EQ(h.err.find("other objective values"), std::string::npos) << h.err;
+}
+
 // --- output paths -------------------------------------------------------------------------------
 
 TEST(HostileOutputs, AJournalNameIsNeverAReportAndALockedFileIsNeverReplaced) {

@@ -186,9 +186,8 @@ void WarnIfObjectivesDiffer(const ChosenPoint& chosen, const Evaluation& e,
   int differ = 0;
   std::string first;
   for (size_t i = 0; i < chosen.objectives.size(); ++i) {
-    const int index = TunerMetricIndex(chosen.objectives[i]);
-    if (index < 0) continue;
-    const double now = TunerMetricValue(e, index);
+    if (TunerMetricIndex(chosen.objectives[i]) < 0) continue;
+    const double now = ReportedObjectiveOf(e, chosen.objectives[i]);
     if (now == chosen.values[i]) continue;
     if (differ++ == 0) {
       first = fmt::format("{} is {} here, {} in the report", chosen.objectives[i],

@@ -32,6 +32,7 @@
 #include "ringtune/eval/plant.h"
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/objectives/metrics.h"
+#include "ringtune/tune/problem.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
 #include "tuner/cli/html/assets.h"
@@ -244,8 +245,8 @@ nlohmann::json ParetoData(const HtmlOptions& o, const nlohmann::json& doc) {
       rows.push_back(row);
     }
     for (size_t k = 0; k < objectives.size(); ++k) {
-      const int index = TunerMetricIndex(objectives[k]);
-      if (index >= 0 && TunerMetricValue(e, index) != p.objectives[k]) {
+      if (TunerMetricIndex(objectives[k]) >= 0 &&
+          ReportedObjectiveOf(e, objectives[k]) != p.objectives[k]) {
         ++mismatched;
         break;
       }

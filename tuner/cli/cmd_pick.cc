@@ -98,7 +98,7 @@ void ReportRounding(const PointReport& report, const ReportPoint& p, const Gains
   for (size_t i = 0; i < report.objectives.size(); ++i) {
     const std::string& name = report.objectives[i];
     const double before = p.objectives[i];
-    const double after = TunerMetricValue(e, TunerMetricIndex(name));
+    const double after = ReportedObjectiveOf(e, name);
     std::string change;
     if (before != 0.0) {
       change = fmt::format("{:+.3g} %", 100.0 * (after - before) / before);

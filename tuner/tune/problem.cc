@@ -21,6 +21,12 @@ double ReportedObjective(const std::string& name, double f) {
   return IsMaximized(name) ? 1.0 - f : f;
 }
 
+double ReportedObjectiveOf(const Evaluation& e, const std::string& name) {
+  const int m = TunerMetricIndex(name);
+  const double v = TunerMetricValue(e, m);
+  return ReportedObjective(name, m == kSettledFraction ? 1.0 - v : v);
+}
+
 Scoring::Scoring(const TunerSpec& tuner) : constraints_(tuner.constraints) {
   for (const std::string& name : tuner.objectives) {
     objective_index_.push_back(TunerMetricIndex(name));

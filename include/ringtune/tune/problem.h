@@ -227,6 +227,11 @@ class TuningProblem {
 bool IsMaximized(const std::string& objective);
 /// The value a report shows for objective `name` whose minimised form is `f`.
 double ReportedObjective(const std::string& name, double f);
+/// The value a report holds for objective `name` of `e`: ReportedObjective of the minimised
+/// form Scoring gives it, so that a report's point evaluated again compares equal to the
+/// report's value bit for bit (for settled_fraction, 1 - (1 - v) is not always v). `name`
+/// must be a tuner metric (TunerMetricIndex(name) >= 0).
+double ReportedObjectiveOf(const Evaluation& e, const std::string& name);
 
 /// Hypervolume reference point in the normalised space.
 constexpr double kHypervolumeReference = 1.1;
