@@ -601,6 +601,22 @@ TEST(CliPickRound, ClampsARoundedGainToItsBoundAndSaysSo) {
   EXPECT_EQ(r.err.find("outside tuner.bounds.mu1"), std::string::npos) << r.err;
 }
 
+// A gain already outside its tuner.bounds (a baseline may be) is only rounded, not moved to a
+// bound it never met.
+TEST(CliPickRound, AGainAlreadyOutsideItsBoundsIsOnlyRounded) {
+  nlohmann::json report = ReportJson();
+  const double mu1 = report.at("baseline").at("gains").at("mu1").get<double>();
+  report["config"]["tuner"]["bounds"]["mu1"] = {{"min", mu1 * 2}, {"max", mu1 * 4}, {"log", true}};
+  const std::string path = ScratchDir("pick-outside") + "/r.json";
+  WriteText(path, report.dump());
+  const auto r = RunRingtune("pick " + path + " --point baseline --round 2 --threads 2 --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  char two[32];
+  std::snprintf(two, sizeof two, "%.1e", mu1);
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("mu1").get<double>(), std::strtod(two, nullptr));
+  EXPECT_EQ(r.err.find("clamped"), std::string::npos) << r.err;
+}
+
 // --format config records where the gains come from: the report, the evaluation id, the rule.
 TEST(CliPickProvenance, TheConfigsDescriptionNamesTheReportThePointAndTheRule) {
   const nlohmann::json report = ReportJson();

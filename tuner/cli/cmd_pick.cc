@@ -47,14 +47,16 @@ double RoundSignificant(double v, int digits) {
 }
 
 /// The point's gains, each rounded to `digits` significant digits (a null vref_max stays
-/// null) and kept within its tuner.bounds; a clamped gain is said on stderr.
+/// null). A gain inside its tuner.bounds stays inside: one rounded past a bound is clamped to
+/// it, which is said on stderr. A gain already outside (a baseline may be) is only rounded.
 Gains RoundedGains(const Gains& g, const Config& config, int digits) {
   Gains out = g;
   for (int i = 0; i < kNumGains; ++i) {
     const double v = GainAt(g, i);
     if (std::isinf(v)) continue;  // vref_max null: no cap
     double r = RoundSignificant(v, digits);
-    if (config.tuner.has_bounds[i]) {
+    if (config.tuner.has_bounds[i] && v >= config.tuner.bounds[i].min &&
+        v <= config.tuner.bounds[i].max) {
       const GainBounds& b = config.tuner.bounds[i];
       const char* side = nullptr;
       double bound = 0.0;
