@@ -425,6 +425,8 @@ def tampered(report_text, tmp_path, edit):
      r": pareto\[0\]\.id: 18446744073709551615 must be in \[0, 9223372036854775807\]$"),
     (lambda d: d["pareto"][0]["objectives"].pop(d["objectives"][1]),
      r": pareto\[0\]\.objectives: missing \"overshoot\" \(every point has every objective"),
+    (lambda d: d["baseline"]["objectives"].pop(d["objectives"][1]),
+     r": baseline\.objectives: missing \"overshoot\" \(the baseline has every objective"),
     (lambda d: d["pareto"][0]["gains"].pop("k2"),
      r": pareto\[0\]\.gains: missing \"k2\" \(required by pareto\.schema\.json\)$"),
     (lambda d: d["pareto"][0].update(extra=1),

@@ -250,10 +250,16 @@ INT64_MAX = (1 << 63) - 1
 
 
 def _check_front(section, names, origin, where):
-    """What the schema cannot state about a front: every point has every objective of `names`
-    (in objectives and in normalized), its id and settled fit in 64 bits, and the knee's index
-    is a row of the front."""
+    """What the schema cannot state about a front: every point, and the baseline, has every
+    objective of `names` (in objectives and in normalized), its id and settled fit in 64 bits,
+    and the knee's index is a row of the front."""
     points = section.get("pareto") or []
+    baseline = section.get("baseline")
+    if isinstance(baseline, dict) and isinstance(baseline.get("objectives"), dict):
+        for n in names:
+            if n not in baseline["objectives"]:
+                raise ReportError("%s: %sbaseline.objectives: missing %s (the baseline has "
+                                  "every objective of \"objectives\")" % (origin, where, show(n)))
     for i, p in enumerate(points):
         for key in ("objectives", "normalized"):
             values = p.get(key)
