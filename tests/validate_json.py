@@ -26,6 +26,8 @@ BY_FIELD = {
     "ringtune.evaluate/1": "evaluate.schema.json",
     "ringtune.simulate/1": "simulate.schema.json",
     "ringtune.scenarios/1": "scenarios.schema.json",
+    "ringtune.sensitivity/1": "sensitivity.schema.json",
+    "ringtune.verify/1": "verify.schema.json",
 }
 
 

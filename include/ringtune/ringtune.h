@@ -52,5 +52,8 @@
 #include "ringtune/tune/drivers.h"
 #include "ringtune/tune/problem.h"
 #include "ringtune/tune/sanity.h"
+#include "ringtune/tune/sensitivity.h"
 #include "ringtune/tune/tune.h"
+#include "ringtune/tune/verify.h"
+#include "ringtune/report/checks.h"
 #include "ringtune/report/report.h"

@@ -34,7 +34,8 @@ add_library(ringtune_html_assets OBJECT ${RINGTUNE_HTML_ASSETS})
 target_include_directories(ringtune_html_assets PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_library(ringtune_cli STATIC cli.cc cmd_compare.cc cmd_evaluate.cc cmd_html.cc cmd_plot.cc
-  cmd_sanity.cc cmd_simulate.cc cmd_tune.cc cmd_pick.cc cmd_config.cc pick.cc simd_option.cc
+  cmd_sanity.cc cmd_simulate.cc cmd_tune.cc cmd_pick.cc cmd_config.cc cmd_sensitivity.cc pick.cc
+  simd_option.cc
   $<TARGET_OBJECTS:ringtune_html_assets>)
 target_include_directories(ringtune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ringtune_cli PUBLIC ringtune_report CLI11::CLI11 fmt::fmt)

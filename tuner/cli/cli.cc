@@ -248,6 +248,8 @@ int RunCli(int argc, char** argv, const CliRuntime& runtime) {
   AddCompareCommand(&app, &status);
   AddSanityCommand(&app, &status);
   if (!mpi) AddPickCommand(&app, &status);
+  if (!mpi) AddSensitivityCommand(&app, &status);
+  if (!mpi) AddVerifyCommand(&app, &status);
   if (!mpi) AddConfigCommand(&app, &status);
 
   RefuseEmptyPaths(&app);

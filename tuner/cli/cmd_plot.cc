@@ -49,7 +49,7 @@ namespace {
 constexpr const char* kScriptName = "ringtune_plot.py";
 constexpr int kScriptNoMatplotlib = 3;  ///< the script's exit status when the import fails
 
-enum class InputKind { kCsv, kSimulateJson, kPareto, kCompare, kEvaluate };
+enum class InputKind { kCsv, kSimulateJson, kPareto, kCompare, kEvaluate, kSensitivity };
 
 const char* KindArg(InputKind k) {
   switch (k) {
@@ -63,6 +63,8 @@ const char* KindArg(InputKind k) {
       return "compare";
     case InputKind::kEvaluate:
       return "evaluate";
+    case InputKind::kSensitivity:
+      return "sensitivity";
   }
   return "?";
 }
@@ -79,6 +81,8 @@ const char* KindName(InputKind k) {
       return "a compare report";
     case InputKind::kEvaluate:
       return "an evaluate report";
+    case InputKind::kSensitivity:
+      return "a sensitivity report";
   }
   return "?";
 }
@@ -86,6 +90,7 @@ const char* KindName(InputKind k) {
 struct PlotOptions {
   std::vector<std::string> inputs;
   std::string out;
+  bool quiet = false;  ///< the script's stdout (its "wrote" lines) to /dev/null
 };
 
 UsageError NotPlottable(const std::string& path, const std::string& why) {
@@ -189,6 +194,10 @@ InputKind DetectKind(const std::string& path, const std::string& text) {
       }
     };
     if (schema == "ringtune.simulate/1") return InputKind::kSimulateJson;
+    if (schema == "ringtune.sensitivity/1") {
+      require_array("gains", "a sensitivity report");
+      return InputKind::kSensitivity;
+    }
     if (schema == "ringtune.evaluate/1") {
       require_array("per_scenario", "an evaluate report");
       return InputKind::kEvaluate;
@@ -348,8 +357,9 @@ struct ChildResult {
   std::string err;      ///< everything the child wrote to stderr
 };
 
-/// Runs argv[0] (searched on PATH if it has no '/') with stdout inherited and stderr captured.
-ChildResult Run(const std::vector<std::string>& argv) {
+/// Runs argv[0] (searched on PATH if it has no '/') with stdout inherited (or, when `quiet`,
+/// sent to /dev/null) and stderr captured.
+ChildResult Run(const std::vector<std::string>& argv, bool quiet = false) {
   ChildResult r;
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
@@ -358,6 +368,9 @@ ChildResult Run(const std::vector<std::string>& argv) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  }
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -511,7 +524,7 @@ int RunPlot(const PlotOptions& o) {
   std::string tried, no_matplotlib, import_error;
   for (const std::string& python : interpreters) {
     args[0] = python;
-    const ChildResult r = Run(args);
+    const ChildResult r = Run(args, o.quiet);
     tried += (tried.empty() ? "" : ", ") + python;
     if (r.spawn_error != 0) continue;
     if (r.status == kScriptNoMatplotlib) {
@@ -550,6 +563,40 @@ int RunPlot(const PlotOptions& o) {
 }
 
 }  // namespace
+
+void PlotSensitivity(const nlohmann::json& report, const std::string& png) {
+  const std::filesystem::path target(png);
+  const std::filesystem::path parent =
+      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::string templ = (parent / ".ringtune-plot-XXXXXX").string();
+  if (::mkdtemp(templ.data()) == nullptr) {
+    throw IoError(fmt::format("--plot: cannot create a temporary directory in '{}': {}",
+                              parent.string(), std::strerror(errno)));
+  }
+  const std::string dir = templ;
+  struct Cleanup {
+    std::string dir;
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } cleanup{dir};
+  const std::string input = dir + "/sensitivity.json";
+  WriteFileAtomic(input, report.dump(2) + "\n");
+  PlotOptions o;
+  o.inputs = {input};
+  o.out = dir;
+  o.quiet = true;
+  if (RunPlot(o) != kExitOk) {
+    throw IoError(fmt::format("--plot: '{}' was not drawn (the plotting failed: see above)", png));
+  }
+  CheckWritable(png, {}, "--plot");
+  std::error_code ec;
+  std::filesystem::rename(dir + "/sensitivity_tornado.png", target, ec);
+  if (ec) {
+    throw IoError(fmt::format("--plot: cannot write '{}': {}", png, ec.message()));
+  }
+}
 
 void AddPlotCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<PlotOptions>();

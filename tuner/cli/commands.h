@@ -100,6 +100,12 @@ void AddPlotCommand(CLI::App* app, int* status);
 void AddHtmlCommand(CLI::App* app, int* status);
 void AddCompareCommand(CLI::App* app, int* status);
 void AddSanityCommand(CLI::App* app, int* status);
+/// ringtune sensitivity and ringtune verify (tuner/cli/cmd_sensitivity.cc).
+void AddSensitivityCommand(CLI::App* app, int* status);
+void AddVerifyCommand(CLI::App* app, int* status);
+/// Draws a ringtune.sensitivity/1 report as a PNG at `png` (the plot script's sensitivity
+/// figure, through a temporary directory next to it); IoError or UsageError on failure.
+void PlotSensitivity(const nlohmann::json& report, const std::string& png);
 
 /// evaluate and scenarios.
 void AddEvaluateCommand(CLI::App* app, int* status);

@@ -2,6 +2,6 @@
 # Ceres drivers, and tune / compare / sanity, each returning a typed summary.
 ringtune_add_library(tune ceres_driver.cc compare.cc design_driver.cc hypervolume.cc journal.cc
   knee.cc nlopt_driver.cc pareto_archive.cc problem.cc refine_driver.cc sanity.cc search_options.cc
-  space.cc surrogate.cc tune.cc)
+  sensitivity.cc space.cc surrogate.cc tune.cc verify.cc)
 target_link_libraries(ringtune_tune PUBLIC ringtune_eval PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt
   OpenMP::OpenMP_CXX)

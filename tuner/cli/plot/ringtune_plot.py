@@ -30,6 +30,11 @@ KIND is what ringtune detected:
                                            unsettled scenarios hatched, the aggregate as a line
   compare   a compare report (schema ringtune.compare/1)
             -> compare_fronts.png 1200x800  every family's front on the same axes
+  sensitivity  a `ringtune sensitivity --json` report (schema ringtune.sensitivity/1)
+            -> sensitivity_tornado.png 1200x(200+150 per objective)  per objective and for
+                                           the settled count, each gain's relative change at
+                                           -step and +step (the first step) as horizontal
+                                           bars, the sharpest gain on top
 
 Every JSON input is read as the ringtune CLI reads JSON (at most 64 MiB, no repeated key, no
 NaN or Infinity, at most 64 levels of nesting) and validated against the repository's schema
@@ -1062,10 +1067,64 @@ def plot_compare(path, out_dir):
 # ---- main -----------------------------------------------------------------------------------
 
 
+def plot_sensitivity(path, out_dir):
+    report = load_report(path, "ringtune.sensitivity/1")
+    names = list(report["objectives"]) + ["settled"]
+    gains = [g for g in report["gains"] if g["down"] and g["up"]]
+    if not gains:
+        raise PlotError("%s: the sensitivity report has no gain with samples" % path)
+    gains.sort(key=lambda g: g["sharpness"])  # barh draws from the bottom: sharpest on top
+    step = float(report["steps"][0])
+    height = 200 + 150 * len(names)
+    fig = new_figure(1200, height, layout="constrained")
+    axes = np.array(fig.subplots(len(names), 1, squeeze=False)).ravel()
+    y = np.arange(len(gains))
+    for ax, name in zip(axes, names):
+        down, up = [], []
+        for g in gains:
+            for side, out in ((g["down"][0], down), (g["up"][0], up)):
+                e = side["settled_elasticity"] if name == "settled" else side["elasticity"][name]
+                out.append(np.nan if e is None else 100.0 * float(e) * float(side["step"]))
+        d = np.array(down)
+        u = np.array(up)
+        ax.barh(y - 0.2, np.nan_to_num(d), height=0.4, color="tab:blue",
+                label="gain -%.3g %%" % (100 * step))
+        ax.barh(y + 0.2, np.nan_to_num(u), height=0.4, color="tab:orange",
+                label="gain +%.3g %%" % (100 * step))
+        for yi, (a, b) in enumerate(zip(d, u)):
+            if np.isnan(a) or np.isnan(b):
+                ax.text(0, yi, " n/a", va="center", fontsize=7)
+        finite = np.abs(np.concatenate([d[~np.isnan(d)], u[~np.isnan(u)]]))
+        reach = float(finite.max()) if finite.size else 0.0
+        if reach > 100.0:
+            ax.set_xscale("symlog", linthresh=1.0)
+        if reach == 0.0:
+            ax.set_xlim(-1.0, 1.0)
+            ax.text(0.5, 0.5, "no change at this step", transform=ax.transAxes, ha="center",
+                    va="center", fontsize=9, color="dimgray")
+        else:
+            ax.set_xlim(-1.08 * reach, 1.08 * reach)  # symmetric: the sides compare at a glance
+        ax.axvline(0.0, color="black", lw=0.8)
+        ax.set_yticks(y)
+        ax.set_yticklabels([g["name"] for g in gains])
+        label = "the settled count" if name == "settled" else name
+        ax.set_xlabel("relative change of %s [%%]" % label)
+        ax.grid(True, axis="x", alpha=0.3)
+        ax.legend(fontsize=8, loc="best", framealpha=0.6)
+    point = report["point"]
+    sharpest = report.get("sharpest")
+    fig.suptitle("Sensitivity of %s (%d scenarios, %d settled): relative change per objective at "
+                 "gain x (1 -/+ %.3g %%)%s"
+                 % (point["label"], report["scenarios"], report["settled"], 100 * step,
+                    "; sharpest in %s" % sharpest if sharpest else ""), fontsize=10)
+    save(fig, out_dir, "sensitivity_tornado.png")
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog="ringtune_plot.py",
                                      description="The figures of `ringtune plot`.")
-    parser.add_argument("kind", choices=["csv", "simulate", "pareto", "compare", "evaluate"])
+    parser.add_argument("kind", choices=["csv", "simulate", "pareto", "compare", "evaluate",
+                                         "sensitivity"])
     parser.add_argument("inputs", nargs="+")
     parser.add_argument("--out", required=True)
     parser.add_argument("--unit", action="append", default=[], metavar="METRIC=UNIT")
@@ -1086,6 +1145,8 @@ def main(argv):
             plot_pareto(args.inputs[0], args.out)
         elif args.kind == "evaluate":
             plot_evaluate(args.inputs[0], args.out)
+        elif args.kind == "sensitivity":
+            plot_sensitivity(args.inputs[0], args.out)
         else:
             plot_compare(args.inputs[0], args.out)
     except (PlotError, OSError, ValueError, KeyError) as exc:

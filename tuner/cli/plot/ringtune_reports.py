@@ -27,6 +27,8 @@ SCHEMAS = {
     "ringtune.compare/1": "compare.schema.json",
     "ringtune.evaluate/1": "evaluate.schema.json",
     "ringtune.simulate/1": "simulate.schema.json",
+    "ringtune.sensitivity/1": "sensitivity.schema.json",
+    "ringtune.verify/1": "verify.schema.json",
 }
 
 
