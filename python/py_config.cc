@@ -384,6 +384,64 @@ py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads
   return ToPython(TuneReportJson(summary));
 }
 
+// --- sensitivity and verify ---------------------------------------------------------------
+
+py::dict PyConfig::Sensitivity(py::handle gains_arg, py::handle steps_arg,
+                               py::handle threads_arg) const {
+  const GainsList gl = GainsArgument(gains_arg, config_.gains, true);
+  if (!gl.single) ThrowValue("gains: sensitivity takes one gains vector, not " +
+                             std::to_string(gl.list.size()));
+  SensitivityOptions options;
+  if (!steps_arg.is_none()) {
+    options.steps.clear();
+    if (py::isinstance<py::float_>(steps_arg) || py::isinstance<py::int_>(steps_arg)) {
+      options.steps.push_back(py::cast<double>(steps_arg));
+    } else if (py::isinstance<py::sequence>(steps_arg) && !py::isinstance<py::str>(steps_arg)) {
+      for (py::handle s : steps_arg) {
+        if (!(py::isinstance<py::float_>(s) || py::isinstance<py::int_>(s))) {
+          ThrowType("steps must hold numbers, not " + TypeName(s));
+        }
+        options.steps.push_back(py::cast<double>(s));
+      }
+    } else {
+      ThrowType("steps must be a number, a sequence of numbers or None, not " +
+                TypeName(steps_arg));
+    }
+  }
+  options.threads = UsableThreads(ThreadsArgument(threads_arg));
+  SensitivityResult result;
+  {
+    py::gil_scoped_release release;
+    result = ringtune::Sensitivity(config_, *batch_, gl.list[0], options);
+  }
+  return ToPython(SensitivityReportJson(result, CheckedPoint{"", "the given gains", -1}));
+}
+
+py::dict PyConfig::Verify(py::handle gains_arg, py::handle scenarios_arg, py::handle seed_arg,
+                          py::handle settled_arg, py::handle of_arg,
+                          py::handle threads_arg) const {
+  const GainsList gl = GainsArgument(gains_arg, config_.gains, true);
+  if (!gl.single) ThrowValue("gains: verify takes one gains vector, not " +
+                             std::to_string(gl.list.size()));
+  const long scenarios = IntArgument(scenarios_arg, "scenarios", 1, kMaxScenarios);
+  const long seed = IntArgument(seed_arg, "seed", 0, 9007199254740992L);
+  long of = 1, settled = 1;  // default: every fresh scenario must settle
+  if (!of_arg.is_none()) of = IntArgument(of_arg, "reported_scenarios", 1, kMaxScenarios);
+  if (!settled_arg.is_none()) settled = IntArgument(settled_arg, "reported_settled", 0, of);
+  if (settled_arg.is_none() != of_arg.is_none()) {
+    ThrowValue("reported_settled and reported_scenarios are given together or not at all");
+  }
+  const int threads = UsableThreads(ThreadsArgument(threads_arg));
+  const Config fresh_config = FreshBatchConfig(config_, scenarios, seed);
+  VerifyResult result;
+  {
+    py::gil_scoped_release release;
+    const Batch fresh(fresh_config);
+    result = ringtune::Verify(config_, fresh, seed, gl.list[0], settled, of, threads);
+  }
+  return ToPython(VerifyReportJson(result, CheckedPoint{"", "the given gains", -1}));
+}
+
 // --- load_config ----------------------------------------------------------------------------
 
 PyConfig LoadConfigArgument(py::handle source, py::handle overrides_arg) {

@@ -24,6 +24,10 @@ class PyConfig {
   py::dict Evaluate(py::handle gains, py::handle threads) const;
   py::object Tune(py::handle budget, py::handle seed, py::handle threads,
                   py::handle progress) const;
+  py::dict Sensitivity(py::handle gains, py::handle steps, py::handle threads) const;
+  py::dict Verify(py::handle gains, py::handle scenarios, py::handle seed,
+                  py::handle reported_settled, py::handle reported_scenarios,
+                  py::handle threads) const;
 
  private:
   size_t ScenarioIndex(py::handle scenario) const;

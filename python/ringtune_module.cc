@@ -206,6 +206,80 @@ Exception
     re-raised. A KeyboardInterrupt (Ctrl-C, or raised by `progress`) is not raised: the
     search stops and the partial report is returned.
 )doc")
+      .def("sensitivity", &PyConfig::Sensitivity, py::arg("gains"), py::arg("steps") = py::none(),
+           py::arg("threads") = py::none(), R"doc(
+The local sensitivity of gains to each searched gain, as `ringtune sensitivity` computes it.
+
+Each searched gain (tuner.bounds, not fixed) is multiplied by (1 - step) and (1 + step), and
+the objectives and the settled count are evaluated there; each gain's margins down and up are
+the smallest relative changes found (by a scan up to the bounds, then a bisection to 1 %)
+that make a scenario stop settling or cross a tuner constraint. The evaluations run in
+parallel batches; the result is the same at every thread count.
+
+Parameters
+----------
+gains : dict or sequence
+    One gains vector (a dict, or 5 or 6 numbers); the rest from the config's gains.
+steps : float, sequence of float or None, optional
+    The relative steps of the elasticities, each in (0, 1) (default: 0.1).
+threads : int or None, optional
+    Threads to use (default: the number of cores).
+
+Returns
+-------
+dict
+    The report `ringtune sensitivity --json` writes (schema "ringtune.sensitivity/1"), with
+    report "" and point label "the given gains": per gain its samples (down, up: the
+    objectives, elasticity per objective, settled), sharpness and margins (down, up).
+
+Raises
+------
+ringtune.ConfigError
+    if a gain breaks its rule or a step is not in (0, 1).
+ValueError, TypeError
+    for an argument of the wrong shape, range or type (the message names it).
+)doc")
+      .def("verify", &PyConfig::Verify, py::arg("gains"), py::arg("scenarios"), py::arg("seed"),
+           py::arg("reported_settled") = py::none(), py::arg("reported_scenarios") = py::none(),
+           py::arg("threads") = py::none(), R"doc(
+Checks gains on a fresh batch drawn from the config's generators, as `ringtune verify` does.
+
+The fresh batch holds `scenarios` scenarios shared among scenarios.generators in proportion
+to their counts, generator g drawing with seed `seed` + g (the base and explicit scenarios
+are left out). The gains and tuner.baseline are evaluated there; they hold when the gains
+settle at least the share reported_settled / reported_scenarios of the scenarios, dominate
+the baseline on the tuner objectives and meet every tuner constraint.
+
+Parameters
+----------
+gains : dict or sequence
+    One gains vector (a dict, or 5 or 6 numbers); the rest from the config's gains.
+scenarios : int
+    Scenarios of the fresh batch, 1 to 100000.
+seed : int
+    Seed of the fresh batch, 0 to 2^53 (less the number of generators).
+reported_settled : int or None, optional
+    Scenarios the gains settled in their report (with reported_scenarios); default: the
+    gains must settle every fresh scenario.
+reported_scenarios : int or None, optional
+    Scenarios of that report's batch (with reported_settled).
+threads : int or None, optional
+    Threads to use (default: the number of cores).
+
+Returns
+-------
+dict
+    The report `ringtune verify --json` writes (schema "ringtune.verify/1"), with report ""
+    and point label "the given gains": comparison (objective -> point, baseline, better,
+    worse), settled, constraints, worst (objective -> the worst scenario), checks and holds.
+
+Raises
+------
+ringtune.ConfigError
+    if the config has no scenario generator, or a gain breaks its rule.
+ValueError, TypeError
+    for an argument of the wrong range or type (the message names it).
+)doc")
       .def("__repr__", [](const PyConfig& c) {
         return "<ringtune.Config '" + c.config().name + "': " +
                std::to_string(c.batch().size()) +

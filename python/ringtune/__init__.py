@@ -10,8 +10,8 @@
 The numbers are the C++ library's (the same calls as the ringtune CLI); docs/python.md is the
 manual. help() on each name below is its reference.
 
-Functions: load_config, read_report, builtin_configs, default_threads.
-Classes: Config (simulate, evaluate, tune); the errors Error, ConfigError (a ValueError),
+Functions: load_config, read_report, sensitivity, verify, builtin_configs, default_threads.
+Classes: Config (simulate, evaluate, tune, sensitivity, verify); the errors Error, ConfigError (a ValueError),
 IoError and OutputError (OSErrors) and ResumeError.
 Constants: GAIN_NAMES (the six gains, in the order of a gains vector: mu1, mu2, k, k2, k3,
 vref_max), METRIC_NAMES (the nine metrics, in the order of a journal's aggregate),
@@ -41,6 +41,7 @@ from ._ringtune import (  # noqa: F401  (the public API)
 __all__ = [
     "Config", "ConfigError", "Error", "GAIN_NAMES", "IoError", "METRIC_NAMES", "OutputError",
     "ResumeError", "builtin_configs", "default_threads", "load_config", "read_report",
+    "sensitivity", "verify",
 ]
 
 from . import _reports
@@ -166,3 +167,131 @@ def read_report(report):
     for i, fam in enumerate(doc["families"]):
         out[fam.get("name", str(i))] = _front(fam, names)
     return {"families": out, "report": doc}
+
+
+def _report_point(report, point):
+    """The report (parsed and schema-checked), the chosen point and its label."""
+    if isinstance(report, dict):
+        doc, origin = report, "report"
+    elif isinstance(report, (str, bytes, _os.PathLike)):
+        origin = _os.fsdecode(report)
+        try:
+            doc = _reports.parse(_reports.read_text(origin), origin)
+        except _reports.ReportError as e:
+            raise ConfigError(str(e)) from None
+    else:
+        raise TypeError("report must be a path or a report dict, not %s" % type(report).__name__)
+    try:
+        _schemas().check(doc, origin, kinds=[_PARETO])
+    except _reports.ReportError as e:
+        raise ConfigError(str(e)) from None
+    knee = doc.get("knee")
+    knee_index = None if knee is None or "index" not in knee else int(knee["index"])
+    if point is None or point == "knee":
+        if knee_index is None:
+            raise ConfigError("%s: point: the report has no knee (name a point by its id or "
+                              "'baseline')" % origin)
+        index = knee_index
+    elif point == "baseline":
+        index = -1
+    elif isinstance(point, int) and not isinstance(point, bool):
+        ids = [p["id"] for p in doc["pareto"]]
+        if point not in ids:
+            raise ConfigError("%s: point: no front point has the evaluation id %d (ids: %s)"
+                              % (origin, point, ", ".join(str(i) for i in sorted(ids))))
+        index = ids.index(point)
+    else:
+        raise TypeError("point must be 'knee', 'baseline', an evaluation id (int) or None, not %r"
+                        % (point,))
+    if index < 0:
+        entry, label, pid = doc["baseline"], "the baseline", None
+    else:
+        entry = doc["pareto"][index]
+        pid = entry["id"]
+        label = "pareto[%d] (evaluation %d%s)" % (index, pid,
+                                                  ", the knee" if index == knee_index else "")
+    config = load_config(dict(doc["config"], gains=entry["gains"]))
+    return doc, origin, entry, label, pid, config
+
+
+def _from(out, origin, label, pid):
+    out["report"] = origin
+    out["point"]["label"] = label
+    out["point"]["id"] = pid
+    return out
+
+
+def sensitivity(report, point=None, steps=None, threads=None):
+    """The local sensitivity of a report point to each searched gain (``ringtune sensitivity``).
+
+    Parameters
+    ----------
+    report : str, os.PathLike or dict
+        A tune report (schema "ringtune.pareto/1"): a path, or the dict ``Config.tune()``
+        returns.
+    point : str, int or None, optional
+        "knee" (the default), "baseline", or a front point's evaluation id.
+    steps : float, sequence of float or None, optional
+        The relative steps of the elasticities, each in (0, 1) (default: 0.1).
+    threads : int or None, optional
+        Threads to use (default: the number of cores); the result is the same at every count.
+
+    Returns
+    -------
+    dict
+        The report ``ringtune sensitivity REPORT --json`` writes (schema
+        "ringtune.sensitivity/1"), the same values: see ``Config.sensitivity``.
+
+    Raises
+    ------
+    ringtune.ConfigError
+        (a ValueError) if the report is not what ringtune writes, has no knee (for the
+        default point) or no point of that id, or if a step is not in (0, 1).
+    OSError
+        if the report cannot be read.
+    TypeError
+        if `report` or `point` has the wrong type.
+    """
+    _, origin, entry, label, pid, config = _report_point(report, point)
+    out = config.sensitivity(entry["gains"], steps=steps, threads=threads)
+    return _from(out, origin, label, pid)
+
+
+def verify(report, scenarios, seed, point=None, threads=None):
+    """Checks a report point on a fresh batch from the config's generators (``ringtune verify``).
+
+    Parameters
+    ----------
+    report : str, os.PathLike or dict
+        A tune report (schema "ringtune.pareto/1"): a path, or the dict ``Config.tune()``
+        returns.
+    scenarios : int
+        Scenarios of the fresh batch, 1 to 100000, shared among the generators.
+    seed : int
+        Seed of the fresh batch (generator g draws with seed + g).
+    point : str, int or None, optional
+        "knee" (the default), "baseline", or a front point's evaluation id.
+    threads : int or None, optional
+        Threads to use (default: the number of cores); the result is the same at every count.
+
+    Returns
+    -------
+    dict
+        The report ``ringtune verify REPORT --json`` writes (schema "ringtune.verify/1"); its
+        "holds" is True when the point settles at least the share of scenarios it settled in
+        the report, dominates the baseline and meets every constraint (``verify`` exits 0).
+
+    Raises
+    ------
+    ringtune.ConfigError
+        (a ValueError) if the report is not what ringtune writes, has no such point, or its
+        config has no scenario generator.
+    ValueError, TypeError
+        for `scenarios`, `seed` or `point` out of range or of the wrong type.
+    OSError
+        if the report cannot be read.
+    """
+    doc, origin, entry, label, pid, config = _report_point(report, point)
+    out = config.verify(entry["gains"], scenarios, seed, reported_settled=entry["settled"],
+                        reported_scenarios=doc["scenarios"], threads=threads)
+    return _from(out, origin, label, pid)

@@ -72,6 +72,11 @@ int RunSensitivity(const SensitivityCliOptions& o) {
   }
   const ResolvedPoint rp = CheckedPointOf("sensitivity", o.report, o.point, o.family);
   SensitivityOptions so;
+  for (double s : o.steps) {
+    if (!(s > 0.0 && s < 1.0)) {
+      throw UsageError(fmt::format("--step: {} is not a relative step in (0, 1)", s));
+    }
+  }
   if (!o.steps.empty()) so.steps = o.steps;
   so.threads = o.threads > 0 ? o.threads : DefaultThreads();
   const Batch batch(rp.config, SimdWidth::kAuto);

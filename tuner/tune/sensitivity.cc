@@ -130,10 +130,10 @@ struct MarginSearch {
 
 SensitivityResult Sensitivity(const Config& config, const Batch& batch, const Gains& point,
                               const SensitivityOptions& options) {
-  if (options.steps.empty()) throw ConfigError("--step: at least one relative step is needed");
+  if (options.steps.empty()) throw ConfigError("steps: at least one relative step is needed");
   for (double s : options.steps) {
     if (!(s > 0.0 && s < 1.0)) {
-      throw ConfigError(fmt::format("--step: {} is not a relative step in (0, 1)", s));
+      throw ConfigError(fmt::format("steps: {} is not a relative step in (0, 1)", s));
     }
   }
   if (!(options.margin_tolerance > 0.0 && options.margin_tolerance < 1.0)) {

@@ -102,8 +102,8 @@ struct SensitivityResult {
 };
 
 /// The sensitivity of `point` under `config`'s tuner section (objectives, constraints, bounds)
-/// on `batch` (config's batch), as the file comment describes. Throws ConfigError naming the
-/// option for a step outside (0, 1), no step, or a tolerance outside (0, 1).
+/// on `batch` (config's batch), as the file comment describes. Throws ConfigError ("steps: ...")
+/// for a step outside (0, 1) or no step, and for a tolerance outside (0, 1).
 SensitivityResult Sensitivity(const Config& config, const Batch& batch, const Gains& point,
                               const SensitivityOptions& options);
 
