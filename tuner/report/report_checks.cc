@@ -128,9 +128,10 @@ std::string SensitivityText(const SensitivityResult& r, const CheckedPoint& from
   std::string t = fmt::format(
       "sensitivity of {} of {}: {} scenarios, {} settled{}; {} evaluations\n", from.label,
       from.report, r.scenarios, r.settled, r.feasible ? "" : ", infeasible", r.evaluations);
-  t += "  each objective: its elasticities with the gain lowered and raised by the step (relative "
-       "change per relative step); settled: scenarios settled there; margin: the smallest change "
-       "that breaks the point (none: not within the bounds)\n";
+  t += "  elasticity: relative change of an objective per relative change of the gain, with the "
+       "gain lowered / raised by the step\n"
+       "  settled: scenarios settled there; margin: the smallest change found that breaks the "
+       "point (none: not within the bounds)\n";
   // Rows sharpest first (a stable order: ties keep GainName() order).
   std::vector<size_t> order(r.gains.size());
   std::iota(order.begin(), order.end(), 0);

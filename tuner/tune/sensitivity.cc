@@ -263,7 +263,14 @@ SensitivityResult Sensitivity(const Config& config, const Batch& batch, const Ga
       if (c.has_min) rule = fmt::format("{} <= ", c.min);
       rule += c.metric;
       if (c.has_max) rule += fmt::format(" <= {}", c.max);
-      return fmt::format("constraint {} crossed ({})", rule, o.constraint_values[j]);
+      // The value with 6 digits, or, when those read as the bound, the bound and the excess.
+      const double v = o.constraint_values[j];
+      const double bound = c.has_max && v > c.max ? c.max : c.min;
+      std::string value = fmt::format("{:.6g}", v);
+      if (value == fmt::format("{:.6g}", bound)) {
+        value = fmt::format("{:.6g} {} {:.3g}", bound, v > bound ? "+" : "-", std::fabs(v - bound));
+      }
+      return fmt::format("constraint {} crossed ({})", rule, value);
     }
     return "";
   };
