@@ -51,6 +51,24 @@ nlohmann::json SensitivityJson(const std::string& args, std::string* out_text = 
   return ReadJson(out);
 }
 
+/// `verify ARGS --json FILE`: the status, the text and the validated report.
+struct VerifyRun {
+  int status = -1;
+  std::string out, err;
+  nlohmann::json json;
+};
+VerifyRun Verify(const std::string& args) {
+  static int n = 0;
+  const std::string out = ScratchDir("verify-json") + "/v" + std::to_string(n++) + ".json";
+  const auto r = RunRingtune("verify " + args + " --json " + out);
+  VerifyRun v{r.status, r.out, r.err, nullptr};
+  if (r.status == 0 || r.status == 1) {
+    EXPECT_EQ(ValidateJson(out), 0) << out;
+    v.json = ReadJson(out);
+  }
+  return v;
+}
+
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
@@ -308,25 +326,45 @@ TEST(CliSensitivity, RefusesBadStepsPointsAndOutputs) {
   EXPECT_EQ(r.out, "");
   r = RunRingtune("sensitivity " + Report() + " --family damped");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--family damped"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--family damped: '" + Report() + "' is not a compare report"),
+            std::string::npos) << r.err;
 }
 
-/// `verify ARGS --json FILE`: the status, the text and the validated report.
-struct VerifyRun {
-  int status = -1;
-  std::string out, err;
-  nlohmann::json json;
-};
-VerifyRun Verify(const std::string& args) {
-  static int n = 0;
-  const std::string out = ScratchDir("verify-json") + "/v" + std::to_string(n++) + ".json";
-  const auto r = RunRingtune("verify " + args + " --json " + out);
-  VerifyRun v{r.status, r.out, r.err, nullptr};
-  if (r.status == 0 || r.status == 1) {
-    EXPECT_EQ(ValidateJson(out), 0) << out;
-    v.json = ReadJson(out);
+// A compare report's family: its knee under the family's config (the gradient family fixes
+// mu2 at 0 and searches the cap), its values those the compare report holds, bit for bit.
+TEST(CliSensitivity, AFamilyOfACompareReportIsCheckedUnderItsOwnConfig) {
+  const std::string compare = ScratchDir("sens-compare") + "/c.json";
+  const auto c = RunRingtune("compare " + kConfig + " --budget 20 --threads 2 --out " + compare);
+  ASSERT_EQ(c.status, 0) << c.err;
+  const nlohmann::json report = ReadJson(compare);
+  for (const auto& family : report.at("families")) {
+    const std::string name = family.at("name").get<std::string>();
+    ASSERT_FALSE(family.at("knee").is_null()) << name;
+    const nlohmann::json s = SensitivityJson(compare + " --family " + name + " --threads 2");
+    EXPECT_EQ(s.at("point").at("gains"), family.at("knee").at("gains")) << name;
+    EXPECT_EQ(s.at("values"), family.at("knee").at("objectives")) << name;
+    EXPECT_EQ(s.at("settled"), family.at("knee").at("settled")) << name;
+    EXPECT_NE(s.at("point").at("label").get<std::string>().find("of family " + name),
+              std::string::npos);
+    std::vector<std::string> names;
+    for (const auto& g : s.at("gains")) names.push_back(g.at("name").get<std::string>());
+    if (name == "gradient") {
+      EXPECT_EQ(names, (std::vector<std::string>{"mu1", "k", "k2", "k3", "vref_max"}));
+    } else {
+      EXPECT_EQ(names, (std::vector<std::string>{"mu1", "mu2", "k", "k2", "k3"}));
+    }
+    const VerifyRun v = Verify(compare + " --family " + name + " --scenarios 4 --seed 3");
+    ASSERT_TRUE(v.status == 0 || v.status == 1) << v.err;
+    EXPECT_EQ(v.json.at("point").at("gains"), family.at("knee").at("gains"));
   }
-  return v;
+  auto r = RunRingtune("sensitivity " + compare);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is a compare report: name one of its families with --family NAME (its "
+                       "families: gradient, damped)"),
+            std::string::npos) << r.err;
+  r = RunRingtune("verify " + compare + " --family nope --scenarios 4 --seed 3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--family: 'nope' is not a family of"), std::string::npos) << r.err;
 }
 
 // The knee against a weak baseline (no sliding term, a low linear gain): it settles at least
