@@ -309,6 +309,16 @@ TEST(CliSensitivity, PlotsATornadoPng) {
   // Nothing else is left in the directory (the temporary one is removed).
   const auto ls = RunRingtune("--version >/dev/null; ls -A " + dir);
   EXPECT_EQ(ls.out, "t.png\n");
+  // Its stdout is the table alone (the plot script's lines are not passed on).
+  EXPECT_EQ(r.out.find("wrote "), std::string::npos) << r.out;
+  // `ringtune plot` recognises a saved sensitivity report and draws the same figure.
+  const nlohmann::json s = SensitivityJson(Report() + " --threads 2");
+  const std::string saved = dir + "-saved.json";
+  WriteText(saved, s.dump());
+  const auto p = RunRingtune("plot " + saved + " --out " + dir + "/figs");
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_NE(p.out.find("sensitivity_tornado.png"), std::string::npos) << p.out;
+  EXPECT_EQ(ReadAll(dir + "/figs/sensitivity_tornado.png").substr(1, 3), "PNG");
 }
 
 TEST(CliSensitivity, RefusesBadStepsPointsAndOutputs) {
