@@ -153,7 +153,7 @@ std::string SensitivityText(const SensitivityResult& r, const CheckedPoint& from
       std::vector<std::string> row = {GainName(g.gain), fmt::format("{:.6g}", g.value)};
       if (g.down.empty()) {
         for (size_t j = 0; j < r.objectives.size() + 2; ++j) row.push_back("-");
-        row.push_back("(0: no relative step)");
+        row.push_back(g.value == 0.0 ? "(at 0: no relative step)" : "(no cap: no relative step)");
         rows.push_back(row);
         continue;
       }

@@ -190,7 +190,10 @@ SensitivityResult Sensitivity(const Config& config, const Batch& batch, const Ga
         m.gain = r.gains.size();
         m.side = side;
         const double bound = side < 0 ? gs.min : gs.max;
-        const double limit = side < 0 ? (gs.value - bound) / gs.value : (bound - gs.value) / gs.value;
+        double limit = side < 0 ? (gs.value - bound) / gs.value : (bound - gs.value) / gs.value;
+        // A value so small that the distance overflows: the scan still ends (at the largest
+        // double), and the limit stays a number.
+        if (!std::isfinite(limit)) limit = std::numeric_limits<double>::max();
         (side < 0 ? gs.margin_down : gs.margin_up).limit = std::max(0.0, limit);
         m.scan = ScanChanges(limit);
         for (size_t k = 0; k < m.scan.size(); ++k) {

@@ -10,8 +10,8 @@
 ///   e_down = (f(x_i (1 - s)) - f(x)) / f(x) / (-s),   e_up = (f(x_i (1 + s)) - f(x)) / f(x) / s
 /// \endcode
 /// (NaN where f(x) = 0: no relative change is defined). The perturbed values are evaluated
-/// even when they leave the bounds (they are marked so); a gain that is 0 at the point has no
-/// relative step and is listed with no sides.
+/// even when they leave the bounds (they are marked so); a gain that is 0 (or a vref_max with no
+/// cap) at the point has no relative step and is listed with no samples and no margins.
 ///
 /// Margins. A perturbation breaks the point when the settled count drops below the point's
 /// (some scenario the point settles no longer settles) or a tuner constraint the point meets is
