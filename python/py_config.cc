@@ -1,4 +1,4 @@
-// The Config class's methods (simulate, evaluate, tune; py_config.h), each releasing the GIL
+// The Config class's methods (simulate, evaluate, tune, compare, sanity; py_config.h), each releasing the GIL
 // around its simulations, and load_config()'s Config from a path, JSON text or a dict.
 #include "python/py_config.h"
 
@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "python/convert.h"
+#include "ringtune/tune/compare.h"
+#include "ringtune/tune/sanity.h"
 #include "tuner/config/config_io.h"
 
 namespace ringtune {
@@ -341,20 +343,28 @@ py::dict ProgressInfo(const TuningProblem& p, const ScoredEvaluation& r) {
 
 }  // namespace
 
-py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads_arg,
-                          py::handle progress) const {
-  Config config = config_;
+namespace {
+
+/// `config` with the budget and seed arguments applied (None: the config's).
+Config WithBudgetAndSeed(Config config, py::handle budget, py::handle seed) {
   if (!budget.is_none()) config.tuner.budget = IntArgument(budget, "budget", 1, 1000000000L);
   if (!seed.is_none()) config.tuner.seed = IntArgument(seed, "seed", 0, 9007199254740992L);
   if (!budget.is_none() || !seed.is_none()) Resolve(&config);
-  const int threads = UsableThreads(ThreadsArgument(threads_arg));
+  return config;
+}
+
+/// Runs `run(options)` (a search) without the GIL. Python runs only in the callbacks, on the
+/// thread that called, with the GIL re-acquired: a pending signal (KeyboardInterrupt) or an
+/// exception from `progress` sets the stop flag, and the search ends with a partial summary
+/// at its next evaluation. An exception other than KeyboardInterrupt is re-raised; a
+/// KeyboardInterrupt is re-raised only if `raise_interrupt`. `family`, when not null, names
+/// the running compare family in the progress dict.
+template <typename Run>
+auto PolledSearch(py::handle progress, int threads, const std::string* family,
+                  bool raise_interrupt, Run run) -> decltype(run(std::declval<TuneOptions&>())) {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr())) {
     ThrowType("progress must be callable or None, not " + TypeName(progress));
   }
-
-  // Python runs only in the callbacks, on the thread that called tune(), with the GIL
-  // re-acquired: a pending signal (KeyboardInterrupt) or an exception from `progress` sets the
-  // stop flag, and the search ends with a partial summary at its next evaluation.
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> error;
   const py::object callback = py::reinterpret_borrow<py::object>(progress);
@@ -363,7 +373,11 @@ py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads
     if (error) return;
     try {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      if (p != nullptr && !callback.is_none()) callback(ProgressInfo(*p, *r));
+      if (p != nullptr && !callback.is_none()) {
+        py::dict info = ProgressInfo(*p, *r);
+        if (family != nullptr) info["family"] = py::str(*family);
+        callback(info);
+      }
     } catch (py::error_already_set& e) {
       error.emplace(std::move(e));
       stop.store(true);
@@ -374,14 +388,51 @@ py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads
   options.stop = StopToken(&stop);
   options.on_start = [&](const TuningProblem&, size_t) { poll(nullptr, nullptr); };
   options.on_evaluation = [&](const TuningProblem& p, const ScoredEvaluation& r) { poll(&p, &r); };
-  TuneSummary summary;
+  decltype(run(options)) result;
   {
     py::gil_scoped_release release;
-    summary = ringtune::Tune(config, options);
+    result = run(options);
   }
-  if (error && !error->matches(PyExc_KeyboardInterrupt)) throw std::move(*error);
+  if (error && (raise_interrupt || !error->matches(PyExc_KeyboardInterrupt))) {
+    throw std::move(*error);
+  }
+  return result;
+}
+
+}  // namespace
+
+py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads_arg,
+                          py::handle progress) const {
+  const Config config = WithBudgetAndSeed(config_, budget, seed);
+  const int threads = UsableThreads(ThreadsArgument(threads_arg));
+  const TuneSummary summary = PolledSearch(
+      progress, threads, nullptr, false,
+      [&](const TuneOptions& options) { return ringtune::Tune(config, options); });
   // A KeyboardInterrupt ends the search cleanly: the partial report ("partial": true).
   return ToPython(TuneReportJson(summary));
+}
+
+py::object PyConfig::Compare(py::handle budget, py::handle seed, py::handle threads_arg,
+                             py::handle progress) const {
+  const Config config = WithBudgetAndSeed(config_, budget, seed);
+  const int threads = UsableThreads(ThreadsArgument(threads_arg));
+  std::string family;
+  const CompareSummary summary = PolledSearch(
+      progress, threads, &family, true, [&](const TuneOptions& options) {
+        return ringtune::Compare(config, options,
+                                 [&](const Config&, const char* name) { family = name; });
+      });
+  return ToPython(CompareReportJson(summary));
+}
+
+py::object PyConfig::Sanity(py::handle budget, py::handle seed, py::handle threads_arg,
+                            py::handle progress) const {
+  const Config config = WithBudgetAndSeed(config_, budget, seed);
+  const int threads = UsableThreads(ThreadsArgument(threads_arg));
+  const SanitySummary summary = PolledSearch(
+      progress, threads, nullptr, true,
+      [&](const TuneOptions& options) { return ringtune::Sanity(config, options); });
+  return ToPython(SanityReportJson(summary));
 }
 
 // --- load_config ----------------------------------------------------------------------------

@@ -24,6 +24,10 @@ class PyConfig {
   py::dict Evaluate(py::handle gains, py::handle threads) const;
   py::object Tune(py::handle budget, py::handle seed, py::handle threads,
                   py::handle progress) const;
+  py::object Compare(py::handle budget, py::handle seed, py::handle threads,
+                     py::handle progress) const;
+  py::object Sanity(py::handle budget, py::handle seed, py::handle threads,
+                    py::handle progress) const;
 
  private:
   size_t ScenarioIndex(py::handle scenario) const;

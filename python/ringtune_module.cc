@@ -206,6 +206,80 @@ Exception
     re-raised. A KeyboardInterrupt (Ctrl-C, or raised by `progress`) is not raised: the
     search stops and the partial report is returned.
 )doc")
+      .def("compare", &PyConfig::Compare, py::arg("budget") = py::none(),
+           py::arg("seed") = py::none(), py::arg("threads") = py::none(),
+           py::arg("progress") = py::none(), R"doc(
+Compares the families of compare.families (as `ringtune compare`, without journals) and
+returns its report.
+
+Each family is evaluated at its configured gains, then tuned with the same budget and seed;
+every front is normalised by the same scales, so the hypervolumes compare.
+
+Parameters
+----------
+budget : int or None, optional
+    Evaluations per family (1 to 1000000000; default: tuner.budget).
+seed : int or None, optional
+    The searches' seed (0 to 2^53; default: tuner.seed).
+threads : int or None, optional
+    Threads to use (default: the number of cores); the report is the same at every count.
+progress : callable or None, optional
+    Called after every evaluation with the dict tune() gives, plus family (the name of the
+    family being tuned).
+
+Returns
+-------
+dict
+    The report, the content of the JSON file `ringtune compare --out` writes (schema
+    "ringtune.compare/1"): configured, families, knee_comparison,
+    hypervolume_comparison, warnings, ...
+
+Raises
+------
+ringtune.ConfigError
+    if `budget` or `seed` makes the config invalid.
+ValueError, TypeError
+    for an argument out of range or of the wrong type.
+KeyboardInterrupt
+    on Ctrl-C (or raised by `progress`): the comparison stops and no report is returned.
+Exception
+    any other exception raised by `progress` stops the comparison and is re-raised.
+)doc")
+      .def("sanity", &PyConfig::Sanity, py::arg("budget") = py::none(),
+           py::arg("seed") = py::none(), py::arg("threads") = py::none(),
+           py::arg("progress") = py::none(), R"doc(
+Runs the sanity gate (as `ringtune sanity`): a tuning run, then the checks of the config's
+sanity section, and returns its report.
+
+Parameters
+----------
+budget : int or None, optional
+    Evaluations to spend (1 to 1000000000; default: tuner.budget).
+seed : int or None, optional
+    The search's seed (0 to 2^53; default: tuner.seed).
+threads : int or None, optional
+    Threads to use (default: the number of cores).
+progress : callable or None, optional
+    Called after every evaluation with the dict tune() gives.
+
+Returns
+-------
+dict
+    The report `ringtune sanity --out` writes (schema "ringtune.pareto/1") with its
+    "sanity" block: passed, failures, checks, point. A failed check is not an exception:
+    report["sanity"]["passed"] is False.
+
+Raises
+------
+ringtune.ConfigError
+    if `budget` or `seed` makes the config invalid.
+ValueError, TypeError
+    for an argument out of range or of the wrong type.
+KeyboardInterrupt
+    on Ctrl-C (or raised by `progress`): the run stops and no report is returned.
+Exception
+    any other exception raised by `progress` stops the run and is re-raised.
+)doc")
       .def("__repr__", [](const PyConfig& c) {
         return "<ringtune.Config '" + c.config().name + "': " +
                std::to_string(c.batch().size()) +

@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -190,6 +194,225 @@ TEST(CliCompare, DefaultFamiliesWriteNoNewConfigKeys) {
   }
   EXPECT_EQ(rows, static_cast<long>(j.at("objectives").size())) << r.out;
   EXPECT_NE(r.out.find("\noverall: "), std::string::npos) << r.out;
+}
+
+// --- compare as a run: journals, resume, refusal, signals --------------------------------
+
+const std::string kSmallCompare =
+    "compare builtin:ci_sanity --set sim.T=15 --set 'tuner.drivers=[\"nlopt\"]' "
+    "--set tuner.scalarization.divisions=1 --budget 30 --threads 1";
+
+long JournalLines(const std::string& path) {
+  std::istringstream in(ReadAll(path));
+  long n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+// Stopped by SIGTERM in the second family (held there by RINGTUNE_TEST_HOLD_AFTER until the
+// signal), the compare says so, exits 143, writes no report and keeps both journals; --resume
+// then ends with the report and the table of an uninterrupted compare.
+TEST(CliCompare, InterruptedThenResumedEqualsAnUninterruptedCompare) {
+  const std::string dir = ScratchDir("cmp-resume");
+  const std::string full = dir + "/full.json", cut = dir + "/cut.json";
+  const auto uninterrupted = RunRingtune(kSmallCompare + " --out " + full);
+  ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.err;
+  // One journal per family, each a header and one line per evaluation.
+  const nlohmann::json report = nlohmann::json::parse(ReadAll(full));
+  ASSERT_EQ(report.at("families").size(), 2u);
+  const std::string first = report.at("families")[0].at("name"),
+                    second = report.at("families")[1].at("name");
+  const long first_evals = report.at("families")[0].at("evaluations").get<long>();
+  EXPECT_EQ(JournalLines(full + "." + first + ".journal"), first_evals + 1);
+  EXPECT_EQ(JournalLines(full + "." + second + ".journal"),
+            report.at("families")[1].at("evaluations").get<long>() + 1);
+
+  const long hold = first_evals + 10;  // 10 evaluations into the second family
+  const std::string second_journal = cut + "." + second + ".journal";
+  const std::string cmd = "(RINGTUNE_TEST_HOLD_AFTER=" + std::to_string(hold) + " " +
+                          std::string(RINGTUNE_BIN) + " " + kSmallCompare + " --out " + cut +
+                          " >" + dir + "/out 2>" + dir + "/err & p=$!; " +
+                          ringtune_test::WaitForJournal(second_journal, 11) +
+                          "kill -TERM $p; wait $p; echo $? >" + dir + "/status)";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(ReadAll(dir + "/status"), "143\n");
+  const std::string err = ReadAll(dir + "/err");
+  EXPECT_NE(err.find("compare: stopped by SIGTERM while tuning the " + second + " family (2 of 2, "),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+  EXPECT_FALSE(Exists(cut)) << "an interrupted compare writes no report";
+  EXPECT_EQ(JournalLines(cut + "." + first + ".journal"), first_evals + 1);
+  EXPECT_EQ(JournalLines(second_journal), 11);
+
+  const auto resumed = RunRingtune(kSmallCompare + " --out " + cut + " --resume");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("compare: " + first + ": resuming " + std::to_string(first_evals) +
+                             " journaled evaluations"),
+            std::string::npos)
+      << resumed.err;
+  EXPECT_NE(resumed.err.find("compare: " + second + ": resuming 10 journaled evaluations"),
+            std::string::npos)
+      << resumed.err;
+  EXPECT_TRUE(WithoutMachineFields(nlohmann::json::parse(ReadAll(cut))) ==
+              WithoutMachineFields(report));
+  EXPECT_EQ(resumed.out.substr(0, resumed.out.rfind("report ")),
+            uninterrupted.out.substr(0, uninterrupted.out.rfind("report ")));
+  EXPECT_EQ(ReadAll(cut + "." + second + ".journal"), ReadAll(full + "." + second + ".journal"));
+}
+
+// A second compare to the same --out is refused and the first report kept; --force starts
+// over; --resume needs --out.
+TEST(CliCompare, ASecondCompareToTheSameOutIsRefused) {
+  const std::string dir = ScratchDir("cmp-again");
+  const std::string out = dir + "/c.json";
+  const std::string args =
+      "compare builtin:ci_sanity --set sim.T=10 --set 'tuner.drivers=[\"nlopt\"]' "
+      "--set tuner.scalarization.divisions=1 --threads 1 --out " + out;
+  ASSERT_EQ(RunRingtune(args + " --budget 6").status, 0);
+  const std::string first = ReadAll(out);
+  const auto again = RunRingtune(args + " --budget 4");
+  EXPECT_EQ(again.status, 2);
+  EXPECT_EQ(again.err, "ringtune: report '" + out + "' already exists (an earlier compare); "
+                       "--resume continues that run, --force starts over\n");
+  EXPECT_EQ(ReadAll(out), first);
+  // The journals alone refuse as well.
+  ASSERT_EQ(std::remove(out.c_str()), 0);
+  const auto journals = RunRingtune(args + " --budget 4");
+  EXPECT_EQ(journals.status, 2);
+  EXPECT_NE(journals.err.find("already exists"), std::string::npos) << journals.err;
+  EXPECT_NE(journals.err.find("--resume continues that run, --force starts over"),
+            std::string::npos)
+      << journals.err;
+  const auto forced = RunRingtune(args + " --budget 4 --force");
+  ASSERT_EQ(forced.status, 0) << forced.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadAll(out)).at("budget"), 4);
+  const auto resume = RunRingtune(
+      "compare builtin:ci_sanity --budget 4 --resume");
+  EXPECT_EQ(resume.status, 2);
+  EXPECT_NE(resume.err.find("--resume needs --out FILE"), std::string::npos) << resume.err;
+}
+
+/// "  settled [scenarios]   k/N   k/N": the settled row of the configured gains, as the table
+/// prints it.
+std::string fmt_settled(const nlohmann::json& j, const std::string& block, long scenarios) {
+  char buf[64];
+  std::string row = "  settled [scenarios]";
+  row += std::string(34 - row.size(), ' ');
+  for (const auto& f : j.at("families")) {
+    const std::string cell =
+        std::to_string(j.at(block).at(f.at("name").get<std::string>()).at("settled").get<long>()) +
+        "/" + std::to_string(scenarios);
+    std::snprintf(buf, sizeof buf, " %22s", cell.c_str());
+    row += buf;
+  }
+  return row + "\n";
+}
+
+// The bound warnings of each family (tune's BoundWarnings, the gradient family's vref_max box
+// named as compare.gradient_vref_max) on stderr and in the report; the knees and the
+// hypervolumes compared side by side, checked against the families' own fronts; the
+// configured gains' settled counts; the verdicts on stdout.
+TEST(CliCompare, KneesHypervolumesWarningsAndSettledCounts) {
+  const std::string dir = ScratchDir("cmp-knees");
+  // The gradient family's front piles up at the minimum of the vref_max box (5).
+  const auto r = RunRingtune(
+      "compare builtin:ci_sanity --budget 30 --threads 2 --set sim.T=20 "
+      "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 --out " + dir +
+      "/c.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/c.json"));
+  EXPECT_EQ(ringtune_test::ValidateJson(dir + "/c.json"), 0);
+  const auto& families = j.at("families");
+  const std::vector<std::string> names = j.at("objectives");
+  const long scenarios = j.at("scenarios").get<long>();
+  ASSERT_GT(scenarios, 0);
+
+  // Warnings: each family's, on stderr prefixed with its name, and all of them at the top.
+  std::vector<std::string> all;
+  for (const auto& f : families) {
+    const std::string name = f.at("name");
+    for (const auto& w : f.at("warnings")) {
+      const std::string text = w.get<std::string>();
+      EXPECT_NE(r.err.find("compare: " + name + ": warning: " + text + "\n"), std::string::npos)
+          << r.err;
+      EXPECT_EQ(text.find("tuner.bounds.vref_max"), std::string::npos) << text;
+      all.push_back(name + ": " + text);
+    }
+  }
+  EXPECT_EQ(j.at("warnings"), all);
+  bool vref = false;
+  for (const auto& w : families[0].at("warnings")) {
+    vref = vref || w.get<std::string>().find("vref_max at its minimum: widen "
+                                             "compare.gradient_vref_max.min (5)") !=
+                       std::string::npos;
+  }
+  EXPECT_TRUE(vref) << families[0].at("warnings").dump() << "\n" << r.err;
+
+  // The knees side by side: the families' own knees, the lowest value winning.
+  const auto& kc = j.at("knee_comparison");
+  std::map<std::string, long> wins;
+  for (size_t i = 0; i < names.size(); ++i) {
+    double best = 1e300;
+    std::string winner = "none feasible";
+    for (const auto& f : families) {
+      const std::string name = f.at("name");
+      const auto& knee = f.at("knee");
+      ASSERT_FALSE(knee.is_null());
+      const auto& point = f.at("pareto")[knee.at("index").get<size_t>()];
+      EXPECT_EQ(kc.at("families").at(name).at("id"), point.at("id"));
+      EXPECT_EQ(kc.at("families").at(name).at("objectives"), point.at("objectives"));
+      EXPECT_EQ(kc.at("families").at(name).at("settled"), point.at("settled"));
+      const double v = point.at("objectives").at(names[i]).get<double>();
+      if (v == best) winner = "tie";
+      if (v < best) best = v, winner = name;
+    }
+    EXPECT_EQ(kc.at("verdict").at(names[i]), winner) << names[i];
+    ++wins[winner];
+  }
+  for (const auto& f : families)
+    EXPECT_EQ(kc.at("wins").at(f.at("name").get<std::string>()), wins[f.at("name")]);
+  // The hypervolumes, one normalisation: the largest wins.
+  const auto& hc = j.at("hypervolume_comparison");
+  const double hv0 = families[0].at("hypervolume").at("value").get<double>();
+  const double hv1 = families[1].at("hypervolume").at("value").get<double>();
+  EXPECT_EQ(hc.at("families").at("gradient").get<double>(), hv0);
+  EXPECT_EQ(hc.at("families").at("damped").get<double>(), hv1);
+  EXPECT_EQ(hc.at("winner"), hv0 > hv1 ? "gradient" : "damped");
+
+  // The table, on stdout: the configured gains' settled counts, the knees, and each verdict
+  // on its own line.
+  EXPECT_NE(r.out.find(fmt_settled(j, "configured", scenarios)), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("-- tuned knees, one front point per family: gradient id " +
+                       kc.at("families").at("gradient").at("id").dump() + ", damped id " +
+                       kc.at("families").at("damped").at("id").dump()),
+            std::string::npos)
+      << r.out;
+  const std::string hv_winner = hc.at("winner");
+  EXPECT_NE(r.out.find("\nverdict, hypervolume of the fronts (one normalisation): " + hv_winner +
+                       " is largest"),
+            std::string::npos)
+      << r.out;
+  std::string knee_line = "\nverdict, knees (one point per family): ";
+  bool first_family = true;
+  for (const auto& f : families) {
+    const std::string name = f.at("name");
+    if (wins[name] == 0) continue;
+    knee_line += (first_family ? "" : "; ") + name + " on " + std::to_string(wins[name]) + " of " +
+                 std::to_string(names.size());
+    first_family = false;
+    break;
+  }
+  EXPECT_NE(r.out.find(knee_line), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nverdict, best values (from different front points): "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\noverall: " + hv_winner + " has the largest front hypervolume"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.err.find("verdict"), std::string::npos) << r.err;
 }
 
 TEST(CliSanity, PassesOnTheShippedConfig) {

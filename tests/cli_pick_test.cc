@@ -257,6 +257,90 @@ TEST(CliPick, WhereErrorsNameTheValueAndTheValidNames) {
   EXPECT_EQ(r.err, "ringtune: --format: 'yaml' is not gains, json or config\n");
 }
 
+/// One shared compare report: the gradient family against damped_ff (whose config carries the
+/// feed-forward), on the pick tests' config.
+const std::string& CompareReport() {
+  static const std::string path = [] {
+    const std::string out = ScratchDir("pick-compare") + "/c.json";
+    const auto r = RunRingtune(
+        "compare " + kConfig + " --budget 20 --threads 2 --set 'tuner.drivers=[\"nlopt\"]' "
+        "--set 'compare.families=[\"gradient\",\"damped_ff\"]' --out " + out);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return out;
+  }();
+  return path;
+}
+
+// pick --family NAME reads that family's front of a compare report as pick reads a tune
+// report: the knee by default, --point, --where, --format config; and evaluate --from-report
+// --family re-evaluates a family's point to its reported objectives, bit for bit (the
+// family's config: its search space, and the feed-forward for damped_ff).
+TEST(CliPick, FamilyOfACompareReportWorksAsATuneReport) {
+  const nlohmann::json c = nlohmann::json::parse(ReadAll(CompareReport()));
+  ASSERT_EQ(c.at("families").size(), 2u);
+  for (const auto& f : c.at("families")) {
+    const std::string name = f.at("name");
+    SCOPED_TRACE(name);
+    ASSERT_FALSE(f.at("knee").is_null());
+    const auto knee = RunRingtune("pick " + CompareReport() + " --family " + name +
+                                  " --format json");
+    ASSERT_EQ(knee.status, 0) << knee.err;
+    EXPECT_EQ(nlohmann::json::parse(knee.out), f.at("knee").at("gains"));
+    EXPECT_NE(knee.err.find("the knee"), std::string::npos) << knee.err;
+    EXPECT_NE(knee.err.find(", family " + name), std::string::npos) << knee.err;
+    // Any front point by id, re-evaluated through --from-report --family.
+    const nlohmann::json& last = f.at("pareto").back();
+    const std::string id = std::to_string(last.at("id").get<long>());
+    const auto point = RunRingtune("pick " + CompareReport() + " --family " + name +
+                                   " --point " + id + " --format json");
+    ASSERT_EQ(point.status, 0) << point.err;
+    EXPECT_EQ(nlohmann::json::parse(point.out), last.at("gains"));
+    const nlohmann::json e = EvaluateJson("--from-report " + CompareReport() + " --family " +
+                                          name + " --point " + id);
+    EXPECT_EQ(e.at("gains"), last.at("gains"));
+    ExpectSameObjectives(c, last, e);
+    EXPECT_EQ(e.at("settled"), last.at("settled"));
+    // --where selects among the family's points only.
+    const auto where = RunRingtune("pick " + CompareReport() + " --family " + name +
+                                   " --where 'id==" + id + "'");
+    ASSERT_EQ(where.status, 0) << where.err;
+    // --format config: the family's config, loadable, with the knee's gains and provenance.
+    const std::string cfg = ScratchDir("pick-fam-" + name) + "/k.json";
+    const auto config = RunRingtune("pick " + CompareReport() + " --family " + name +
+                                    " --format config --out " + cfg);
+    ASSERT_EQ(config.status, 0) << config.err;
+    const nlohmann::json picked = nlohmann::json::parse(ReadAll(cfg));
+    EXPECT_EQ(picked.at("tuner"), f.at("search_space"));
+    EXPECT_EQ(picked.contains("reference"), name == "damped_ff");
+    EXPECT_NE(picked.at("description").get<std::string>().find(", family " + name),
+              std::string::npos);
+    const nlohmann::json e2 = EvaluateJson(cfg + " --gains '{}'");
+    ExpectSameObjectives(c, f.at("pareto")[f.at("knee").at("index").get<size_t>()], e2);
+  }
+}
+
+TEST(CliPick, FamilyIsRequiredWithACompareReportAndRefusedWithATuneReport) {
+  auto r = RunRingtune("pick " + CompareReport());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "ringtune: report '" + CompareReport() +
+                       "': a compare report (families gradient, damped_ff); choose one with "
+                       "--family NAME\n");
+  r = RunRingtune("pick " + CompareReport() + " --family damped");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "ringtune: report '" + CompareReport() +
+                       "': --family damped: not a family of this compare report (gradient, "
+                       "damped_ff)\n");
+  r = RunRingtune("evaluate --from-report " + CompareReport());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("choose one with --family NAME"), std::string::npos) << r.err;
+  r = RunRingtune("pick " + Report() + " --family gradient");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--family gradient: this is a Pareto report"), std::string::npos) << r.err;
+  r = RunRingtune("evaluate " + kConfig + " --gains mu1=1 --family gradient");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("it needs --from-report REPORT"), std::string::npos) << r.err;
+}
+
 TEST(CliPick, RefusesWhatIsNotAParetoReportAndNeverOverwritesItsInput) {
   const std::string dir = ScratchDir("pick-in");
   WriteText(dir + "/cmp.json", R"({"schema": "ringtune.compare/1"})");

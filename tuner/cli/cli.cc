@@ -1,9 +1,15 @@
 #include "tuner/cli/cli.h"
 
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
 #include <csignal>
 #include <cerrno>
 #include <cstdio>
@@ -18,8 +24,143 @@
 #include "ringtune/config/version.h"
 #include "ringtune/eval/distributor.h"
 #include "ringtune/tune/drivers.h"
+#include "ringtune/tune/problem.h"
 
 namespace ringtune {
+
+namespace {
+
+/// Set by the SIGINT, SIGTERM and SIGHUP handler; the library sees it through a StopToken.
+std::atomic<bool> g_stop{false};
+/// The signal that set g_stop.
+std::atomic<int> g_signal{0};
+
+extern "C" void OnStopSignal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+constexpr int kStopSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+
+}  // namespace
+
+std::atomic<bool>& StopFlag() { return g_stop; }
+
+StopSignals::StopSignals() {
+  g_stop.store(false);
+  g_signal.store(0);
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  for (int i = 0; i < 3; ++i) sigaction(kStopSignals[i], &sa, &previous_[i]);
+}
+
+StopSignals::~StopSignals() {
+  for (int i = 0; i < 3; ++i) sigaction(kStopSignals[i], &previous_[i], nullptr);
+}
+
+int StopSignals::Signal() { return g_signal.load(); }
+
+const char* StopSignals::SignalName() {
+  switch (g_signal.load()) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: break;
+  }
+  return "a signal";
+}
+
+int StopSignals::ExitStatus() {
+  const int sig = g_signal.load();
+  return sig > 0 ? 128 + sig : kExitInterrupted;
+}
+
+long TestHoldAfter() {
+  const char* v = std::getenv("RINGTUNE_TEST_HOLD_AFTER");
+  if (v == nullptr) return -1;
+  char* end = nullptr;
+  const long n = std::strtol(v, &end, 10);
+  return end != v && *end == '\0' && n >= 0 ? n : -1;
+}
+
+void HoldForASignal() {
+  for (int i = 0; i < 12000 && !g_stop.load(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+std::string FreeReportPath(const std::string& base, const std::string& journal_suffix) {
+  EnsureResultsDirectory();
+  for (int n = 1; n < 1000; ++n) {
+    const std::string out = base + (n == 1 ? "" : "-" + std::to_string(n)) + ".json";
+    if (::access(out.c_str(), F_OK) == 0) continue;
+    const int fd = ::open((out + journal_suffix).c_str(),
+                          O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::close(fd);
+      return out;
+    }
+    if (errno != EEXIST) return out;  // let the writability check report the real error
+  }
+  throw OutputError("no free default report name under " + base + "-N.json; use --out");
+}
+
+Progress::Progress(double every, std::string prefix)
+    : tty_(isatty(fileno(stderr)) != 0), every_(every), prefix_(std::move(prefix)) {
+  start_ = last_ = std::chrono::steady_clock::now();
+}
+
+void Progress::Stage(const std::string& prefix, long later) {
+  Finish();
+  prefix_ = prefix;
+  later_ = later;
+  fresh_before_ += fresh_;
+  fresh_ = 0;
+}
+
+void Progress::Update(const TuningProblem& p) {
+  const auto now = std::chrono::steady_clock::now();
+  fresh_ = p.evaluations() - p.replayed();
+  const double since = std::chrono::duration<double>(now - last_).count();
+  const bool done = p.evaluations() >= p.budget();
+  if (!done && since < (tty_ ? 0.25 : every_)) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const long fresh = fresh_before_ + fresh_;
+  const double rate = fresh > 0 ? static_cast<double>(fresh) / elapsed : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(p.remaining() + later_) / rate : 0.0;
+  long dominating = 0;
+  std::vector<double> best(p.scales().size(), kInf);  // per objective, over the front
+  for (const ArchiveEntry& e : p.archive().entries()) {
+    if (!e.feasible) continue;
+    if (Dominates(e.f, p.baseline().objectives)) ++dominating;
+    const std::vector<double> n = p.Normalized(e.f);
+    for (size_t i = 0; i < n.size(); ++i) best[i] = std::min(best[i], n[i]);
+  }
+  std::string best_text;
+  for (double b : best) {
+    best_text += (best_text.empty() ? "" : "/") +
+                 (std::isfinite(b) ? fmt::format("{:.3g}", b) : std::string("-"));
+  }
+  const std::string line = fmt::format(
+      "{}{}/{} evals ({} replayed), best/baseline {}, front {} ({} dominate the "
+      "baseline), HV {:.4f}, {:.0f} evals/s, ETA {:.0f} s",
+      prefix_, p.evaluations(), p.budget(), p.replayed(), best_text, p.archive().size(),
+      dominating, p.Hypervolume(), rate, eta);
+  if (tty_) {
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    drawn_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  std::fflush(stderr);
+}
+
+void Progress::Finish() {
+  if (tty_ && drawn_) std::fprintf(stderr, "\n");
+  drawn_ = false;
+}
 
 void EnsureResultsDirectory() {
   struct stat st {};

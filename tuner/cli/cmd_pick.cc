@@ -222,7 +222,8 @@ int Run(const PickOptions& o) {
   if (o.all && o.round > 0) {
     throw UsageError("--round rounds the gains of one point; drop --all");
   }
-  const PointReport report = ReadPointReport(o.report);
+  const PointReport report = ReadPointReport(o.report, o.selector.family);
+  const std::string of_family = report.family.empty() ? "" : ", family " + report.family;
   std::string text;
   if (o.all) {
     if (o.format != "gains") {
@@ -253,7 +254,7 @@ int Run(const PickOptions& o) {
       nlohmann::json config = report.config;
       config["gains"] = GainsJson(gains);
       std::string provenance = fmt::format(
-          "gains picked from report '{}': {}, chosen by {}", o.report,
+          "gains picked from report '{}'{}: {}, chosen by {}", o.report, of_family,
           p.index < 0 ? std::string("the baseline (no evaluation id)")
                       : fmt::format("evaluation id {} (pareto[{}])", p.id, p.index),
           RuleOf(o.selector));
@@ -267,7 +268,8 @@ int Run(const PickOptions& o) {
       ConfigFromReport(report, {}, &gains);
       text = config.dump(2) + "\n";
     }
-    std::fprintf(stderr, "pick: %s of %s\n", p.Label().c_str(), o.report.c_str());
+    std::fprintf(stderr, "pick: %s of %s%s\n", p.Label().c_str(), o.report.c_str(),
+                 of_family.c_str());
     if (!o.selector.given() && p.knee) ExplainKnee(report, p);
     if (o.round > 0) ReportRounding(report, p, gains, o.round, o.threads);
   }
@@ -285,7 +287,9 @@ void AddPickCommand(CLI::App* app, int* status) {
   auto o = std::make_shared<PickOptions>();
   CLI::App* cmd = app->add_subcommand(
       "pick", "Select front points of a report; print their gains (text, JSON or a config)");
-  cmd->add_option("REPORT", o->report, "A Pareto report (of tune, or sanity --out)")->required();
+  cmd->add_option("REPORT", o->report,
+                  "A Pareto report (of tune, or sanity --out), or a compare report with --family")
+      ->required();
   AddPointSelectorOptions(cmd, &o->selector);
   cmd->add_flag("--all", o->all, "List every matching point as a table");
   cmd->add_option("--format", o->format,

@@ -34,79 +34,9 @@ struct TuneCommandOptions : SearchRunOptions {
   bool force = false;
 };
 
-/// Set by the SIGINT, SIGTERM and SIGHUP handler; the library sees it through a StopToken.
-std::atomic<bool> g_stop{false};
-/// The signal that set g_stop.
-std::atomic<int> g_signal{0};
-
-extern "C" void OnStopSignal(int sig) {
-  g_signal.store(sig);
-  g_stop.store(true);
-}
-
-/// Installs OnStopSignal for SIGINT, SIGTERM and SIGHUP, and restores the previous handlers.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop.store(false);
-    g_signal.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = OnStopSignal;
-    sigemptyset(&sa.sa_mask);
-    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &sa, &previous_[i]);
-  }
-  ~StopSignals() {
-    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &previous_[i], nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
-  /// 128 + the signal that stopped the run (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
-  static int ExitStatus() {
-    const int sig = g_signal.load();
-    return sig > 0 ? 128 + sig : kExitInterrupted;
-  }
-
- private:
-  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-  struct sigaction previous_[3];
-};
-
-/// The test hook RINGTUNE_TEST_HOLD_AFTER=N: once N evaluations are journaled (N = 0: once the
-/// batch is built and the baseline simulated, before evaluation 0), the run holds, for at most
-/// 120 s, until a stop signal arrives. A test can then interrupt or kill it at a known point
-/// whatever the machine's speed. Unset or not a number >= 0: -1, off.
-long TestHoldAfter() {
-  const char* v = std::getenv("RINGTUNE_TEST_HOLD_AFTER");
-  if (v == nullptr) return -1;
-  char* end = nullptr;
-  const long n = std::strtol(v, &end, 10);
-  return end != v && *end == '\0' && n >= 0 ? n : -1;
-}
-
-void HoldForASignal() {
-  for (int i = 0; i < 12000 && !g_stop.load(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-}
-
-/// The default report path results/<stem>-<UTC time>[-N].json: the first whose report and
-/// journal are both absent, the journal reserved with O_EXCL so that two runs started in the
-/// same second get different names.
+/// The default report path results/<stem>-<UTC time>[-N].json (FreeReportPath).
 std::string DefaultReportPath(const Config& config, const std::string& stamp) {
-  EnsureResultsDirectory();
-  const std::string base = "results/" + SafeStem(config.name) + "-" + stamp;
-  for (int n = 1; n < 1000; ++n) {
-    const std::string out = base + (n == 1 ? "" : "-" + std::to_string(n)) + ".json";
-    if (::access(out.c_str(), F_OK) == 0) continue;
-    const int fd = ::open((out + ".journal").c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      ::close(fd);
-      return out;
-    }
-    if (errno != EEXIST) return out;  // let the writability check report the real error
-  }
-  throw OutputError("no free default report name under " + base + "-N.json; use --out");
+  return FreeReportPath("results/" + SafeStem(config.name) + "-" + stamp, ".journal");
 }
 
 std::string UtcStamp() {
@@ -117,58 +47,6 @@ std::string UtcStamp() {
   std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
   return buf;
 }
-
-/// Progress on stderr: one redrawn line on a TTY, a plain line every few seconds otherwise.
-class Progress {
- public:
-  explicit Progress(double every) : tty_(isatty(fileno(stderr)) != 0), every_(every) {
-    start_ = last_ = std::chrono::steady_clock::now();
-  }
-  void Update(const TuningProblem& p, const ScoredEvaluation& r) {
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    const bool done = p.evaluations() >= p.budget();
-    if (!done && since < (tty_ ? 0.25 : every_)) return;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const long fresh = p.evaluations() - p.replayed();
-    const double rate = fresh > 0 ? static_cast<double>(fresh) / elapsed : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(p.remaining()) / rate : 0.0;
-    long dominating = 0;
-    std::vector<double> best(p.scales().size(), kInf);  // per objective, over the front
-    for (const ArchiveEntry& e : p.archive().entries()) {
-      if (!e.feasible) continue;
-      if (Dominates(e.f, p.baseline().objectives)) ++dominating;
-      const std::vector<double> n = p.Normalized(e.f);
-      for (size_t i = 0; i < n.size(); ++i) best[i] = std::min(best[i], n[i]);
-    }
-    std::string best_text;
-    for (double b : best) {
-      best_text += (best_text.empty() ? "" : "/") +
-                   (std::isfinite(b) ? fmt::format("{:.3g}", b) : std::string("-"));
-    }
-    const std::string line = fmt::format(
-        "tune: {}/{} evals ({} replayed), best/baseline {}, front {} ({} dominate the "
-        "baseline), HV {:.4f}, {:.0f} evals/s, ETA {:.0f} s",
-        p.evaluations(), p.budget(), p.replayed(), best_text, p.archive().size(), dominating,
-        p.Hypervolume(), rate, eta);
-    (void)r;
-    if (tty_) {
-      std::fprintf(stderr, "\r\033[K%s", line.c_str());
-    } else {
-      std::fprintf(stderr, "%s\n", line.c_str());
-    }
-    std::fflush(stderr);
-  }
-  void Finish() {
-    if (tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  bool tty_;
-  double every_;
-  std::chrono::steady_clock::time_point start_, last_;
-};
 
 int Run(const TuneCommandOptions& o) {
   ApplyRanksPerRun(o.ranks_per_run);
@@ -220,12 +98,13 @@ int Run(const TuneCommandOptions& o) {
   options.simd = o.simd;
   options.threads = threads;
   options.journal = journal.get();
-  options.stop = StopToken(&g_stop);
+  options.stop = StopToken(&StopFlag());
   options.distributor = distributor;
   const long hold_after = TestHoldAfter();
   if (IsWriter()) {
     options.on_evaluation = [&](const TuningProblem& p, const ScoredEvaluation& r) {
-      progress.Update(p, r);
+      (void)r;
+      progress.Update(p);
       if (hold_after > 0 && p.evaluations() == hold_after) HoldForASignal();
     };
   }

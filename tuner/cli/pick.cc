@@ -34,7 +34,8 @@ std::string GainsListText(const Gains& g) {
 namespace {
 
 [[noreturn]] void Bad(const PointReport& r, const std::string& what) {
-  throw UsageError("report '" + r.path + "': " + what);
+  throw UsageError("report '" + r.path + "'" +
+                   (r.family.empty() ? std::string() : ", family " + r.family) + ": " + what);
 }
 
 const nlohmann::json& Field(const PointReport& r, const nlohmann::json& obj,
@@ -233,17 +234,70 @@ bool Holds(double x, const std::string& op, double v) {
 
 }  // namespace
 
-PointReport ReadPointReport(const std::string& path) {
+PointReport ReadPointReport(const std::string& path, const std::string& family) {
   std::string text;
   try {
     text = ReadInputFile(path, "report '" + path + "': cannot read it: ");
   } catch (const ConfigError& e) {
     throw UsageError(e.what());
   }
-  return ParsePointReport(text, path);
+  return ParsePointReport(text, path, family);
 }
 
-PointReport ParsePointReport(const std::string& text, const std::string& path) {
+namespace {
+
+/// Family `family` of compare report `doc`, as the Pareto report a tune of that family writes:
+/// its config (the compare's with the family's search_space and reference), the report's
+/// objectives and scenarios, and the family's baseline, front, knee and hypervolume.
+nlohmann::json FamilyReport(PointReport* r, const nlohmann::json& doc, const std::string& family) {
+  if (!doc.contains("families") || !doc.at("families").is_array()) {
+    Bad(*r, "a compare report whose families is missing or not an array");
+  }
+  const nlohmann::json& families = doc.at("families");
+  std::string names;
+  const nlohmann::json* f = nullptr;
+  for (size_t k = 0; k < families.size(); ++k) {
+    const nlohmann::json& name = Field(*r, families[k], fmt::format("families[{}].", k), "name");
+    if (!name.is_string()) Bad(*r, fmt::format("families[{}].name: not a name", k));
+    names += (names.empty() ? "" : ", ") + name.get<std::string>();
+    if (name.get<std::string>() == family) f = &families[k];
+  }
+  if (family.empty()) {
+    Bad(*r, "a compare report (families " + (names.empty() ? std::string("none") : names) +
+                "); choose one with --family NAME");
+  }
+  if (f == nullptr) {
+    Bad(*r, "--family " + Clip(family) + ": not a family of this compare report (" +
+                (names.empty() ? std::string("it has none") : names) + ")");
+  }
+  r->family = family;
+  nlohmann::json config = Field(*r, doc, "", "config");
+  if (!config.is_object()) {
+    Bad(*r, "config: " + Clip(config.dump()) + " must be an object (the run's resolved config)");
+  }
+  config["tuner"] = Field(*r, *f, "", "search_space");
+  const bool feedforward =
+      family.size() > 3 && family.compare(family.size() - 3, 3, "_ff") == 0;
+  if (feedforward) {
+    config["reference"] = {{"feedforward", true}};
+  } else {
+    config.erase("reference");
+  }
+  nlohmann::json out = {{"schema", "ringtune.pareto/1"},
+                        {"config", config},
+                        {"objectives", Field(*r, doc, "", "objectives")},
+                        {"scenarios", Field(*r, doc, "", "scenarios")},
+                        {"baseline", Field(*r, *f, "", "baseline")},
+                        {"pareto", Field(*r, *f, "", "pareto")},
+                        {"knee", Field(*r, *f, "", "knee")}};
+  if (f->contains("hypervolume")) out["hypervolume"] = f->at("hypervolume");
+  return out;
+}
+
+}  // namespace
+
+PointReport ParsePointReport(const std::string& text, const std::string& path,
+                             const std::string& family) {
   PointReport r;
   r.path = path;
   nlohmann::json doc;
@@ -254,10 +308,14 @@ PointReport ParsePointReport(const std::string& text, const std::string& path) {
   }
   if (!doc.is_object()) Bad(r, "not a JSON object");
   const nlohmann::json& schema_field = doc.contains("schema") ? doc.at("schema") : nlohmann::json();
-  const std::string schema = schema_field.is_string() ? schema_field.get<std::string>() : "";
+  std::string schema = schema_field.is_string() ? schema_field.get<std::string>() : "";
   if (schema == "ringtune.compare/1") {
-    Bad(r, "a compare report; pick, --from-report read the Pareto report of `ringtune tune` or "
-           "`ringtune sanity --out` (schema ringtune.pareto/1)");
+    doc = FamilyReport(&r, doc, family);
+    schema = "ringtune.pareto/1";
+  } else if (!family.empty() && schema == "ringtune.pareto/1") {
+    Bad(r, "--family " + Clip(family) + ": this is a Pareto report (of `ringtune tune` or "
+           "`ringtune sanity --out`), not a compare report; --family selects a family of the "
+           "report of `ringtune compare` (drop --family)");
   }
   if (schema != "ringtune.pareto/1") {
     Bad(r, "schema is '" + Clip(schema) + "', not ringtune.pareto/1 (the report of `ringtune "
@@ -335,6 +393,9 @@ void AddPointSelectorOptions(CLI::App* cmd, PointSelector* s) {
   cmd->add_option("--minimise,--minimize", s->minimise,
                   "Of the matching points, the one with the smallest value of this objective or "
                   "gain");
+  cmd->add_option("--family", s->family,
+                  "With a compare report: the family whose front the points come from "
+                  "(gradient, damped, damped_ff, gradient_ff)");
 }
 
 std::vector<const ReportPoint*> SelectPoints(const PointReport& r, const PointSelector& s) {
@@ -412,14 +473,19 @@ Config CommandConfig(const char* command, const std::string& config,
                      const PointSelector& selector, bool select,
                      std::vector<std::string>* inputs, ChosenPoint* chosen) {
   if (from_report.empty()) {
+    if (!selector.family.empty()) {
+      throw UsageError("--family " + Clip(selector.family) + " selects a family of a compare "
+                       "report: it needs --from-report REPORT");
+    }
     *inputs = InputsOf(config);
     return LoadConfig(config, sets);
   }
   *inputs = {from_report};
-  const PointReport report = ReadPointReport(from_report);
+  const PointReport report = ReadPointReport(from_report, selector.family);
   if (!select) return ConfigFromReport(report, sets, nullptr);
   const ReportPoint& p = SelectOnePoint(report, selector);
-  std::fprintf(stderr, "%s: %s of %s\n", command, p.Label().c_str(), from_report.c_str());
+  std::fprintf(stderr, "%s: %s of %s%s\n", command, p.Label().c_str(), from_report.c_str(),
+               report.family.empty() ? "" : (", family " + report.family).c_str());
   if (chosen != nullptr) {
     chosen->given = true;
     chosen->label = p.Label();

@@ -31,9 +31,11 @@ struct ReportPoint {
   std::string Label() const;      ///< "pareto[3] (evaluation 117)" or "the baseline"
 };
 
-/// A ringtune.pareto/1 report (written by tune or sanity), read for its points.
+/// A ringtune.pareto/1 report (written by tune or sanity), or one family of a
+/// ringtune.compare/1 report (written by compare), read for its points.
 struct PointReport {
   std::string path;
+  std::string family;     ///< the compare report's family read ("" for a Pareto report)
   nlohmann::json config;  ///< the resolved config the run used
   std::vector<std::string> objectives;
   long scenarios = 0;
@@ -47,22 +49,27 @@ struct PointReport {
 };
 
 /// Reads (bounded, ReadInputFile) and checks a report; UsageError naming the file and the field
-/// on a bad one.
-PointReport ReadPointReport(const std::string& path);
+/// on a bad one. `family` (--family) selects a family of a compare report: its front, knee,
+/// baseline and normalisation, and its config (the report's config with the family's
+/// search_space as tuner and its reference.feedforward). A compare report without `family`
+/// is refused with the list of its families, and `family` with a Pareto report is refused.
+PointReport ReadPointReport(const std::string& path, const std::string& family = "");
 /// ReadPointReport() of a report's text; `path` names it in messages. Every field the points
 /// are read from is checked against what tune and sanity write: every gain present and
 /// finite, objectives >= 0, settled within [0, scenarios], ids of evaluations, booleans and
 /// flags of their type, config an object. UsageError naming the JSON path, value and rule.
-PointReport ParsePointReport(const std::string& text, const std::string& path);
+PointReport ParsePointReport(const std::string& text, const std::string& path,
+                             const std::string& family = "");
 
 struct PointSelector {
   std::string point;     ///< knee | baseline | ID; "" = not given
   std::string where;
   std::string minimise;
+  std::string family;    ///< --family NAME: the family of a compare report; "" = none
   bool given() const { return !point.empty() || !where.empty() || !minimise.empty(); }
 };
 
-/// Registers --point, --where and --minimise (and --minimize).
+/// Registers --point, --where, --minimise (and --minimize) and --family.
 void AddPointSelectorOptions(CLI::App* cmd, PointSelector* s);
 
 /// The points the selector picks, in front order. With no selector, the knee. --point gives

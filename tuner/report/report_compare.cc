@@ -19,11 +19,23 @@ using internal::RunsJson;
 
 namespace {
 
+/// "settled" counts of the batch's "scenarios" (a key of the report).
 nlohmann::json ConfiguredJson(const std::vector<std::string>& names, const ConfiguredPoint& p) {
   return {{"gains", GainsJson(p.gains)},
           {"objectives", ReportedJson(names, p.objectives)},
           {"settled", p.settled},
           {"diverged", p.diverged}};
+}
+
+/// Per objective, the winner's name; and per family, how many objectives it wins.
+nlohmann::json WinsJson(const CompareSummary& s, const std::vector<int>& v) {
+  nlohmann::json wins = nlohmann::json::object();
+  for (size_t k = 0; k < s.families.size(); ++k) {
+    long c = 0;
+    for (int w : v) c += w == static_cast<int>(k) ? 1 : 0;
+    wins[s.families[k].name] = c;
+  }
+  return wins;
 }
 
 nlohmann::json BestJson(const std::vector<std::string>& names, const FamilySummary& f) {
@@ -59,7 +71,8 @@ nlohmann::json CompareReportJson(const CompareSummary& s) {
                         {"best", BestJson(names, f)},
                         {"evaluations", t.evaluations},
                         {"runs", RunsJson(t)},
-                        {"search_space", t.config.resolved["tuner"]}});
+                        {"search_space", t.config.resolved["tuner"]},
+                        {"warnings", f.warnings}});
   }
   nlohmann::json report;
   report["schema"] = "ringtune.compare/1";
@@ -84,6 +97,35 @@ nlohmann::json CompareReportJson(const CompareSummary& s) {
   report["families"] = families;
   report["tuned_verdict"] = VerdictsJson(s, names, s.tuned_verdict);
   report["hypervolume_verdict"] = hypervolume;
+  report["scenarios"] = s.scenarios;
+  // The knees side by side: one front point per family (the point `pick --family` gives).
+  nlohmann::json knees = nlohmann::json::object();
+  for (const FamilySummary& f : s.families) {
+    const TuneSummary& t = f.tuned;
+    if (!t.has_knee()) {
+      knees[f.name] = nullptr;
+      continue;
+    }
+    const FrontPoint& k = t.front[t.knee];
+    knees[f.name] = {{"index", t.knee},
+                     {"id", k.record.id},
+                     {"objectives", ReportedJson(names, k.record.objectives)},
+                     {"settled", k.record.settled}};
+  }
+  report["knee_comparison"] = {{"families", knees},
+                               {"verdict", VerdictsJson(s, names, s.knee_verdict)},
+                               {"wins", WinsJson(s, s.knee_verdict)}};
+  // The hypervolumes, all in the one normalisation of "normalization".
+  nlohmann::json volumes = nlohmann::json::object();
+  for (const FamilySummary& f : s.families) volumes[f.name] = f.tuned.hypervolume;
+  report["hypervolume_comparison"] = {{"families", volumes},
+                                      {"winner", s.VerdictText(s.hypervolume_verdict)}};
+  // The best values join different front points of a family: what each family wins there.
+  report["best_wins"] = WinsJson(s, s.tuned_verdict);
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const FamilySummary& f : s.families)
+    for (const std::string& w : f.warnings) warnings.push_back(f.name + ": " + w);
+  report["warnings"] = warnings;
   return report;
 }
 

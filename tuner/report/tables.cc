@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,36 @@ std::string CompareTable(const CompareSummary& s) {
     for (const FamilySummary& f : s.families) h += fmt::format(" {:>22}", f.name);
     return h + fmt::format("   {}\n", "verdict");
   };
+  auto settled_row = [&](const std::function<std::string(const FamilySummary&)>& cell) {
+    std::string r = fmt::format("  {:<32}", "settled [scenarios]");
+    for (const FamilySummary& f : s.families) r += fmt::format(" {:>22}", cell(f));
+    return r + "\n";
+  };
+  // Per family, the objectives it wins ("settling_time, overshoot") and how many.
+  auto won = [&](const std::vector<int>& v, size_t family, long* count) {
+    std::string w;
+    *count = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (v[i] != static_cast<int>(family)) continue;
+      w += (w.empty() ? "" : ", ") + names[i];
+      ++*count;
+    }
+    return w;
+  };
+  auto split = [&](const std::vector<int>& v) {
+    std::string text;
+    long ties = 0;
+    for (int w : v) ties += w == kVerdictTie ? 1 : 0;
+    for (size_t k = 0; k < n; ++k) {
+      long c = 0;
+      const std::string w = won(v, k, &c);
+      if (c == 0) continue;
+      text += fmt::format("{}{} on {} of {} ({})", text.empty() ? "" : "; ", s.families[k].name, c,
+                          v.size(), w);
+    }
+    if (ties > 0) text += fmt::format("{}{} tied", text.empty() ? "" : "; ", ties);
+    return text.empty() ? std::string("no family has a value") : text;
+  };
   // 1. The configured gains: one gains vector per family, so each column is one design.
   t += header("configured gains");
   for (size_t i = 0; i < names.size(); ++i) {
@@ -133,9 +164,36 @@ std::string CompareTable(const CompareSummary& s) {
       t += fmt::format(" {:>22}", num(ReportedObjective(names[i], f.configured.objectives[i])));
     t += fmt::format("   {}\n", s.VerdictText(s.configured_verdict[i]));
   }
-  // 2. The tuned fronts: per objective, the family's best front value and the evaluation id
+  t += settled_row([&](const FamilySummary& f) {
+    return fmt::format("{}/{}", f.configured.settled, s.scenarios);
+  });
+  // 2. The knees: one front point per family (the point `pick --family NAME` gives), so each
+  // column is one design.
+  std::string ids;
+  for (const FamilySummary& f : s.families) {
+    ids += (ids.empty() ? "" : ", ") + f.name + " " +
+           (f.tuned.has_knee() ? fmt::format("id {}", f.tuned.front[f.tuned.knee].record.id)
+                               : std::string("none"));
+  }
+  t += header("tuned knees, one front point per family: " + ids);
+  for (size_t i = 0; i < names.size(); ++i) {
+    t += fmt::format("  {:<32}", ObjectiveHeader(names[i]));
+    for (const FamilySummary& f : s.families) {
+      const double v = f.tuned.has_knee() ? f.tuned.front[f.tuned.knee].record.objectives[i]
+                                          : std::nan("");
+      t += fmt::format(" {:>22}", num(std::isnan(v) ? v : ReportedObjective(names[i], v)));
+    }
+    t += fmt::format("   {}\n", s.VerdictText(s.knee_verdict[i]));
+  }
+  t += settled_row([&](const FamilySummary& f) {
+    return f.tuned.has_knee()
+               ? fmt::format("{}/{}", f.tuned.front[f.tuned.knee].record.settled, s.scenarios)
+               : std::string("-");
+  });
+  // 3. The tuned fronts: per objective, the family's best front value and the evaluation id
   // of the point it comes from. A column joins several points, not one design.
-  t += header("best on each tuned front, (id N) = the front point of that value");
+  t += header("best on each tuned front, from different front points: (id N) = the point of "
+              "that value");
   for (size_t i = 0; i < names.size(); ++i) {
     t += fmt::format("  {:<32}", ObjectiveHeader(names[i]));
     for (const FamilySummary& f : s.families) {
@@ -147,31 +205,40 @@ std::string CompareTable(const CompareSummary& s) {
     }
     t += fmt::format("   {}\n", s.VerdictText(s.tuned_verdict[i]));
   }
-  t += fmt::format("  {:<32}", "hypervolume [-]");
+  t += fmt::format("  {:<32}", "hypervolume [-], one normalisation");
   for (const FamilySummary& f : s.families) t += fmt::format(" {:>22.5g}", f.tuned.hypervolume);
   t += fmt::format("   {}\n", s.VerdictText(s.hypervolume_verdict));
-  // 3. One line: the family whose front is best as a whole (the hypervolume, the only
-  // measure above that rates a front rather than joined points), and its objective wins.
-  auto wins = [&](const std::vector<int>& v, int family) {
-    long c = 0;
-    for (int w : v) c += w == family ? 1 : 0;
-    return c;
-  };
+  // 4. The verdicts, each of its own measure: the fronts as a whole (the hypervolume), the
+  // knees, and the best values.
   std::string others;
   for (size_t k = 0; k < n; ++k) {
     if (static_cast<int>(k) == s.hypervolume_verdict) continue;
     others += fmt::format("{}{} {:.4g}", others.empty() ? "" : ", ", s.families[k].name,
                           s.families[k].tuned.hypervolume);
   }
+  t += "verdict, hypervolume of the fronts (one normalisation): ";
   if (s.hypervolume_verdict >= 0) {
     const FamilySummary& w = s.families[s.hypervolume_verdict];
-    t += fmt::format(
-        "overall: {} (the largest hypervolume, {:.4g}, against {}; best value on {} of {} "
-        "objectives after tuning, {} of {} at the configured gains)\n",
-        w.name, w.tuned.hypervolume, others, wins(s.tuned_verdict, s.hypervolume_verdict),
-        names.size(), wins(s.configured_verdict, s.hypervolume_verdict), names.size());
+    t += fmt::format("{} is largest, {:.4g}, against {}\n", w.name, w.tuned.hypervolume, others);
   } else {
-    t += fmt::format("overall: no single family: the largest hypervolumes tie ({})\n", others);
+    t += fmt::format("no single family: the largest tie ({})\n", others);
+  }
+  t += "verdict, knees (one point per family): " + split(s.knee_verdict) + "\n";
+  t += "verdict, best values (from different front points): " + split(s.tuned_verdict) + "\n";
+  std::string knees;
+  for (size_t k = 0; k < n; ++k) {
+    long c = 0;
+    won(s.knee_verdict, k, &c);
+    knees += fmt::format("{}{} {}", knees.empty() ? "" : ", ", s.families[k].name, c);
+  }
+  if (s.hypervolume_verdict >= 0) {
+    t += fmt::format("overall: {} has the largest front hypervolume; objectives won by the knees: "
+                     "{} (of {})\n",
+                     s.families[s.hypervolume_verdict].name, knees, names.size());
+  } else {
+    t += fmt::format("overall: no single family: the largest hypervolumes tie; objectives won by "
+                     "the knees: {} (of {})\n",
+                     knees, names.size());
   }
   return t;
 }

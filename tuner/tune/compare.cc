@@ -111,16 +111,48 @@ void BestOfFront(FamilySummary* f, size_t objectives) {
   }
 }
 
+/// The family's warnings: its tuned warnings, with the gradient families' vref_max bounds
+/// named as compare.gradient_vref_max (FamilyConfig sets them from there).
+void FamilyWarnings(FamilySummary* f) {
+  f->warnings = f->tuned.warnings;
+  if (!IsGradientFamily(f->family)) return;
+  const std::string from = "tuner.bounds.vref_max.", to = "compare.gradient_vref_max.";
+  for (std::string& w : f->warnings) {
+    for (size_t at = w.find(from); at != std::string::npos; at = w.find(from, at + to.size())) {
+      w.replace(at, from.size(), to);
+    }
+  }
+}
+
+/// What the family's tuned run ends with: its best values and its warnings.
+void Finish(FamilySummary* f, size_t objectives) {
+  BestOfFront(f, objectives);
+  FamilyWarnings(f);
+}
+
 }  // namespace
+
+nlohmann::json FamilyJournalHeader(const Config& config, CompareFamily family) {
+  return JournalHeader(FamilyConfig(config, family));
+}
 
 CompareSummary Compare(
     const Config& config, const TuneOptions& options,
-    const std::function<void(const Config& family_config, const char* name)>& on_family) {
+    const std::function<void(const Config& family_config, const char* name)>& on_family,
+    const std::vector<Journal*>& journals) {
   CompareSummary s;
   s.config = config;
   s.threads = options.threads > 0 ? options.threads : DefaultThreads();
   const size_t m = config.tuner.objectives.size();
   const size_t n = config.compare.families.size();
+  if (!journals.empty() && journals.size() != n) {
+    throw InvalidArgument("compare: " + std::to_string(journals.size()) + " journals for " +
+                          std::to_string(n) + " families (give none or one per family)");
+  }
+  if (options.journal != nullptr) {
+    throw InvalidArgument("compare: options.journal must be null (give one journal per family)");
+  }
+  auto journal_of = [&](size_t k) { return journals.empty() ? nullptr : journals[k]; };
 
   // 1. At the configured gains, each family on its own batch (the same scenarios; the
   // feed-forward families' plants carry the feed-forward).
@@ -173,22 +205,37 @@ CompareSummary Compare(
     for (size_t k = 0; k < n; ++k) {
       FamilySummary* f = &s.families[k];
       if (on_family) on_family(family_configs[k], f->name.c_str());
-      f->tuned = Tune(family_configs[k], options_of(k));
-      BestOfFront(f, m);
-      if (f->tuned.partial) break;
+      TuneOptions o = options_of(k);
+      o.journal = journal_of(k);
+      f->tuned = Tune(family_configs[k], o);
+      Finish(f, m);
+      if (f->tuned.partial) {
+        s.partial = true;
+        break;
+      }
     }
   } else {
     // Independent runs: family k on rank group k mod G, its evaluations journaled in memory.
     // A rank that did not run family k replays them: the same search with every evaluation
     // answered from the journal, so the same summary, at the cost of the search alone.
     s.ranks = options.distributor->size();
+    // The writer's journals' records, on every rank: each family's run replays them.
+    std::vector<std::vector<Evaluation>> replays(n);
+    for (size_t k = 0; k < n; ++k) {
+      std::string records;
+      if (journal_of(k) != nullptr) {
+        for (const Evaluation& e : journal_of(k)->replay()) records += JournalRecordJson(e).dump() + "\n";
+      }
+      records = options.distributor->Broadcast(records);
+      replays[k] = ParseJournalRecords(records, JournalHeader(family_configs[k]), s.families[k].name);
+    }
     std::vector<char> ran;
     const std::vector<std::string> texts = options.distributor->RunIndependent(
         n,
         [&](size_t k, Distributor* group) {
           FamilySummary* f = &s.families[k];
           if (on_family) on_family(family_configs[k], f->name.c_str());
-          Journal memory(f->name, {});
+          Journal memory(f->name, replays[k]);
           TuneOptions o = options_of(k);
           o.distributor = group;
           o.journal = &memory;
@@ -204,8 +251,10 @@ CompareSummary Compare(
         const Config& fc = family_configs[k];
         const size_t eol = texts[k].find('\n');
         const nlohmann::json meta = nlohmann::json::parse(texts[k].substr(0, eol));
-        Journal replay(f->name,
-                       ParseJournalRecords(texts[k].substr(eol + 1), JournalHeader(fc), f->name));
+        std::vector<Evaluation> records = replays[k];
+        for (Evaluation& e : ParseJournalRecords(texts[k].substr(eol + 1), JournalHeader(fc), f->name))
+          records.push_back(std::move(e));
+        Journal replay(f->name, std::move(records));
         TuneOptions o = options_of(k);
         o.journal = &replay;
         o.distributor = nullptr;
@@ -220,7 +269,15 @@ CompareSummary Compare(
         }
       }
       f->tuned.ranks = 0;
-      BestOfFront(f, m);
+      Finish(f, m);
+      s.partial = s.partial || f->tuned.partial;
+      // The family's new records join the writer's journal.
+      if (journal_of(k) != nullptr) {
+        const size_t eol = texts[k].find('\n');
+        for (const Evaluation& e : ParseJournalRecords(texts[k].substr(eol + 1),
+                                                       JournalHeader(family_configs[k]), f->name))
+          journal_of(k)->Append(JournalRecordJson(e));
+      }
     }
   }
   for (size_t i = 0; i < m; ++i) {
@@ -231,6 +288,14 @@ CompareSummary Compare(
   std::vector<double> hv;
   for (const FamilySummary& f : s.families) hv.push_back(-f.tuned.hypervolume);
   s.hypervolume_verdict = WinnerOf(hv);
+  for (size_t i = 0; i < m; ++i) {
+    std::vector<double> v;
+    for (const FamilySummary& f : s.families) {
+      v.push_back(f.tuned.has_knee() ? f.tuned.front[f.tuned.knee].record.objectives[i]
+                                     : std::nan(""));
+    }
+    s.knee_verdict.push_back(WinnerOf(v));
+  }
   return s;
 }
 

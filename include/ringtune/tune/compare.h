@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ringtune/tune/journal.h"
 #include "ringtune/tune/tune.h"
 
 namespace ringtune {
@@ -54,6 +55,9 @@ struct FamilySummary {
   /// NaN if the front has no feasible point).
   std::vector<double> best;
   std::vector<int> best_index;  ///< per objective, the index into tuned.front of best (or -1)
+  /// tuned.warnings (BoundWarnings, InfeasibleWarnings) with the family's own bound names:
+  /// the gradient families' vref_max bounds are compare.gradient_vref_max.
+  std::vector<std::string> warnings;
 };
 
 /// The result of Compare(): everything `ringtune compare` reports, as C++ values
@@ -69,6 +73,12 @@ struct CompareSummary {
   std::vector<int> tuned_verdict;         ///< per objective, best on the tuned fronts
   /// The family whose tuned front has the largest hypervolume (WinnerOf the negated volumes).
   int hypervolume_verdict = kVerdictTie;
+  /// Per objective, the family whose knee (tuned.front[tuned.knee]) has the lowest value; a
+  /// family without a knee has no value.
+  std::vector<int> knee_verdict;
+  /// A StopToken ended the comparison: the family that was running is partial and the ones
+  /// after it were not tuned (their `tuned` is empty).
+  bool partial = false;
 
   /// The winner's family name, "tie" or "none feasible".
   std::string VerdictText(int verdict) const;
@@ -83,14 +93,24 @@ Config FamilyConfig(const Config& base, bool gradient);
 
 /// Runs the comparison: every family's configured gains, then every family tuned with the
 /// config's tuner section (budget, seed) in its own search space. Throws what Tune() throws.
-/// options.stop and options.on_evaluation apply to both tuning runs;
-/// options.journal must be null. `on_family` (optional) is told when a family starts. With
+/// options.stop, options.on_start and options.on_evaluation apply to every tuning run;
+/// options.journal must be null. `journals` (optional: empty, or one per family, each may be
+/// null) journals family k's evaluations in journals[k] and replays its records (a resumed
+/// comparison ends with the same summary). `on_family` (optional) is told when a family
+/// starts. A stop ends the comparison after the running family (`partial`). With
 /// options.distributor, the families' searches are independent runs (Distributor::
 /// RunIndependent): family k is tuned on rank group k mod G, and the other ranks rebuild its
 /// summary by replaying its evaluations, so every rank ends with the same summary as a run
-/// without a distributor.
+/// without a distributor. With a distributor the journals are the writing rank's: their
+/// records are replayed on every rank, and each family's new records are appended once all
+/// families have run.
 CompareSummary Compare(const Config& config, const TuneOptions& options = {},
                        const std::function<void(const Config& family_config, const char* name)>&
-                           on_family = {});
+                           on_family = {},
+                       const std::vector<Journal*>& journals = {});
+
+/// The journal header of family `family` of a comparison of `config`: JournalHeader() of its
+/// FamilyConfig().
+nlohmann::json FamilyJournalHeader(const Config& config, CompareFamily family);
 
 }  // namespace ringtune
