@@ -195,6 +195,57 @@ TEST(CliPlot, CompareReportGivesBothFrontsOnTheSameAxes) {
   ExpectPng(dir + "/compare_fronts.png", 1200, 800);
 }
 
+/// The interpreter `ringtune plot` would use that has matplotlib ("" if none).
+std::string MatplotlibPython() {
+  for (const std::string py : {"python3", "/usr/bin/python3"}) {
+    const std::string cmd = py + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) return py;
+  }
+  return "";
+}
+
+// The compare figure of the repository's three-family comparison (zeros among saturation
+// durations and f2 energies, values over 5 decades): no axis has a tick below 0 or tick
+// labels over each other, and the legend covers no axes, tick labels or axis labels.
+TEST(CliPlot, CompareFiguresTicksAreNonNegativeAndItsLegendCoversNoAxes) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const std::string py = MatplotlibPython();
+  if (py.empty()) GTEST_SKIP() << "no python3 with matplotlib on PATH";
+  const std::string dir = ScratchDir("plot-compare-axes");
+  const std::string src = RINGTUNE_SOURCE_DIR;
+  WriteText(dir + "/check.py",
+            "import sys\n"
+            "sys.path.insert(0, '" + src + "/tuner/cli/plot')\n"
+            "import matplotlib\n"
+            "matplotlib.use('Agg')\n"
+            "import ringtune_plot as p\n"
+            "figs = []\n"
+            "p.save = lambda fig, out_dir, name: figs.append(fig)\n"
+            "p.plot_compare('" + src + "/results/paper_tune-compare-ff.json', '" + dir + "')\n"
+            "fig = figs[0]\n"
+            "fig.canvas.draw()\n"
+            "r = fig.canvas.get_renderer()\n"
+            "legend = fig.legends[0].get_window_extent(r)\n"
+            "bad = []\n"
+            "for ax in fig.axes:\n"
+            "    if not ax.axison:\n"
+            "        continue\n"
+            "    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):\n"
+            "        if any(lo <= t <= hi and t < 0 for t in axis.get_ticklocs()):\n"
+            "            bad.append('a tick below 0 on ' + axis.get_label_text())\n"
+            "        boxes = [t.get_window_extent(r) for t in axis.get_ticklabels()\n"
+            "                 if t.get_visible() and t.get_text()]\n"
+            "        if any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:]):\n"
+            "            bad.append('tick labels overlap on ' + axis.get_label_text())\n"
+            "    if ax.get_tightbbox(r).overlaps(legend):\n"
+            "        bad.append('the legend covers ' + ax.get_xlabel())\n"
+            "print('\\n'.join(bad))\n"
+            "sys.exit(1 if bad else 0)\n");
+  const std::string cmd = py + " " + dir + "/check.py >" + dir + "/out 2>&1";
+  const int raw = std::system(cmd.c_str());
+  EXPECT_TRUE(raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << ReadAll(dir + "/out");
+}
+
 TEST(CliPlot, SimulateJsonGivesTheMetricsFigure) {
   SKIP_WITHOUT_MATPLOTLIB();
   const std::string dir = ScratchDir("plot-simjson");

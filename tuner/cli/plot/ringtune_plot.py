@@ -532,16 +532,32 @@ def pair_layout(n):
 
 
 def set_scale(ax, axis, values):
-    """Log scale for positive values over more than 3 decades; symlog if some are 0."""
+    """Log scale for positive values over more than 3 decades. With zeros among them, symlog
+    whose linear part reaches the decade below the smallest positive value, the axis starting
+    just below 0: every tick is >= 0 (the metrics are durations, energies, distances)."""
     v = values[np.isfinite(values)]
     pos = v[v > 0]
     if v.size < 2 or pos.size == 0 or np.min(v) < 0 or np.max(pos) / np.min(pos) <= 1e3:
+        floor_at_zero(ax, axis, v)
         return
     setter = ax.set_xscale if axis == "x" else ax.set_yscale
     if np.min(v) > 0:
         setter("log")
     else:
-        setter("symlog", linthresh=float(np.min(pos)))
+        linthresh = 10.0 ** math.floor(math.log10(float(np.min(pos))))
+        setter("symlog", linthresh=linthresh, linscale=0.5)
+        (ax.set_xlim if axis == "x" else ax.set_ylim)(-0.1 * linthresh,
+                                                      float(np.max(pos)) * 10.0 ** 0.15)
+
+
+def floor_at_zero(ax, axis, v):
+    """On a linear axis of values >= 0, no negative margin (no tick below 0)."""
+    if v.size == 0 or np.min(v) < 0:
+        return
+    lo, hi = (ax.get_xlim if axis == "x" else ax.get_ylim)()
+    if lo < 0:
+        # A margin shorter than a tick step: the markers at 0 show whole, no tick below 0.
+        (ax.set_xlim if axis == "x" else ax.set_ylim)(-0.02 * hi, hi)
 
 
 def pairs_figure(names, series, title, out_dir, file_name):
@@ -549,7 +565,7 @@ def pairs_figure(names, series, title, out_dir, file_name):
     pairs, rows, cols = pair_layout(len(names))
     fig = new_figure(1200, 800)
     axes = np.array(fig.subplots(rows, cols, squeeze=False)).ravel()
-    fig.subplots_adjust(left=0.07, right=0.98, top=0.92, bottom=0.14, wspace=0.3, hspace=0.3)
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.82, bottom=0.08, wspace=0.3, hspace=0.35)
     for ax, (i, j) in zip(axes, pairs):
         for values, kw in series:
             if values.size == 0:
@@ -566,10 +582,11 @@ def pairs_figure(names, series, title, out_dir, file_name):
         ax.grid(True, alpha=0.3)
     for ax in axes[len(pairs):]:
         ax.axis("off")
+    # The legend above the axes, under the title: it covers no data and no axis label.
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=9,
-               bbox_to_anchor=(0.5, 0.005))
-    fig.suptitle(title, fontsize=11)
+    fig.legend(handles, labels, loc="upper center", ncol=min(4, len(labels)), fontsize=9,
+               bbox_to_anchor=(0.5, 0.955))
+    fig.suptitle(title, fontsize=11, y=0.99)
     save(fig, out_dir, file_name)
 
 
