@@ -229,6 +229,17 @@ TEST(CliCompare, InterruptedThenResumedEqualsAnUninterruptedCompare) {
   EXPECT_EQ(JournalLines(full + "." + second + ".journal"),
             report.at("families")[1].at("evaluations").get<long>() + 1);
 
+  // tune's progress line, per family, with the family's place in the compare.
+  EXPECT_NE(uninterrupted.err.find("compare: " + first + " (1 of 2): " +
+                                   std::to_string(first_evals) + "/30 evals (0 replayed), "
+                                   "best/baseline "),
+            std::string::npos)
+      << uninterrupted.err;
+  EXPECT_NE(uninterrupted.err.find("compare: " + second + " (2 of 2): "), std::string::npos)
+      << uninterrupted.err;
+  EXPECT_NE(uninterrupted.err.find(" dominate the baseline), HV "), std::string::npos);
+  EXPECT_NE(uninterrupted.err.find(" evals/s, ETA "), std::string::npos);
+
   const long hold = first_evals + 10;  // 10 evaluations into the second family
   const std::string second_journal = cut + "." + second + ".journal";
   const std::string cmd = "(RINGTUNE_TEST_HOLD_AFTER=" + std::to_string(hold) + " " +
@@ -249,6 +260,10 @@ TEST(CliCompare, InterruptedThenResumedEqualsAnUninterruptedCompare) {
 
   const auto resumed = RunRingtune(kSmallCompare + " --out " + cut + " --resume");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("compare: " + first + " (1 of 2): " + std::to_string(first_evals) +
+                             "/30 evals (" + std::to_string(first_evals) + " replayed)"),
+            std::string::npos)
+      << resumed.err;
   EXPECT_NE(resumed.err.find("compare: " + first + ": resuming " + std::to_string(first_evals) +
                              " journaled evaluations"),
             std::string::npos)

@@ -117,6 +117,33 @@ TEST_P(MpiIdentity, CompareReportIsRingtunesButForRanks) {
   EXPECT_EQ(single.out.substr(0, single.out.rfind("report ")),
             mpi.out.substr(0, mpi.out.rfind("report ")));
   EXPECT_EQ(ringtune_test::ValidateJson(dir + "/mpi.json"), 0);
+  // Rank 0 writes each family's journal, with ringtune's records (the header names the
+  // binary's build); an MPI --resume from the first family's whole journal and 10 records of
+  // the second's ends with the same report.
+  auto records = [](const std::string& text) { return text.substr(text.find('\n') + 1); };
+  const nlohmann::json report = nlohmann::json::parse(ReadAll(dir + "/one.json"));
+  std::vector<std::string> names;
+  for (const auto& f : report.at("families")) names.push_back(f.at("name"));
+  ASSERT_EQ(names.size(), 2u);
+  for (const std::string& n : names) {
+    EXPECT_EQ(records(ReadAll(dir + "/mpi.json." + n + ".journal")),
+              records(ReadAll(dir + "/one.json." + n + ".journal")))
+        << n;
+  }
+  ringtune_test::WriteText(dir + "/cut.json." + names[0] + ".journal",
+                           ReadAll(dir + "/mpi.json." + names[0] + ".journal"));
+  std::istringstream second(ReadAll(dir + "/mpi.json." + names[1] + ".journal"));
+  std::string head, line;
+  for (int i = 0; i < 11 && std::getline(second, line); ++i) head += line + "\n";
+  ringtune_test::WriteText(dir + "/cut.json." + names[1] + ".journal", head);
+  const auto resumed = RunMpi(ranks, args + " --out " + dir + "/cut.json --resume");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  ExpectSameReport(dir + "/one.json", dir + "/cut.json", ranks);
+  EXPECT_NE(resumed.err.find("compare: " + names[1] + ": resuming 10 journaled evaluations"),
+            std::string::npos)
+      << resumed.err;
+  EXPECT_EQ(ReadAll(dir + "/cut.json." + names[1] + ".journal"),
+            ReadAll(dir + "/mpi.json." + names[1] + ".journal"));
 }
 
 TEST_P(MpiIdentity, EvaluateReportAndStdinLinesAreRingtunes) {

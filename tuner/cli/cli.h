@@ -3,7 +3,7 @@
 // Exit status: 0 success; 1 a run-time failure (an output that cannot be written, a failed
 // sanity check); 2 a usage, config or output-path error (message on stderr, nothing written);
 // 130, 143 or 129 a tune stopped by SIGINT, SIGTERM or SIGHUP (a partial report was written,
-// the journal kept).
+// the journal kept) or a compare stopped by one (no report, the journals kept).
 #pragma once
 
 #include <csignal>

@@ -75,6 +75,10 @@ int Run(const CompareCommandOptions& o) {
       if (!journals[k]->warning().empty()) {
         std::fprintf(stderr, "compare: warning: %s\n", journals[k]->warning().c_str());
       }
+      if (!journals[k]->replay().empty()) {
+        std::fprintf(stderr, "compare: %s: resuming %zu journaled evaluations\n",
+                     CompareFamilyName(families[k]), journals[k]->replay().size());
+      }
     }
     // --force starts over: the report of the run it replaces goes now.
     if (o.force && ::unlink(out.c_str()) != 0 && errno != ENOENT) {
@@ -109,11 +113,6 @@ int Run(const CompareCommandOptions& o) {
   options.on_start = [&](const TuningProblem& p, size_t scenarios) {
     (void)scenarios;
     (void)p;
-    const Journal* j = journals[running].get();
-    if (IsWriter() && j != nullptr && !j->replay().empty()) {
-      std::fprintf(stderr, "compare: %s: resuming %zu journaled evaluations\n",
-                   CompareFamilyName(families[running]), j->replay().size());
-    }
     if (hold_after == 0 && running == 0 && IsWriter()) HoldForASignal();
   };
   // Under MPI, rank 0 tells of the families it tunes itself (the others are replayed).

@@ -221,14 +221,22 @@ CompareSummary Compare(
     s.ranks = options.distributor->size();
     // The writer's journals' records, on every rank: each family's run replays them.
     std::vector<std::vector<Evaluation>> replays(n);
+    std::vector<std::string> replay_texts(n);
     for (size_t k = 0; k < n; ++k) {
       std::string records;
       if (journal_of(k) != nullptr) {
         for (const Evaluation& e : journal_of(k)->replay()) records += JournalRecordJson(e).dump() + "\n";
       }
-      records = options.distributor->Broadcast(records);
-      replays[k] = ParseJournalRecords(records, JournalHeader(family_configs[k]), s.families[k].name);
+      replay_texts[k] = options.distributor->Broadcast(records);
+      replays[k] = ParseJournalRecords(replay_texts[k], JournalHeader(family_configs[k]),
+                                       s.families[k].name);
     }
+    // Family k's records: the replayed ones, then those its run added (texts[k] after its
+    // first line).
+    auto all_records = [&](size_t k, const std::string& text) {
+      return ParseJournalRecords(replay_texts[k] + text.substr(text.find('\n') + 1),
+                                 JournalHeader(family_configs[k]), s.families[k].name);
+    };
     std::vector<char> ran;
     const std::vector<std::string> texts = options.distributor->RunIndependent(
         n,
@@ -251,10 +259,7 @@ CompareSummary Compare(
         const Config& fc = family_configs[k];
         const size_t eol = texts[k].find('\n');
         const nlohmann::json meta = nlohmann::json::parse(texts[k].substr(0, eol));
-        std::vector<Evaluation> records = replays[k];
-        for (Evaluation& e : ParseJournalRecords(texts[k].substr(eol + 1), JournalHeader(fc), f->name))
-          records.push_back(std::move(e));
-        Journal replay(f->name, std::move(records));
+        Journal replay(f->name, all_records(k, texts[k]));
         TuneOptions o = options_of(k);
         o.journal = &replay;
         o.distributor = nullptr;
@@ -273,10 +278,9 @@ CompareSummary Compare(
       s.partial = s.partial || f->tuned.partial;
       // The family's new records join the writer's journal.
       if (journal_of(k) != nullptr) {
-        const size_t eol = texts[k].find('\n');
-        for (const Evaluation& e : ParseJournalRecords(texts[k].substr(eol + 1),
-                                                       JournalHeader(family_configs[k]), f->name))
-          journal_of(k)->Append(JournalRecordJson(e));
+        const std::vector<Evaluation> records = all_records(k, texts[k]);
+        for (size_t i = replays[k].size(); i < records.size(); ++i)
+          journal_of(k)->Append(JournalRecordJson(records[i]));
       }
     }
   }
