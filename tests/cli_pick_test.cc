@@ -339,6 +339,14 @@ TEST(CliPick, FamilyIsRequiredWithACompareReportAndRefusedWithATuneReport) {
   r = RunRingtune("evaluate " + kConfig + " --gains mu1=1 --family gradient");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("it needs --from-report REPORT"), std::string::npos) << r.err;
+  // The repository's comparison has no "scenarios" key: the count comes from its config.
+  const std::string repo = std::string(RINGTUNE_SOURCE_DIR) + "/results/paper_tune-compare.json";
+  const nlohmann::json c = nlohmann::json::parse(ReadAll(repo));
+  ASSERT_FALSE(c.contains("scenarios"));
+  r = RunRingtune("pick " + repo + " --family damped --format json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out), c.at("families")[1].at("knee").at("gains"));
+  EXPECT_NE(r.err.find("settle the most scenarios (16 of 16)"), std::string::npos) << r.err;
 }
 
 TEST(CliPick, RefusesWhatIsNotAParetoReportAndNeverOverwritesItsInput) {

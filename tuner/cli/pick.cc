@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ringtune/config/json.h"
+#include "ringtune/eval/batch.h"
 #include "ringtune/objectives/metrics.h"
 #include "tuner/cli/commands.h"
 
@@ -283,10 +284,21 @@ nlohmann::json FamilyReport(PointReport* r, const nlohmann::json& doc, const std
   } else {
     config.erase("reference");
   }
+  // "scenarios" is the batch size; a report without it has it in its config.
+  nlohmann::json scenarios;
+  if (doc.contains("scenarios")) {
+    scenarios = doc.at("scenarios");
+  } else {
+    try {
+      scenarios = Batch(ParseConfig(config.dump(), "report '" + r->path + "' config")).size();
+    } catch (const ConfigError& e) {
+      Bad(*r, std::string("scenarios: missing, and the config does not load: ") + e.what());
+    }
+  }
   nlohmann::json out = {{"schema", "ringtune.pareto/1"},
                         {"config", config},
                         {"objectives", Field(*r, doc, "", "objectives")},
-                        {"scenarios", Field(*r, doc, "", "scenarios")},
+                        {"scenarios", scenarios},
                         {"baseline", Field(*r, *f, "", "baseline")},
                         {"pareto", Field(*r, *f, "", "pareto")},
                         {"knee", Field(*r, *f, "", "knee")}};
