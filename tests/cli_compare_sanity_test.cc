@@ -278,6 +278,25 @@ TEST(CliCompare, InterruptedThenResumedEqualsAnUninterruptedCompare) {
   EXPECT_EQ(ReadAll(cut + "." + second + ".journal"), ReadAll(full + "." + second + ".journal"));
 }
 
+// On a terminal (run under script(1)) the progress is one redrawn line per family, ended
+// before the next family's start line.
+TEST(CliCompare, ProgressOnATerminalIsOneRedrawnLinePerFamily) {
+  if (!Exists("/usr/bin/script")) GTEST_SKIP() << "no /usr/bin/script to give compare a terminal";
+  const std::string dir = ScratchDir("cmp-tty");
+  const std::string cmd = "/usr/bin/script -qec \"" + std::string(RINGTUNE_BIN) +
+                          " compare builtin:ci_sanity --set sim.T=10 --budget 6 --threads 1 "
+                          "--out " + dir + "/t.json\" /dev/null >" + dir + "/tty 2>&1 </dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string tty = ReadAll(dir + "/tty");
+  const size_t first = tty.find("\r\033[Kcompare: gradient (1 of 2): 6/6 evals (0 replayed)");
+  const size_t next = tty.find("compare: tuning the damped family (2 of 2");
+  ASSERT_NE(first, std::string::npos) << tty;
+  ASSERT_NE(next, std::string::npos) << tty;
+  EXPECT_LT(first, next);
+  EXPECT_EQ(tty.substr(0, next).find('\n', first) != std::string::npos, true) << tty;
+  EXPECT_NE(tty.find("\r\033[Kcompare: damped (2 of 2): 6/6 evals"), std::string::npos) << tty;
+}
+
 // A second compare to the same --out is refused and the first report kept; --force starts
 // over; --resume needs --out.
 TEST(CliCompare, ASecondCompareToTheSameOutIsRefused) {
