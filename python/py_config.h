@@ -28,6 +28,10 @@ class PyConfig {
   py::dict Verify(py::handle gains, py::handle scenarios, py::handle seed,
                   py::handle reported_settled, py::handle reported_scenarios,
                   py::handle threads) const;
+  py::object Compare(py::handle budget, py::handle seed, py::handle threads,
+                     py::handle progress) const;
+  py::object Sanity(py::handle budget, py::handle seed, py::handle threads,
+                    py::handle progress) const;
 
  private:
   size_t ScenarioIndex(py::handle scenario) const;
