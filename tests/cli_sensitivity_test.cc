@@ -336,7 +336,7 @@ TEST(CliSensitivity, RefusesBadStepsPointsAndOutputs) {
   EXPECT_EQ(r.out, "");
   r = RunRingtune("sensitivity " + Report() + " --family damped");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--family damped: '" + Report() + "' is not a compare report"),
+  EXPECT_NE(r.err.find("--family damped: this is a Pareto report"),
             std::string::npos) << r.err;
 }
 
@@ -369,12 +369,13 @@ TEST(CliSensitivity, AFamilyOfACompareReportIsCheckedUnderItsOwnConfig) {
   }
   auto r = RunRingtune("sensitivity " + compare);
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("is a compare report: name one of its families with --family NAME (its "
-                       "families: gradient, damped)"),
+  EXPECT_NE(r.err.find("a compare report (families gradient, damped); choose one with "
+                       "--family NAME"),
             std::string::npos) << r.err;
   r = RunRingtune("verify " + compare + " --family nope --scenarios 4 --seed 3");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--family: 'nope' is not a family of"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--family nope: not a family of this compare report (gradient, damped)"),
+            std::string::npos) << r.err;
 }
 
 // The knee against a weak baseline (no sliding term, a low linear gain): it settles at least

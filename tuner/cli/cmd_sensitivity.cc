@@ -15,8 +15,6 @@
 
 #include "ringtune/config/io.h"
 #include "ringtune/config/json.h"
-#include "ringtune/eval/scenarios.h"
-#include "ringtune/tune/compare.h"
 #include "ringtune/eval/batch.h"
 #include "ringtune/report/checks.h"
 #include "ringtune/tune/sensitivity.h"
@@ -37,55 +35,6 @@ struct ResolvedPoint {
   CheckedPoint from;
 };
 
-/// The Pareto report of family `family` of the compare report `text`: the family's front,
-/// knee and baseline under the family's config (FamilyConfig() of the report's config), in the
-/// shape ParsePointReport() reads. UsageError naming the families for an unknown name.
-std::string FamilyReportText(const std::string& text, const std::string& path,
-                             const std::string& family) {
-  nlohmann::json doc;
-  try {
-    doc = ParseJsonText(text, "report '" + path + "'");
-  } catch (const ConfigError& e) {
-    throw UsageError(e.what());
-  }
-  auto bad = [&](const std::string& why) {
-    return UsageError(fmt::format("report '{}': {}", path, why));
-  };
-  if (!doc.is_object() || !doc.contains("families") || !doc.at("families").is_array() ||
-      !doc.contains("config") || !doc.at("config").is_object()) {
-    throw bad("a compare report without families or config");
-  }
-  std::string names;
-  for (const nlohmann::json& f : doc.at("families")) {
-    if (!f.is_object() || !f.contains("name") || !f.at("name").is_string()) {
-      throw bad("families: an entry without a name");
-    }
-    const std::string name = f.at("name").get<std::string>();
-    names += (names.empty() ? "" : ", ") + name;
-    if (name != family) continue;
-    CompareFamily kind = CompareFamily::kGradient;
-    bool known = false;
-    for (CompareFamily k : {CompareFamily::kGradient, CompareFamily::kDamped,
-                            CompareFamily::kDampedFf, CompareFamily::kGradientFf}) {
-      if (family == CompareFamilyName(k)) kind = k, known = true;
-    }
-    if (!known) throw bad("families: '" + Clip(family) + "' is not a compare family");
-    const Config base = ParseConfig(doc.at("config").dump(), "report '" + path + "' config");
-    const Config config = FamilyConfig(base, kind);
-    nlohmann::json out;
-    out["schema"] = "ringtune.pareto/1";
-    out["config"] = config.resolved;
-    out["objectives"] = doc.contains("objectives") ? doc.at("objectives") : nlohmann::json();
-    out["scenarios"] = static_cast<long>(ResolveScenarios(config).size());
-    for (const char* key : {"baseline", "pareto", "knee", "hypervolume"}) {
-      if (f.contains(key)) out[key] = f.at(key);
-    }
-    return out.dump();
-  }
-  throw UsageError(fmt::format("--family: '{}' is not a family of '{}' (its families: {})",
-                               Clip(family), path, names));
-}
-
 /// The point --point (default: the knee) names in `report_path`, as pick resolves it; with
 /// --family NAME, in that family of a compare report.
 ResolvedPoint CheckedPointOf(const char* command, const std::string& report_path,
@@ -96,39 +45,9 @@ ResolvedPoint CheckedPointOf(const char* command, const std::string& report_path
   } catch (const ConfigError& e) {
     throw UsageError(e.what());
   }
-  // A compare report needs --family, and --family a compare report (what the schema says;
-  // anything else is left to ParsePointReport's checks).
-  bool compare = false;
-  try {
-    const nlohmann::json head = ParseJsonText(text, "report '" + report_path + "'");
-    compare = head.is_object() && head.contains("schema") &&
-              head.at("schema") == "ringtune.compare/1";
-  } catch (const ConfigError&) {
-  }
-  PointReport report;
-  std::string label_suffix;
-  if (family.empty()) {
-    if (compare) {
-      // Lists the families (FamilyReportText refuses the empty name with them).
-      try {
-        FamilyReportText(text, report_path, "");
-      } catch (const UsageError& e) {
-        const std::string what = e.what();
-        const size_t at = what.find("(its families: ");
-        throw UsageError(fmt::format(
-            "report '{}' is a compare report: name one of its families with --family NAME{}",
-            report_path, at == std::string::npos ? "" : " " + what.substr(at)));
-      }
-    }
-    report = ParsePointReport(text, report_path);
-  } else {
-    if (!compare) {
-      throw UsageError(fmt::format("--family {}: '{}' is not a compare report (schema "
-                                   "ringtune.compare/1)", Clip(family), report_path));
-    }
-    report = ParsePointReport(FamilyReportText(text, report_path, family), report_path);
-    label_suffix = " of family " + family;
-  }
+  // pick's reader: a compare report needs --family, and --family a compare report.
+  const PointReport report = ParsePointReport(text, report_path, family);
+  const std::string label_suffix = family.empty() ? "" : " of family " + family;
   PointSelector selector;
   selector.point = point;
   const ReportPoint& p = SelectOnePoint(report, selector);
