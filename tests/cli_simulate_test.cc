@@ -167,9 +167,11 @@ TEST(CliSimulate, UsageErrorsExitTwo) {
 }
 
 TEST(CliSimulate, UnwritableOutputIsReportedBeforeTheRun) {
-  const auto r = RunRingtune("simulate --csv /nonexistent-dir/x.csv");
+  // A missing directory is created (CliOutPaths.*); a directory that cannot be is refused.
+  const auto r = RunRingtune("simulate --csv /dev/null/x.csv");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.err, "ringtune: cannot write '/nonexistent-dir/x.csv': No such file or directory\n");
+  EXPECT_EQ(r.err, "ringtune: cannot create the directory '/dev/null' for --csv "
+                   "'/dev/null/x.csv': '/dev/null' exists and is not a directory\n");
   EXPECT_TRUE(r.out.empty());  // nothing simulated
 }
 

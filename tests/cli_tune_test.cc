@@ -266,9 +266,9 @@ TEST(CliTune, ResumeWithoutOutIsAUsageError) {
 }
 
 TEST(CliTune, UnwritableOutFailsBeforeRunning) {
-  const auto r = RunRingtune(std::string("tune ") + kSmall + " --budget 10 --out /nonexistent/x.json");
+  const auto r = RunRingtune(std::string("tune ") + kSmall + " --budget 10 --out /dev/null/x.json");
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("/nonexistent/x.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/dev/null/x.json"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("tune: paper_tune"), std::string::npos) << "it started running: " << r.err;
 }
 

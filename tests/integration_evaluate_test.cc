@@ -268,9 +268,10 @@ TEST(CliEvaluate, UsageErrorsExitTwoWithTheMessage) {
 
 TEST(CliEvaluate, UnwritableJsonIsReportedBeforeTheRun) {
   const auto r =
-      RunRingtune("evaluate " + kConfig + " --gains mu1=1 --json /nonexistent-dir/e.json");
+      RunRingtune("evaluate " + kConfig + " --gains mu1=1 --json /dev/null/d/e.json");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.err, "ringtune: cannot write '/nonexistent-dir/e.json': No such file or directory\n");
+  EXPECT_EQ(r.err, "ringtune: cannot create the directory '/dev/null/d' for --json "
+                   "'/dev/null/d/e.json': '/dev/null' exists and is not a directory\n");
   EXPECT_TRUE(r.out.empty());
 }
 

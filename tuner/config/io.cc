@@ -149,6 +149,7 @@ void CheckOutputPath(const std::string& path, const std::vector<std::string>& in
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   CheckOutputPath(path);
+  CreateParentDirectories(path);
   std::string tmpl = DirOf(path) + "/.ringtune-XXXXXX";
   fd_ = mkstemp(tmpl.data());
   if (fd_ < 0) throw IoError("cannot write '" + path + "': " + Errno());
@@ -228,9 +229,34 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
   file.Commit();
 }
 
+void CreateParentDirectories(const std::string& path, const std::string& what) {
+  const std::string dir = DirOf(path);
+  struct stat st;
+  if (::stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return;
+  // Each missing component in turn, from the first one: "a/b/c.json" makes "a", then "a/b".
+  size_t at = dir.find_first_not_of('/');
+  while (at != std::string::npos && at <= dir.size()) {
+    const size_t slash = dir.find('/', at);
+    const std::string part = dir.substr(0, slash);
+    at = slash == std::string::npos ? std::string::npos : slash + 1;
+    if (part.empty() || part.back() == '/') continue;  // "a//b"
+    if (::lstat(part.c_str(), &st) == 0) {
+      if (S_ISDIR(st.st_mode)) continue;
+      if (S_ISLNK(st.st_mode) && ::stat(part.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) continue;
+      throw IoError("cannot create the directory " + Quoted(dir) + " for " + what + " " +
+                    Quoted(path) + ": " + Quoted(part) + " exists and is not a directory");
+    }
+    if (::mkdir(part.c_str(), 0777) != 0 && errno != EEXIST) {
+      throw IoError("cannot create the directory " + Quoted(part) + " for " + what + " " +
+                    Quoted(path) + ": " + Errno());
+    }
+  }
+}
+
 void CheckWritable(const std::string& path, const std::vector<std::string>& inputs,
                    const std::string& what) {
   CheckOutputPath(path, inputs, what);
+  CreateParentDirectories(path, what);
   std::string tmpl = DirOf(path) + "/.ringtune-probe-XXXXXX";
   int fd = mkstemp(tmpl.data());
   if (fd < 0) throw IoError("cannot write '" + path + "': " + Errno());

@@ -39,8 +39,15 @@ bool IsJournalName(const std::string& path);
 void CheckOutputPath(const std::string& path, const std::vector<std::string>& inputs = {},
                      const std::string& what = "output");
 
-/// CheckOutputPath(), then IoError if a file cannot be created in the directory of `path`
-/// (checked before a long run starts, by creating and removing a probe file).
+/// Creates the missing directories of `path`'s directory, like `mkdir -p` (nothing when that
+/// directory exists). IoError naming the directory, `what` and the reason when one cannot be
+/// created, e.g. a component that exists and is not a directory. A symlink to a directory is
+/// followed: only the output file itself is never written through a link.
+void CreateParentDirectories(const std::string& path, const std::string& what = "output");
+
+/// CheckOutputPath(), then CreateParentDirectories(), then IoError if a file cannot be created
+/// in the directory of `path` (checked before a long run starts, by creating and removing a
+/// probe file).
 void CheckWritable(const std::string& path, const std::vector<std::string>& inputs = {},
                    const std::string& what = "output");
 
@@ -57,8 +64,8 @@ void CheckWritable(const std::string& path, const std::vector<std::string>& inpu
 /// \endcode
 class AtomicFile {
  public:
-  /// Checks the path policy (OutputError) and creates the temporary file next to `path`
-  /// (IoError if it cannot).
+  /// Checks the path policy (OutputError), creates the missing directories of `path`
+  /// (CreateParentDirectories) and the temporary file next to it (IoError if it cannot).
   explicit AtomicFile(const std::string& path);
   /// Removes the temporary file unless Commit() succeeded; `path` is left as it was.
   ~AtomicFile();
