@@ -269,10 +269,12 @@ int RunCli(int argc, char** argv, const CliRuntime& runtime) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // A mistyped command or option gets ringtune's own message alone: CLI11's text for the
+    // same mistake ("A subcommand is required", "The following argument was not expected")
+    // would only repeat it less clearly.
     const std::string hint = Suggestion(&app, argc, argv);
-    std::fprintf(stderr, "%s: %s\n%sRun '%s --help' for usage.\n", g_runtime.program,
-                 hint.empty() ? e.what() : hint.c_str(),
-                 hint.empty() ? "" : (std::string(e.what()) + "\n").c_str(), g_runtime.program);
+    std::fprintf(stderr, "%s: %s\nRun '%s --help' for usage.\n", g_runtime.program,
+                 hint.empty() ? e.what() : hint.c_str(), g_runtime.program);
     return kExitUsage;
   } catch (...) {
     return StatusOfError(std::current_exception(), true);
