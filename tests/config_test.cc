@@ -2,10 +2,13 @@
 // shipped configs against spec section 2.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "ringtune/config/config.h"
+#include "ringtune/config/json.h"
 
 namespace ringtune {
 namespace {
@@ -159,3 +162,20 @@ TEST(ConfigTest, ResolvedConfigReloadsToTheSameConfig) {
 
 }  // namespace
 }  // namespace ringtune
+
+namespace {
+
+// Numbers in messages: rounded to 10 significant digits, then the shortest text.
+TEST(HumanNumber, DropsRoundingNoiseAndKeepsTenDigits) {
+  EXPECT_EQ(ringtune::HumanNumber(10.000000000000002), "10");
+  EXPECT_EQ(ringtune::HumanNumber(1.0000000000000004e-06), "1e-06");
+  EXPECT_EQ(ringtune::HumanNumber(0.30000000000000004), "0.3");
+  EXPECT_EQ(ringtune::HumanNumber(60), "60");
+  EXPECT_EQ(ringtune::HumanNumber(0.12345678912345), "0.1234567891");
+  EXPECT_EQ(ringtune::HumanNumber(-2.5e-300), "-2.5e-300");
+  EXPECT_EQ(ringtune::HumanNumber(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(ringtune::HumanNumber(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(ringtune::HumanNumber(std::nan("")), "nan");
+}
+
+}  // namespace

@@ -404,6 +404,26 @@ TEST(TuneSearch, BoundWarningsNameTheGainAndTheBound) {
   EXPECT_TRUE(BoundWarnings(problem.space(), s).empty());
 }
 
+// A gain back from the log-scaled search space is a few ulps off its bound: the warning
+// shows the value a person reads, 10, not 10.000000000000002.
+TEST(TuneSearch, BoundWarningsShowNoRoundingNoise) {
+  const Config config = TwoObjectiveConfig(10, 1);
+  TuningProblem problem(config, TwoObjectives, 2, 1, nullptr);
+  TuneSummary s;
+  s.config = config;
+  FrontPoint p;
+  p.record.gains = problem.space().base();
+  p.record.gains.k2 = 10.000000000000002;
+  p.record.gains.mu1 = 0.010000000000000002;
+  ASSERT_NE(p.record.gains.k2, 10.0);
+  s.front = {p};
+  s.knee = 0;
+  const std::vector<std::string> w = BoundWarnings(problem.space(), s);
+  ASSERT_EQ(w.size(), 4u);
+  EXPECT_EQ(w[0], "the knee has mu1 = 0.01 at its minimum: widen tuner.bounds.mu1.min (0.01)");
+  EXPECT_EQ(w[1], "the knee has k2 = 10 at its maximum: widen tuner.bounds.k2.max (10)");
+}
+
 }  // namespace
 }  // namespace ringtune
 

@@ -11,6 +11,7 @@ add_custom_command(OUTPUT ${RINGTUNE_EMBEDDED}
 ringtune_add_library(config builtin.cc config_io.cc gains.cc io.cc json_text.cc load.cc overrides.cc
   schema.cc
   nlopt_names.cc validate.cc version.cc ${RINGTUNE_EMBEDDED})
-target_link_libraries(ringtune_config PUBLIC ringtune_objectives nlohmann_json::nlohmann_json)
+target_link_libraries(ringtune_config PUBLIC ringtune_objectives nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt)
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
   "RINGTUNE_VERSION=\"${PROJECT_VERSION}\";RINGTUNE_GIT_HASH=\"${RINGTUNE_GIT_HASH}\"")

@@ -1,14 +1,18 @@
 #include "tuner/config/json_text.h"
 
+#include <fmt/format.h>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cerrno>
 #include <cstring>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -232,6 +236,12 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& origin)
   } catch (const nlohmann::json::exception& e) {
     throw JsonSyntaxError(ValidUtf8(origin + ": not valid JSON: " + CleanJsonError(e.what())));
   }
+}
+
+std::string HumanNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", std::strtod(fmt::format("{:.9e}", v).c_str(), nullptr));
 }
 
 std::string Printable(const std::string& text) {

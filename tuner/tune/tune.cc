@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "ringtune/config/json.h"
 #include "ringtune/config/version.h"
 
 namespace ringtune {
@@ -282,7 +283,7 @@ std::vector<std::string> BoundWarnings(const SearchSpace& space, const TuneSumma
     const TunerSpec& t = s.config.tuner;
     const double value = at < 0 ? t.bounds[gain].min : t.bounds[gain].max;
     return fmt::format("tuner.bounds.{}.{} ({})", GainName(gain), at < 0 ? "min" : "max",
-                       value);
+                       HumanNumber(value));
   };
   if (s.has_knee()) {
     const Gains& g = s.front[s.knee].record.gains;
@@ -291,7 +292,7 @@ std::vector<std::string> BoundWarnings(const SearchSpace& space, const TuneSumma
       if (at == 0) continue;
       const int gain = space.free_gains()[j];
       out.push_back(fmt::format("the knee has {} = {} at its {}: widen {}", GainName(gain),
-                                GainAt(g, gain), at < 0 ? "minimum" : "maximum",
+                                HumanNumber(GainAt(g, gain)), at < 0 ? "minimum" : "maximum",
                                 bound_text(j, at)));
     }
   }
@@ -339,8 +340,10 @@ std::vector<std::string> InfeasibleWarnings(const TuningProblem& p) {
   if (closest == nullptr) return {};
   auto rule = [](const ConstraintSpec& c) {
     std::string r;
-    if (c.has_min) r += fmt::format("{} >= {}", c.metric, c.min);
-    if (c.has_max) r += fmt::format("{}{} <= {}", r.empty() ? "" : ", ", c.metric, c.max);
+    if (c.has_min) r += fmt::format("{} >= {}", c.metric, HumanNumber(c.min));
+    if (c.has_max) {
+      r += fmt::format("{}{} <= {}", r.empty() ? "" : ", ", c.metric, HumanNumber(c.max));
+    }
     return r;
   };
   std::string each;
@@ -355,7 +358,7 @@ std::vector<std::string> InfeasibleWarnings(const TuningProblem& p) {
   }
   for (int gain : p.space().free_gains()) {
     gains += fmt::format("{}{}={}", gains.empty() ? "" : ",", GainName(gain),
-                         GainAt(closest->gains, gain));
+                         HumanNumber(GainAt(closest->gains, gain)));
   }
   return {fmt::format("no evaluated point meets every constraint ({} evaluations): {}",
                       p.evaluations(), each),

@@ -52,4 +52,10 @@ std::string Clip(const std::string& text, size_t max_bytes = 80);
 /// wherever they are printed.
 std::string Printable(const std::string& text);
 
+/// `v` as a message shows it to a person: rounded to 10 significant digits, then the shortest
+/// text that reads back to that rounded value, so the last bits of rounding noise do not show
+/// ("10" for 10.000000000000002, "1e-06" for 1.0000000000000004e-06, "0.1234567891" for
+/// 0.12345678912345). "inf", "-inf" and "nan" as such. Reports keep every digit.
+std::string HumanNumber(double v);
+
 }  // namespace ringtune
