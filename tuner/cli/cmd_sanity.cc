@@ -30,7 +30,7 @@ struct SanityOptions {
   std::string out;
   std::string junit;
   int threads = 0;
-  int digits = kFullPrecision;
+  int digits = kCompact;
   int ranks_per_run = 0;
 };
 
@@ -71,7 +71,11 @@ int Run(const SanityOptions& o) {
                                               c.unit.empty() ? "" : " ", c.unit)
                                 : "";
     std::fputs(fmt::format("sanity: {:<4} {}{}: {}\n",
-                           c.passed ? "ok" : c.warning ? "WARN" : "FAIL", c.name, margin, c.detail)
+                           c.passed    ? "ok"
+                           : c.skipped ? "SKIP"
+                           : c.warning ? "WARN"
+                                       : "FAIL",
+                           c.name, margin, c.detail)
                    .c_str(),
                stdout);
   }
@@ -90,6 +94,20 @@ int Run(const SanityOptions& o) {
     std::fflush(stdout);
     return kExitOk;
   }
+  // The verdict goes to stdout, as PASS does, naming the failed checks; stderr repeats each
+  // failure in full.
+  std::string failed;
+  long skipped = 0;
+  for (const SanityCheck& c : summary.checks) {
+    if (!c.passed && !c.warning && !c.skipped) failed += (failed.empty() ? "" : ", ") + c.name;
+    skipped += c.skipped ? 1 : 0;
+  }
+  std::fputs(fmt::format("sanity: FAIL (failed: {}{}; {} evaluations, {:.1f} s)\n",
+                         failed.empty() ? std::string("-") : failed,
+                         skipped > 0 ? fmt::format("; {} checks not run", skipped) : "",
+                         summary.tune.evaluations, summary.tune.wall_time_s)
+                 .c_str(),
+             stdout);
   std::fflush(stdout);
   for (const std::string& f : summary.failures) {
     std::fprintf(stderr, "sanity: FAIL: %s\n", f.c_str());

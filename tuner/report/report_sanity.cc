@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "ringtune/config/json.h"
 #include "tuner/report/report_common.h"
 
 namespace ringtune {
@@ -37,7 +38,8 @@ nlohmann::json SanityBlockJson(const SanitySummary& s) {
                       {"margin", std::isfinite(c.margin) ? nlohmann::json(c.margin)
                                                          : nlohmann::json(nullptr)},
                       {"unit", c.unit},
-                      {"detail", c.detail}});
+                      {"detail", c.detail},
+                      {"skipped", c.skipped}});
   }
   nlohmann::json point = nullptr;
   if (s.point >= 0 && static_cast<size_t>(s.point) < s.tune.front.size()) {
@@ -87,21 +89,26 @@ std::string XmlEscape(const std::string& text) {
 }  // namespace
 
 std::string SanityJunitXml(const SanitySummary& s, const std::string& suite) {
-  long failures = 0;
-  for (const SanityCheck& c : s.checks) failures += (!c.passed && !c.warning) ? 1 : 0;
+  long failures = 0, skipped = 0;
+  for (const SanityCheck& c : s.checks) {
+    failures += (!c.passed && !c.warning && !c.skipped) ? 1 : 0;
+    skipped += c.skipped ? 1 : 0;
+  }
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   x += fmt::format("<testsuites name=\"ringtune sanity\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
                    "time=\"{:.3f}\">\n",
                    s.checks.size(), failures, s.tune.wall_time_s);
   x += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
-                   "skipped=\"0\" time=\"{:.3f}\">\n",
-                   XmlEscape(suite), s.checks.size(), failures, s.tune.wall_time_s);
+                   "skipped=\"{}\" time=\"{:.3f}\">\n",
+                   XmlEscape(suite), s.checks.size(), failures, skipped, s.tune.wall_time_s);
   for (const SanityCheck& c : s.checks) {
     const std::string margin =
-        std::isfinite(c.margin) ? fmt::format("; margin {} {}", c.margin, c.unit) : "";
+        std::isfinite(c.margin) ? fmt::format("; margin {} {}", HumanNumber(c.margin), c.unit) : "";
     x += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"0\"", XmlEscape(suite),
                      XmlEscape(c.name));
-    if (c.passed) {
+    if (c.skipped) {
+      x += ">\n      <skipped message=\"" + XmlEscape(c.detail) + "\"/>\n";
+    } else if (c.passed) {
       x += ">\n      <system-out>" + XmlEscape(c.detail + margin) + "</system-out>\n";
     } else if (c.warning) {
       x += ">\n      <system-out>" + XmlEscape("warning: " + c.detail + margin) +

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "ringtune/config/json.h"
+
 namespace ringtune {
 
 namespace {
@@ -34,7 +36,7 @@ PointResult CheckPoint(const TuneSummary& s, const SanitySpec& spec, const Front
     const char* unit = MetricUnit(t.metric);
     c.unit = unit != nullptr ? unit : "";
     c.passed = !(v > t.max);
-    c.detail = fmt::format("{} = {} (max {})", t.metric, v, t.max);
+    c.detail = fmt::format("{} = {} (max {})", t.metric, HumanNumber(v), HumanNumber(t.max));
     if (!c.passed) {
       r.misses.push_back(fmt::format("{} = {:.6g} > {:.6g} (over by {:.6g})", t.metric, v, t.max,
                                      v - t.max));
@@ -73,8 +75,9 @@ PointResult CheckPoint(const TuneSummary& s, const SanitySpec& spec, const Front
     const double g = gain.empty() ? 0.0 : gain[best];
     c.margin = g - spec.min_improvement;
     c.passed = g >= spec.min_improvement;
-    c.detail = fmt::format("best improvement {} on {} (min_improvement {})", g,
-                           gain.empty() ? std::string("-") : names[best], spec.min_improvement);
+    c.detail = fmt::format("best improvement {} on {} (min_improvement {})", HumanNumber(g),
+                           gain.empty() ? std::string("-") : names[best],
+                           HumanNumber(spec.min_improvement));
     if (!c.passed) {
       r.misses.push_back(fmt::format(
           "an improvement on the baseline of {:.6g} (on {}) < sanity.min_improvement {:.6g} "
@@ -86,6 +89,29 @@ PointResult CheckPoint(const TuneSummary& s, const SanitySpec& spec, const Front
     r.checks.push_back(c);
   }
   return r;
+}
+
+/// The point checks `spec` configures, each marked skipped with `why`: what the JUnit file and
+/// the report list when an earlier failure stops the checks.
+void AddSkippedPointChecks(const SanitySpec& spec, bool with_feasible_point,
+                           const std::string& why, std::vector<SanityCheck>* checks) {
+  auto skip = [&](const std::string& name, const std::string& unit) {
+    SanityCheck c;
+    c.name = name;
+    c.passed = false;
+    c.skipped = true;
+    c.margin = kNoMargin;
+    c.unit = unit;
+    c.detail = "not run: " + why;
+    checks->push_back(c);
+  };
+  if (with_feasible_point) skip("feasible_point", "");
+  for (const ConstraintSpec& t : spec.thresholds) {
+    const char* unit = MetricUnit(t.metric);
+    skip("threshold:" + t.metric, unit != nullptr ? unit : "");
+  }
+  if (spec.no_worse_than_baseline) skip("no_worse_than_baseline", "normalised");
+  if (spec.min_improvement > 0) skip("improves_on_baseline", "normalised");
 }
 
 }  // namespace
@@ -128,11 +154,11 @@ SanitySummary CheckSanityDetailed(const TuneSummary& s, const SanitySpec& spec) 
   const bool hv_ok = std::isfinite(s.hypervolume);
   if (!hv_ok) failures.push_back("hypervolume: not a finite number");
   out.checks.push_back({"hypervolume", hv_ok, false, kNoMargin, "",
-                        fmt::format("hypervolume = {}", s.hypervolume)});
+                        fmt::format("hypervolume = {}", HumanNumber(s.hypervolume))});
 
   SanityCheck wall{"wall_time", true, false, spec.max_wall_time_s - s.wall_time_s, "s",
                    fmt::format("wall time {:.1f} s (max {} s)", s.wall_time_s,
-                               spec.max_wall_time_s)};
+                               HumanNumber(spec.max_wall_time_s))};
   if (s.wall_time_s > spec.max_wall_time_s) {
     const std::string text = fmt::format("wall time: {:.1f} s > max {:.1f} s (over by {:.1f} s)",
                                          s.wall_time_s, spec.max_wall_time_s,
@@ -146,7 +172,14 @@ SanitySummary CheckSanityDetailed(const TuneSummary& s, const SanitySpec& spec) 
     }
   }
   out.checks.push_back(wall);
-  if (!failures.empty()) return out;
+  if (!failures.empty()) {
+    std::string failed;
+    for (const SanityCheck& c : out.checks) {
+      if (!c.passed && !c.warning) failed += (failed.empty() ? "" : ", ") + c.name;
+    }
+    AddSkippedPointChecks(spec, true, "the run failed " + failed, &out.checks);
+    return out;
+  }
 
   // One feasible point must meet every requirement together.
   long best = -1;
@@ -168,6 +201,7 @@ SanitySummary CheckSanityDetailed(const TuneSummary& s, const SanitySpec& spec) 
                                   : std::string("no feasible front point")});
   if (best < 0) {
     failures.push_back("pareto: no feasible point");
+    AddSkippedPointChecks(spec, false, "no feasible front point", &out.checks);
     return out;
   }
   for (SanityCheck& c : best_result.checks) out.checks.push_back(std::move(c));

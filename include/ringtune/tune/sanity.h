@@ -26,7 +26,10 @@ struct SanityCheck {
   /// a check without a numeric bound.
   double margin = 0.0;
   std::string unit;     ///< the unit of `margin` ("s", "m", "normalised", ...; "" without one)
-  std::string detail;   ///< one line: what was checked and the value found
+  std::string detail;   ///< one line: what was checked and the value found (or why not run)
+  /// Not run: an earlier failure (an unsound run, no feasible point) left it nothing to check.
+  /// Then passed and warning are false and margin is NaN; a skipped check fails no run.
+  bool skipped = false;
 };
 
 /// The result of Sanity(): the tuning run and its checks (SanityReportJson() and
@@ -37,7 +40,8 @@ struct SanitySummary {
   std::vector<std::string> failures;
   /// Failed checks configured to warn only (sanity.on_max_wall_time = "warn").
   std::vector<std::string> warnings;
-  /// Every check, passed or not, in the order they are made.
+  /// Every configured check in the order they are made, passed, failed or skipped (the
+  /// point checks are skipped when the run is unsound or has no feasible point).
   std::vector<SanityCheck> checks;
   /// Index into tune.front of the point the point checks were made on: the passing point, or
   /// when none passes the one closest to passing; -1 when there is no feasible point (or the
