@@ -245,6 +245,9 @@ int Run(const EvaluateOptions& o) {
              stdout);
   std::fputs(fmt::format("gains: {}\n", GainsJson(gains).dump()).c_str(), stdout);
   std::fputs(AggregateTable(e, config.aggregation).c_str(), stdout);
+  std::vector<std::string> names;
+  for (const ScenarioSpec& s : batch.scenarios()) names.push_back(s.name);
+  std::fputs(WorstScenarioTable(e, names).c_str(), stdout);
   std::fflush(stdout);
   if (chosen.given && o.sets.empty()) WarnIfObjectivesDiffer(chosen, e, o.from_report);
   if (!o.json.empty()) {

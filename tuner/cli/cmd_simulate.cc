@@ -43,7 +43,7 @@ std::string Summary(const Config& config, const std::string& scenario, const Pla
                    : UsesFeedForward(plant)
                        ? ", v_ref with feed-forward"
                        : ", v_ref with feed-forward (zero: the leader frame does not turn)");
-  if (!scenario.empty()) s += fmt::format("  {:<22} {}\n", "scenario", Printable(scenario));
+  s += fmt::format("  {:<22} {}\n", "scenario", scenario);
   s += fmt::format("  {:<22} {}\n", "gains", GainsListText(config.gains));
   line("termination", fmt::format("{} at t = {:.2f} s", TerminationName(status.termination),
                                   status.t_end));
@@ -107,6 +107,32 @@ int Run(const SimulateOptions& o) {
                                 &inputs);
   const ScenarioSpec scenario =
       o.scenario.empty() ? BaseScenario(config) : ChooseScenario(config, o.scenario);
+  // Which scenario of the batch this is, so that its metrics are not read as the batch's
+  // aggregates that evaluate and tune's table show.
+  const std::vector<ScenarioSpec> batch = ResolveScenarios(config);
+  long index = -1;
+  if (o.scenario.empty()) {
+    if (config.scenarios.include_base) index = 0;
+  } else {
+    // ChooseScenario() accepted it: an index in range, or a name in the batch.
+    if (o.scenario.find_first_not_of("0123456789") == std::string::npos) {
+      index = std::stol(o.scenario);
+    } else {
+      for (size_t i = 0; i < batch.size() && index < 0; ++i) {
+        if (batch[i].name == o.scenario) index = static_cast<long>(i);
+      }
+    }
+  }
+  const std::string scenario_text =
+      index >= 0 && batch.size() == 1
+          ? fmt::format("{}: the only scenario of the batch", Printable(scenario.name))
+      : index >= 0
+          ? fmt::format("{}: scenario {} of the batch's {} (evaluate and tune's table give "
+                        "aggregates over all {}; --scenario I simulates another)",
+                        Printable(scenario.name), index, batch.size(), batch.size())
+          : fmt::format("{}: the config's own scenario, not in its batch of {} "
+                        "(scenarios.include_base is false; --scenario I simulates one of them)",
+                        Printable(scenario.name), batch.size());
   if (!o.csv.empty()) CheckWritable(o.csv, inputs, "--csv");
   if (!o.json.empty()) {
     if (o.json == o.csv) throw OutputError("--json and --csv name the same file '" + o.csv + "'");
@@ -130,7 +156,7 @@ int Run(const SimulateOptions& o) {
   });
   const Metrics m = metrics.Finish(status);
 
-  std::fputs(Summary(config, o.scenario.empty() ? "" : scenario.name, plant, status, extremes, m).c_str(), stdout);
+  std::fputs(Summary(config, scenario_text, plant, status, extremes, m).c_str(), stdout);
   std::fflush(stdout);
   if (want_csv) {
     csv.Finish();

@@ -29,7 +29,7 @@ namespace ringtune {
 namespace {
 
 struct TuneCommandOptions : SearchRunOptions {
-  int digits = kFullPrecision;
+  int digits = kCompact;
   bool resume = false;
   bool force = false;
 };

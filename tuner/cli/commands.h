@@ -52,11 +52,14 @@ void AddRanksPerRunOption(CLI::App* cmd, int* ranks_per_run);
 /// Sets the world's group size for independent runs (0: automatic); no-op in ringtune.
 void ApplyRanksPerRun(int ranks_per_run);
 
-/// `--digits N`: significant digits in the printed tables (default: full precision).
+/// `--digits N`: significant digits in the printed tables. The default is the table's
+/// (*digits as given): kFullPrecision or kCompact (ringtune/report/report.h).
 inline void AddDigitsOption(CLI::App* cmd, int* digits) {
   cmd->add_option("--digits", *digits,
-                  "Significant digits of the table's numbers (default: gains at full "
-                  "precision, objectives with 6)")
+                  *digits < 0 ? "Significant digits of the table's numbers, on a one-line header "
+                                "(default: 6, units on a second header line, to fit 160 columns)"
+                              : "Significant digits of the table's numbers (default: gains at "
+                                "full precision, objectives with 6)")
       ->check(CLI::Range(1, 17));
 }
 

@@ -27,14 +27,46 @@ std::string ObjectiveHeader(const std::string& name) {
 
 }  // namespace
 
+namespace {
+
+/// A row's flags as the compact table writes them: "dominates-baseline" as "dom", and the
+/// baseline row's "baseline gains" as "baseline".
+std::string CompactFlags(const std::string& flags) {
+  if (flags == "baseline gains") return "baseline";
+  std::string out;
+  size_t at = 0;
+  while (at < flags.size()) {
+    size_t end = flags.find(' ', at);
+    if (end == std::string::npos) end = flags.size();
+    const std::string word = flags.substr(at, end - at);
+    at = end + 1;
+    if (word.empty()) continue;
+    out += (out.empty() ? "" : " ") + (word == "dominates-baseline" ? std::string("dom") : word);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string PointsTable(const std::vector<std::string>& names, const std::vector<PointRow>& rows,
                         int digits) {
+  const bool compact = digits == kCompact;
+  if (compact) digits = 6;
   std::vector<std::vector<std::string>> cells;
   std::vector<std::string> header = {"", "id"};
   for (int g = 0; g < kNumGains; ++g) header.push_back(GainName(g));
-  for (const std::string& n : names) header.push_back(ObjectiveHeader(n));
+  for (const std::string& n : names) header.push_back(compact ? n : ObjectiveHeader(n));
   header.push_back("settled");
   cells.push_back(header);
+  std::vector<std::string> units;  // the compact table's second header line
+  if (compact) {
+    units.assign(header.size(), "");
+    for (size_t i = 0; i < names.size(); ++i) {
+      const char* unit = MetricUnit(names[i]);
+      units[2 + kNumGains + i] = std::string("[") + (unit != nullptr ? unit : "-") + "]";
+    }
+    cells.push_back(units);
+  }
   for (const PointRow& r : rows) {
     std::vector<std::string> c = {r.label, r.id >= 0 ? std::to_string(r.id) : "-"};
     for (int g = 0; g < kNumGains; ++g) c.push_back(Num(GainAt(r.gains, g), digits));
@@ -52,7 +84,11 @@ std::string PointsTable(const std::vector<std::string>& names, const std::vector
     for (size_t i = 0; i < cells[k].size(); ++i) {
       line += (i == 0 ? "" : i == 2 ? "  " : " ") + fmt::format("{:>{}}", cells[k][i], width[i]);
     }
-    const std::string flags = k == 0 ? "flags" : rows[k - 1].flags;
+    const size_t heading = compact ? 2 : 1;  // header lines
+    const std::string flags = k == 0           ? "flags"
+                              : k < heading    ? ""
+                              : compact        ? CompactFlags(rows[k - heading].flags)
+                                               : rows[k - heading].flags;
     line += "  " + flags;
     while (!line.empty() && line.back() == ' ') line.pop_back();
     t += line + "\n";
@@ -94,6 +130,10 @@ std::string FrontTable(const TuneSummary& s, int digits) {
   if (s.front.size() > shown) {
     t += fmt::format("({} of {} front points shown; all are in the report)\n", shown,
                      s.front.size());
+  }
+  if (digits == kCompact) {
+    t += "(gains and objectives to 6 significant digits, every digit in the report; dom: "
+         "dominates the baseline on every objective)\n";
   }
   return t;
 }
@@ -183,6 +223,25 @@ std::string AggregateTable(const Evaluation& e, const AggregationSpec& agg) {
     const std::string& name = MetricNames()[i];
     t += fmt::format("  {:<22} {:<10} {:>14.6g}  {}\n", name, AggregationName(agg.For(i)),
                      e.aggregate[i], MetricUnit(name));
+  }
+  return t;
+}
+
+std::string WorstScenarioTable(const Evaluation& e, const std::vector<std::string>& names) {
+  if (e.per_scenario.empty()) return "";
+  std::string t = fmt::format("worst scenario per metric (of {}):\n  {:<22} {:>14}  {:<8} {}\n",
+                              e.per_scenario.size(), "metric", "worst value", "unit", "scenario");
+  for (int i = 0; i < kNumMetrics; ++i) {
+    size_t worst = 0;
+    for (size_t k = 1; k < e.per_scenario.size(); ++k) {
+      if (MetricAt(e.per_scenario[k], i) > MetricAt(e.per_scenario[worst], i)) worst = k;
+    }
+    const std::string& name = MetricNames()[i];
+    const std::string scenario = worst < names.size() ? Printable(Clip(names[worst], 60)) : "";
+    std::string note;
+    if (name == "settling_time" && !e.per_scenario[worst].settled) note = " (not settled: penalised value)";
+    t += fmt::format("  {:<22} {:>14.6g}  {:<8} {} {}{}\n", name, MetricAt(e.per_scenario[worst], i),
+                     MetricUnit(name), worst, scenario, note);
   }
   return t;
 }

@@ -67,6 +67,11 @@ std::string SanityJunitXml(const SanitySummary& summary, const std::string& suit
 /// shortest text that reads back to the same double (so a copied row reproduces its
 /// objectives exactly) and objectives with 6 significant digits; N > 0 prints both with N.
 constexpr int kFullPrecision = 0;
+/// The default table of tune and sanity, made to fit 160 columns: gains and objectives with
+/// 6 significant digits, each objective's unit on a second header line under its name, and
+/// the flags "dominates-baseline" and "baseline gains" written "dom" and "baseline". Every digit is in the report (and `--digits`
+/// prints the one-line header at any precision).
+constexpr int kCompact = -1;
 
 /// One row of a points table.
 struct PointRow {
@@ -90,5 +95,9 @@ std::string FrontTable(const TuneSummary& summary, int digits = kFullPrecision);
 std::string CompareTable(const CompareSummary& summary);
 /// The aggregated metrics of one evaluation, with the aggregation and the unit of each.
 std::string AggregateTable(const Evaluation& evaluation, const AggregationSpec& aggregation);
+/// Each metric's worst scenario: the one with the largest value (every metric is minimised;
+/// the first in batch order on a tie), its index and name, and that value. `names` are the
+/// batch's scenario names, in order (evaluation.per_scenario's order).
+std::string WorstScenarioTable(const Evaluation& evaluation, const std::vector<std::string>& names);
 
 }  // namespace ringtune
