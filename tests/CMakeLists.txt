@@ -112,6 +112,13 @@ set_tests_properties(Example.QuickstartRuns PROPERTIES TIMEOUT 300 LABELS e2e
 
 # The README and the manual: relative links resolve (files and headings), the README stays at
 # most 300 lines, no page names a tracker letter.
+# The pareto figures' layout, through the plotting functions (tests/plot_figures_test.py).
+add_test(NAME CliPlot.ParetoFiguresLogAxesColourBarAndOffScaleOutliers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures_test.py
+                 $<TARGET_FILE:ringtune> ${PROJECT_SOURCE_DIR})
+set_tests_properties(CliPlot.ParetoFiguresLogAxesColourBarAndOffScaleOutliers PROPERTIES
+                     TIMEOUT 300 LABELS e2e)
+
 add_test(NAME Docs.LinksResolve
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(Docs.LinksResolve PROPERTIES LABELS docs)

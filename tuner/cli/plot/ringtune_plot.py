@@ -18,10 +18,16 @@ KIND is what ringtune detected:
   simulate  a `ringtune simulate --json` file (no time series)
             -> simulate_metrics.png 800x600  the metrics and the range of u against +-ubar
   pareto    a `ringtune tune` report (schema ringtune.pareto/1)
-            -> pareto_pairs.png 1200x800  pairwise scatter of the objectives, baseline and knee
+            -> pareto_pairs.png 1200x800  pairwise scatter of the objectives, baseline and knee;
+                                           the axes fit the points that settle in every
+                                           scenario, the penalised others drawn as
+                                           triangles at the border
                pareto_parallel.png 1200x600  parallel coordinates over the gains and the
-                                           objectives, each point labelled with its id,
-                                           the baseline and the knee drawn over them
+                                           objectives (log axes for gains searched on a
+                                           log scale), lines coloured by the first
+                                           objective (a colour bar), up to 20 ids spread
+                                           at the right end, the baseline and the knee
+                                           drawn over them
                hv_history.png 900x500  (when REPORT.journal is next to the report) the
                                            hypervolume of the feasible front against
                                            evaluations, each run's stretch shaded
@@ -72,6 +78,8 @@ try:
     import matplotlib
 
     matplotlib.use("Agg")
+    import matplotlib.cm
+    import matplotlib.colors
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     import jsonschema  # noqa: F401  (ringtune_reports validates with it)
@@ -544,33 +552,106 @@ def set_scale(ax, axis, values):
         setter("symlog", linthresh=float(np.min(pos)))
 
 
-def pairs_figure(names, series, title, out_dir, file_name):
-    """series: list of (values Nx#obj, scatter kwargs with label)."""
+def padded_limits(values, log):
+    """[lo, hi] of finite `values` widened by 5 % of their span (of their log span on a log
+    axis), or None when there are none."""
+    v = values[np.isfinite(values)]
+    if log:
+        v = v[v > 0]
+    if v.size == 0:
+        return None
+    lo, hi = float(np.min(v)), float(np.max(v))
+    if log:
+        a, b = math.log10(lo), math.log10(hi)
+        pad = 0.05 * (b - a) if b > a else 0.1
+        return 10 ** (a - pad), 10 ** (b + pad)
+    pad = 0.05 * (hi - lo) if hi > lo else max(abs(lo) * 0.1, 0.5)
+    return lo - pad, hi + pad
+
+
+def pairs_figure(names, series, title, out_dir, file_name, useful=None):
+    """series: list of (values Nx#obj, scatter kwargs with label). With `useful` (one boolean
+    array per series: the points whose values carry no penalty), each axis's scale and limits
+    come from the useful points alone, and the other points outside those limits are drawn at
+    the border as triangles pointing the way they lie off-scale. Returns what was drawn: per
+    pair, the axis scales and limits and how many points are off-scale; and the count of
+    points off-scale in any pair."""
     pairs, rows, cols = pair_layout(len(names))
     fig = new_figure(1200, 800)
     axes = np.array(fig.subplots(rows, cols, squeeze=False)).ravel()
     fig.subplots_adjust(left=0.07, right=0.98, top=0.92, bottom=0.14, wspace=0.3, hspace=0.3)
+    if useful is None:
+        useful = [np.ones(len(v), dtype=bool) for v, _ in series]
+    clipping = not all(bool(np.all(u)) for u in useful)
+    off_any = [np.zeros(len(v), dtype=bool) for v, _ in series]
+    layout = {"pairs": [], "off_scale": 0}
     for ax, (i, j) in zip(axes, pairs):
-        for values, kw in series:
+        def chosen(k):
+            return np.concatenate([v[u, k] for (v, _), u in zip(series, useful) if v.size]
+                                  or [np.zeros(0)])
+        set_scale(ax, "x", chosen(i))
+        xlim = padded_limits(chosen(i), ax.get_xscale() == "log") if clipping else None
+        ylim = None
+        if j is not None:
+            set_scale(ax, "y", chosen(j))
+            ylim = padded_limits(chosen(j), ax.get_yscale() == "log") if clipping else None
+        off_here = 0
+        for k, ((values, kw), u) in enumerate(zip(series, useful)):
             if values.size == 0:
                 continue
-            y = values[:, j] if j is not None else np.zeros(len(values))
-            ax.scatter(values[:, i], y, **kw)
+            x = values[:, i].copy()
+            y = values[:, j].copy() if j is not None else np.zeros(len(values))
+            off = np.zeros(len(values), dtype=bool)
+            marker = np.full(len(values), "", dtype=object)
+            for lim, coord, low_m, high_m in ((xlim, x, "<", ">"), (ylim, y, "v", "^")):
+                if lim is None:
+                    continue
+                below, above = coord < lim[0], coord > lim[1]
+                marker[below & ~off] = low_m
+                marker[above & ~off] = high_m
+                off |= below | above
+                np.clip(coord, lim[0], lim[1], out=coord)
+            ax.scatter(x[~off], y[~off], **kw)
+            for m in ("<", ">", "v", "^"):
+                pick = off & (marker == m)
+                if not np.any(pick):
+                    continue
+                edge = dict(kw)
+                edge.pop("label", None)
+                edge.update(marker=m, s=max(40, kw.get("s", 30)), clip_on=False, zorder=7)
+                ax.scatter(x[pick], y[pick], **edge)
+            off_here += int(np.sum(off))
+            off_any[k] |= off
+        if xlim is not None:
+            ax.set_xlim(*xlim)
+        if ylim is not None:
+            ax.set_ylim(*ylim)
         ax.set_xlabel(unit_label(names[i]))
-        set_scale(ax, "x", np.concatenate([v[:, i] for v, _ in series if v.size]))
         if j is not None:
             ax.set_ylabel(unit_label(names[j]))
-            set_scale(ax, "y", np.concatenate([v[:, j] for v, _ in series if v.size]))
         else:
             ax.set_yticks([])
         ax.grid(True, alpha=0.3)
+        layout["pairs"].append({"x": names[i], "y": names[j] if j is not None else None,
+                                "xscale": ax.get_xscale(), "yscale": ax.get_yscale(),
+                                "xlim": ax.get_xlim(), "ylim": ax.get_ylim(),
+                                "off_scale": off_here})
     for ax in axes[len(pairs):]:
         ax.axis("off")
+    layout["off_scale"] = int(sum(int(np.sum(o)) for o in off_any))
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=9,
+    if layout["off_scale"]:
+        handles.append(Line2D([], [], ls="none", marker=">", color="gray", markersize=7))
+        labels.append("%d penalised point%s off-scale, at the border"
+                      % (layout["off_scale"], "" if layout["off_scale"] == 1 else "s"))
+        title += ("\naxes fit the points that settle in every scenario; %d penalised point%s "
+                  "off-scale, drawn as triangles at the border" % (
+                      layout["off_scale"], "" if layout["off_scale"] == 1 else "s"))
+    fig.legend(handles, labels, loc="lower center", ncol=min(5, len(labels)), fontsize=9,
                bbox_to_anchor=(0.5, 0.005))
     fig.suptitle(title, fontsize=11)
     save(fig, out_dir, file_name)
+    return layout
 
 
 def report_objectives(report, fallback_entries):
@@ -591,7 +672,20 @@ def config_name(report, path):
     return os.path.splitext(os.path.basename(path))[0]
 
 
+def unpenalised(entries, report):
+    """Whether each entry's objectives carry no penalty: it settles in every scenario (a
+    scenario that does not settle adds a penalised settling time, and a diverged one
+    penalises every metric). When fewer than 2 front points do, every point counts."""
+    n = report.get("scenarios")
+    front = [e for e in (report.get("pareto") or []) if isinstance(e, dict)]
+    if not isinstance(n, int) or sum(1 for e in front if e.get("settled") == n) < 2:
+        return np.ones(len(entries), dtype=bool)
+    return np.array([isinstance(e, dict) and e.get("settled") == n for e in entries], dtype=bool)
+
+
 def plot_pareto(path, out_dir):
+    """Draws the report's figures; returns what pareto_pairs.png and pareto_parallel.png show
+    (their axes' scales and limits, the points off-scale, the colour scale)."""
     report = load_report(path, "ringtune.pareto/1")
     front = report.get("pareto") or []
     names = report_objectives(report, front)
@@ -600,35 +694,45 @@ def plot_pareto(path, out_dir):
     dom = [e for e in feasible if isinstance(e, dict) and e.get("dominates_baseline") is True]
     rest = [e for e in feasible if not (isinstance(e, dict) and e.get("dominates_baseline"))]
     series = []
+    useful = []
     size = 16 if len(front) > 50 else 30
     if rest:
         series.append((points(rest, names), dict(s=size, color="tab:blue", alpha=0.6, zorder=2,
                                                  label="front (%d)" % len(rest))))
+        useful.append(unpenalised(rest, report))
     if dom:
         series.append((points(dom, names), dict(s=size, color="tab:green", alpha=0.8, zorder=2,
                                                  label="front, dominates the baseline (%d)"
                                                  % len(dom))))
+        useful.append(unpenalised(dom, report))
     if infeasible:
         series.append((points(infeasible, names),
                        dict(s=size, facecolors="none", edgecolors="tab:gray", zorder=2,
                             label="front, infeasible (%d)" % len(infeasible))))
+        useful.append(unpenalised(infeasible, report))
+    # The baseline and the knee are the references: always inside the axes.
     base = report.get("baseline")
     if isinstance(base, dict):
         series.append((points([base], names), dict(s=90, marker="X", color="black",
                                                     zorder=5, label="baseline")))
+        useful.append(np.ones(1, dtype=bool))
     knee = report.get("knee")
     if isinstance(knee, dict):
         series.append((points([knee], names), dict(s=260, marker="*", facecolors="none",
                                                     edgecolors="tab:red", linewidths=1.8,
                                                     zorder=6, label="knee")))
+        useful.append(np.ones(1, dtype=bool))
     if not any(v.size for v, _ in series):
         raise PlotError("%s: the report has no points to plot" % path)
-    pairs_figure(names, series, "Pareto front of %s: %d points, pairwise"
-                 % (config_name(report, path), len(front)), out_dir, "pareto_pairs.png")
-    fig_parallel(report, names, path, out_dir)
+    layout = {}
+    layout["pairs"] = pairs_figure(names, series, "Pareto front of %s: %d points, pairwise"
+                                   % (config_name(report, path), len(front)), out_dir,
+                                   "pareto_pairs.png", useful=useful)
+    layout["parallel"] = fig_parallel(report, names, path, out_dir)
     journal = path + ".journal"
     if os.path.isfile(journal):
         fig_hv_history(report, names, path, journal, out_dir)
+    return layout
 
 
 METRIC_ORDER = ["settling_time", "overshoot", "overshoot_axial", "overshoot_radial",
@@ -871,13 +975,51 @@ def gain_vector(entry, gains):
     return out
 
 
+def log_searched(report, gain):
+    """Whether the report's search space has `gain` on a log scale (tuner.bounds.G.log)."""
+    cfg = report.get("config") if isinstance(report.get("config"), dict) else {}
+    tuner = cfg.get("tuner") if isinstance(cfg.get("tuner"), dict) else {}
+    bounds = tuner.get("bounds") if isinstance(tuner.get("bounds"), dict) else {}
+    b = bounds.get(gain)
+    return isinstance(b, dict) and b.get("log") is True
+
+
+def spread_labels(ys, gap, lo, hi):
+    """Label heights near `ys` (sorted order kept) at least `gap` apart, within [lo, hi] when
+    they fit: each is pushed up past the one below, then the column is shifted down if it
+    overflows the top."""
+    order = sorted(range(len(ys)), key=lambda k: ys[k])
+    out = [0.0] * len(ys)
+    prev = None
+    for k in order:
+        y = ys[k] if prev is None else max(ys[k], prev + gap)
+        out[k] = y
+        prev = y
+    if order:
+        over = out[order[-1]] - hi
+        if over > 0:
+            for k in order:
+                out[k] -= over
+            # then push up again from the bottom where the shift went below lo
+            prev = None
+            for k in order:
+                y = max(out[k], lo) if prev is None else max(out[k], prev + gap)
+                out[k] = y
+                prev = y
+    return out
+
+
 def fig_parallel(report, names, path, out_dir):
     """Parallel coordinates: one vertical axis per gain and objective, each scaled to the
-    range of the front and the baseline; every front point is a polyline labelled with its
-    evaluation id at the right end."""
+    range of the front and the baseline (logarithmically for a gain searched on a log scale,
+    and for an objective of positive values over more than 3 decades); every front point is
+    a polyline coloured by its first objective (the colour bar), and up to 20 of them are
+    labelled with their evaluation ids at the right end, spread so that no two overlap.
+    Returns what was drawn: the axes on a log scale, the colour bar's label and the labels'
+    heights."""
     front = [e for e in (report.get("pareto") or []) if isinstance(e, dict)]
     if not front:
-        return
+        return None
     gains = [g for g in GAIN_NAMES
              if any(isinstance((e.get("gains") or {}).get(g), (int, float)) for e in front)]
     base = report.get("baseline") if isinstance(report.get("baseline"), dict) else None
@@ -893,22 +1035,63 @@ def fig_parallel(report, names, path, out_dir):
     everything = np.vstack([rows] + ([np.array(extra, dtype=float)] if extra else []))
     lo = np.nanmin(everything, axis=0)
     hi = np.nanmax(everything, axis=0)
-    span = np.where(hi > lo, hi - lo, 1.0)
+    axis_names = gains + list(names)
+    log = []
+    for k, name in enumerate(axis_names):
+        positive = bool(np.isfinite(lo[k]) and lo[k] > 0)
+        if k < len(gains):
+            log.append(positive and log_searched(report, name) and hi[k] > lo[k])
+        else:
+            log.append(positive and hi[k] / lo[k] > 1e2)
+    log = np.array(log, dtype=bool)
+    tlo = np.where(log, np.log10(np.where(log, lo, 1.0)), lo)
+    thi = np.where(log, np.log10(np.where(log, hi, 1.0)), hi)
+    span = np.where(thi > tlo, thi - tlo, 1.0)
 
     def scaled(r):
-        return (np.asarray(r, dtype=float) - lo) / span
+        r = np.asarray(r, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(log, np.log10(np.where(log & (r > 0), r, np.nan)), r)
+        return (t - tlo) / span
 
-    labels = gains + [unit_label(n).replace(" [", "\n[") for n in names]
+    def wrapped(name):
+        """A long metric name broken at the underscore nearest its middle."""
+        if len(name) <= 14 or "_" not in name:
+            return name
+        cuts = [k for k, ch in enumerate(name) if ch == "_"]
+        k = min(cuts, key=lambda c: abs(c - len(name) / 2.0))
+        return name[:k + 1] + "\n" + name[k + 1:]
+
+    labels = [g + ("\n(log)" if log[k] else "") for k, g in enumerate(gains)]
+    labels += [wrapped(n) + "\n" + unit_label(n)[len(n) + 1:] + (" (log)" if log[len(gains) + k] else "")
+               if UNITS.get(n) else wrapped(n) + ("\n(log)" if log[len(gains) + k] else "")
+               for k, n in enumerate(names)]
     x = np.arange(len(labels))
     fig = new_figure(1200, 600, layout="constrained")
     ax = fig.subplots()
     cmap = plt.get_cmap("viridis")
-    for i, (entry, r) in enumerate(zip(front, rows)):
-        color = cmap(i / max(1, len(front) - 1))
+    # The colour: the first objective, on a log scale when it spans more than a decade.
+    c0 = len(gains)
+    cvalues = rows[:, c0]
+    if np.isfinite(lo[c0]) and lo[c0] > 0 and hi[c0] / lo[c0] > 10:
+        norm = matplotlib.colors.LogNorm(vmin=lo[c0], vmax=hi[c0] if hi[c0] > lo[c0] else lo[c0] * 10)
+    else:
+        norm = matplotlib.colors.Normalize(vmin=lo[c0], vmax=hi[c0] if hi[c0] > lo[c0] else lo[c0] + 1)
+    for entry, r, c in zip(front, rows, cvalues):
+        color = cmap(norm(c)) if np.isfinite(c) else "gray"
         ax.plot(x, scaled(r), color=color, lw=0.9, alpha=0.55, zorder=2)
-        if (len(front) <= 40 or i % max(1, len(front) // 20) == 0) and "id" in entry:
-            ax.annotate(str(entry["id"]), xy=(x[-1], scaled(r)[-1]), xytext=(4, 0),
-                        textcoords="offset points", fontsize=7, color=color, va="center")
+    # Up to 20 id labels, evenly through the front's order, spread apart at the right end.
+    step = 1 if len(front) <= 20 else int(math.ceil(len(front) / 20.0))
+    chosen = [i for i in range(0, len(front), step) if "id" in front[i]]
+    ends = [float(scaled(rows[i])[-1]) for i in chosen]
+    ends = [e if np.isfinite(e) else 0.0 for e in ends]
+    heights = spread_labels(ends, 0.045, -0.05, 1.05)
+    for i, y_end, y_label in zip(chosen, ends, heights):
+        c = cvalues[i]
+        color = cmap(norm(c)) if np.isfinite(c) else "gray"
+        ax.annotate(str(front[i]["id"]), xy=(x[-1], y_end), xytext=(x[-1] + 0.22, y_label),
+                    textcoords="data", fontsize=7, color=color, va="center",
+                    arrowprops=dict(arrowstyle="-", color=color, lw=0.5, alpha=0.7))
     if base is not None:
         ax.plot(x, scaled(row(base)), color="black", lw=2.4, ls="--", zorder=5, label="baseline")
     if knee is not None:
@@ -924,17 +1107,25 @@ def fig_parallel(report, names, path, out_dir):
     ax.set_xticklabels(labels, fontsize=9)
     ax.tick_params(axis="x", pad=16)
     ax.set_yticks([])
-    ax.set_xlim(-0.3, len(labels) - 0.5)
+    ax.set_xlim(-0.3, len(labels) - 0.4)
     ax.set_ylim(-0.08, 1.08)
-    ax.axvspan(len(gains) - 0.5, len(labels) - 0.5, color="tab:blue", alpha=0.05)
-    ax.legend(fontsize=9, loc="upper left", bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
+    ax.axvspan(len(gains) - 0.5, len(labels) - 0.4, color="tab:blue", alpha=0.05)
+    ax.legend(fontsize=9, loc="upper left", bbox_to_anchor=(0.0, -0.16), ncol=2, frameon=False)
+    mappable = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
+    mappable.set_array([])
+    colour_label = "line colour: " + unit_label(names[0])
+    bar = fig.colorbar(mappable, ax=ax, pad=0.01, fraction=0.03)
+    bar.set_label(colour_label, fontsize=9)
     ax.set_title("Gains (left) and objectives (right) of the %d front points of %s\n"
-                 "each axis runs from its minimum (bottom) to its maximum (top); labels are "
-                 "evaluation ids%s"
+                 "each axis runs from its minimum (bottom) to its maximum (top), (log): on a log "
+                 "scale; labels are evaluation ids%s"
                  % (len(front), config_name(report, path),
-                    "" if len(front) <= 40 else " (every %d-th point)" % max(1, len(front) // 20)),
+                    "" if step == 1 else " (every %d-th point)" % step),
                  fontsize=10)
     save(fig, out_dir, "pareto_parallel.png")
+    return {"axes": axis_names, "log_axes": [n for n, l in zip(axis_names, log) if l],
+            "colorbar": colour_label, "labels": [str(front[i]["id"]) for i in chosen],
+            "label_heights": heights}
 
 
 def plot_evaluate(path, out_dir):
