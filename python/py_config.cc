@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -14,6 +15,7 @@
 
 #include "python/convert.h"
 #include "tuner/config/config_io.h"
+#include "ringtune/tune/pareto.h"
 
 namespace ringtune {
 namespace python {
@@ -320,8 +322,44 @@ py::dict PyConfig::Evaluate(py::handle gains_arg, py::handle threads_arg) const 
 
 namespace {
 
+/// The timing and hypervolume part of the progress dict, as the CLI's progress line has them:
+/// the rate of fresh (not replayed) evaluations since the start, the ETA at that rate, and
+/// the front's hypervolume, recomputed at most every 0.25 s and at the last evaluation (it
+/// costs more than an evaluation on a large front).
+class ProgressClock {
+ public:
+  ProgressClock() : start_(std::chrono::steady_clock::now()), last_hv_(start_) {}
+  void Fill(const TuningProblem& p, py::dict* info) {
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const long fresh = p.evaluations() - p.replayed();
+    const double rate = fresh > 0 && elapsed > 0 ? static_cast<double>(fresh) / elapsed : 0.0;
+    if (!have_hv_ || p.evaluations() >= p.budget() ||
+        std::chrono::duration<double>(now - last_hv_).count() >= 0.25) {
+      hv_ = p.Hypervolume();
+      have_hv_ = true;
+      last_hv_ = now;
+    }
+    long dominating = 0;
+    for (const ArchiveEntry& e : p.archive().entries()) {
+      if (e.feasible && Dominates(e.f, p.baseline().objectives)) ++dominating;
+    }
+    (*info)["hypervolume"] = py::float_(hv_);
+    (*info)["dominate_baseline"] = py::int_(dominating);
+    (*info)["elapsed_s"] = py::float_(elapsed);
+    (*info)["evals_per_s"] = py::float_(rate);
+    (*info)["eta_s"] = rate > 0 ? py::object(py::float_(static_cast<double>(p.remaining()) / rate))
+                                : py::object(py::none());
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_, last_hv_;
+  double hv_ = 0.0;
+  bool have_hv_ = false;
+};
+
 /// What the progress callable receives after every evaluation.
-py::dict ProgressInfo(const TuningProblem& p, const ScoredEvaluation& r) {
+py::dict ProgressInfo(const TuningProblem& p, const ScoredEvaluation& r, ProgressClock* clock) {
   py::dict info;
   info["evaluations"] = py::int_(p.evaluations());
   info["budget"] = py::int_(p.budget());
@@ -336,6 +374,7 @@ py::dict ProgressInfo(const TuningProblem& p, const ScoredEvaluation& r) {
   }
   info["objectives"] = objectives;
   info["feasible"] = py::bool_(r.feasible);
+  clock->Fill(p, &info);
   return info;
 }
 
@@ -358,12 +397,13 @@ py::object PyConfig::Tune(py::handle budget, py::handle seed, py::handle threads
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> error;
   const py::object callback = py::reinterpret_borrow<py::object>(progress);
+  ProgressClock clock;
   auto poll = [&](const TuningProblem* p, const ScoredEvaluation* r) {
     py::gil_scoped_acquire gil;
     if (error) return;
     try {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      if (p != nullptr && !callback.is_none()) callback(ProgressInfo(*p, *r));
+      if (p != nullptr && !callback.is_none()) callback(ProgressInfo(*p, *r, &clock));
     } catch (py::error_already_set& e) {
       error.emplace(std::move(e));
       stop.store(true);

@@ -186,7 +186,11 @@ threads : int or None, optional
     Threads to use (default: the number of cores); the report is the same at every count.
 progress : callable or None, optional
     Called after every evaluation with a dict: evaluations, budget, replayed, front (its
-    size), id, gains, objectives, feasible.
+    size), id, gains, objectives, feasible, and as the CLI's progress line has them:
+    hypervolume (of the front in the normalised space, recomputed at most every 0.25 s and
+    at the last evaluation), dominate_baseline (front points that dominate the baseline),
+    elapsed_s, evals_per_s (fresh evaluations per second) and eta_s (the remaining budget at
+    that rate; None before a fresh evaluation).
 
 Returns
 -------

@@ -46,6 +46,28 @@ def test_progress_sees_every_evaluation():
     assert set(seen[0]["gains"]) == set(ringtune.GAIN_NAMES)
 
 
+def test_progress_gives_the_hypervolume_and_an_eta_as_the_cli_does():
+    seen = []
+    cfg = ringtune.load_config("builtin:ci_sanity")
+    report = cfg.tune(budget=30, threads=2, progress=seen.append)
+    # The last call's hypervolume is the report's, bit for bit.
+    assert seen[-1]["hypervolume"] == report["hypervolume"]["value"]
+    assert all(0.0 <= s["hypervolume"] <= 1.1 ** len(report["objectives"]) for s in seen)
+    assert seen[-1]["eta_s"] == 0.0  # nothing left
+    for s in seen:
+        assert s["elapsed_s"] >= 0.0
+        assert s["evals_per_s"] >= 0.0
+        assert s["eta_s"] is None or s["eta_s"] >= 0.0
+        assert 0 <= s["dominate_baseline"] <= s["front"]
+    # The ETA is the remaining budget at the rate so far.
+    for s in seen:
+        if s["eta_s"] is not None and s["evals_per_s"] > 0:
+            remaining = s["budget"] - s["evaluations"]
+            assert abs(s["eta_s"] - remaining / s["evals_per_s"]) <= 1e-9 * max(1.0, s["eta_s"])
+    dominating = sum(1 for p in report["pareto"] if p["dominates_baseline"])
+    assert seen[-1]["dominate_baseline"] == dominating
+
+
 def test_keyboard_interrupt_from_progress_returns_the_partial_report():
     cfg = ringtune.load_config("builtin:ci_sanity")
     count = []
