@@ -86,6 +86,7 @@ struct PointRow {
 
 /// A table of points: label, id, the six gains, each objective with its unit in the header
 /// ("settling_time [s]"), settled ("14/16") and flags. Columns are as wide as their content.
+/// With digits = kCompact the units are on a second header line and the flags are shortened.
 std::string PointsTable(const std::vector<std::string>& objectives,
                         const std::vector<PointRow>& rows, int digits = kFullPrecision);
 

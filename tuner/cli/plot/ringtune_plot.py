@@ -647,7 +647,8 @@ def pairs_figure(names, series, title, out_dir, file_name, useful=None):
         title += ("\naxes fit the points that settle in every scenario; %d penalised point%s "
                   "off-scale, drawn as triangles at the border" % (
                       layout["off_scale"], "" if layout["off_scale"] == 1 else "s"))
-    fig.legend(handles, labels, loc="lower center", ncol=min(5, len(labels)), fontsize=9,
+    fig.legend(handles, labels, loc="lower center",
+               ncol=min(5 if layout["off_scale"] else 4, len(labels)), fontsize=9,
                bbox_to_anchor=(0.5, 0.005))
     fig.suptitle(title, fontsize=11)
     save(fig, out_dir, file_name)
