@@ -3,9 +3,15 @@
 usage: /usr/bin/python3 bench/html_render.py PAGE.html [--runs N]
 
 Loads PAGE from file:// with the network off, N times in one browser, and prints for each
-load: the page script's own time from its start to data-ringtune-points being set
-(data-ringtune-render-ms), the time from navigation start to that point (which includes
-parsing the inline plotly.js), and the number of points drawn.
+load the number of points drawn and the times from navigation start (which include parsing
+the inline plotly.js) to the page's performance marks
+  - ringtune-points (data-ringtune-points set): the scatter matrix, the counter and the cards
+    are ready;
+  - ringtune-parcoords (data-ringtune-parcoords set): the parallel coordinates (WebGL) are
+    drawn too;
+and the page script's own times from its start to each (data-ringtune-render-ms,
+data-ringtune-parcoords-ms). The first load in a fresh browser also compiles plotly.js; the
+later loads reuse the browser's compiled code.
 """
 import argparse
 import os
@@ -32,17 +38,21 @@ def main():
             d.get("file://" + os.path.abspath(a.page))
             deadline = time.time() + 300
             while time.time() < deadline:
-                points, error, ms, nav = d.execute_script(
+                points, error, pc = d.execute_script(
                     "var r = document.documentElement; return [r.getAttribute('data-ringtune-points'),"
-                    " r.getAttribute('data-ringtune-error'), r.getAttribute('data-ringtune-render-ms'),"
-                    " performance.now()];")
-                if points is not None or error is not None:
+                    " r.getAttribute('data-ringtune-error'), r.getAttribute('data-ringtune-parcoords')];")
+                if pc is not None or error is not None:
                     break
                 time.sleep(0.05)
             if error is not None:
                 raise SystemExit("script error: " + error)
-            print("run %d: %s points, script start to drawn %s ms, navigation start to drawn <= %.0f ms"
-                  % (run + 1, points, ms, nav))
+            marks, ms, pc_ms = d.execute_script(
+                "var r = document.documentElement, m = {};"
+                "performance.getEntriesByType('mark').forEach(function (e) { m[e.name] = e.startTime; });"
+                "return [m, r.getAttribute('data-ringtune-render-ms'), r.getAttribute('data-ringtune-parcoords-ms')];")
+            print("run %d: %s points; navigation start to points drawn %.0f ms, to parallel coordinates "
+                  "drawn %.0f ms; script start to each %s ms, %s ms"
+                  % (run + 1, points, marks["ringtune-points"], marks["ringtune-parcoords"], ms, pc_ms))
     finally:
         d.quit()
 

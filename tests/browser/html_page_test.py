@@ -3,7 +3,8 @@
 For a tune report and a compare report, written here by the binary under test, the test writes
 the page, loads it from file:// with the network off, and checks:
   - it fetched nothing (every script and the data are inline) and raised no script error;
-  - data-ringtune-points on the root element equals the number of front points in the report;
+  - data-ringtune-points on the root element equals the number of front points in the report,
+    and so does data-ringtune-parcoords (set when the parallel coordinates have drawn);
   - a brush on one objective's axis of the parallel coordinates leaves the counter, and the
     scatter matrix's selection, at the number of points this test counts in the report;
   - "clear the brushes" brings the counter back to every point, and "hide penalised points"
@@ -99,14 +100,16 @@ def load(d, page):
     d.get("file://" + os.path.abspath(page))
     deadline = time.time() + 240
     while time.time() < deadline:
-        points, error = d.execute_script(
+        points, parcoords, error = d.execute_script(
             "var r = document.documentElement; return [r.getAttribute('data-ringtune-points'), "
-            "r.getAttribute('data-ringtune-error')];")
-        if points is not None or error is not None:
+            "r.getAttribute('data-ringtune-parcoords'), r.getAttribute('data-ringtune-error')];")
+        if parcoords is not None or error is not None:
             break
         time.sleep(0.25)
     check(error is None, "%s: script error: %s" % (page, error))
     check(points is not None, "%s: data-ringtune-points was not set in 240 s" % page)
+    check(parcoords == points, "%s: the parallel coordinates drew %s points, the scatter matrix %s"
+          % (page, parcoords, points))
     resources = d.execute_script(
         "return performance.getEntriesByType('resource').map(function (e) { return e.name; });")
     check(resources == [], "%s: the page fetched %s" % (page, resources))
@@ -125,7 +128,8 @@ def settle(d):
 
 
 def splom_selected(d, traces):
-    """Points selected (not greyed) in the first `traces` traces of the scatter matrix."""
+    """Points selected (not greyed) in the first `traces` traces of the scatter matrix: the
+    families' in its first panel."""
     return d.execute_script(
         "var g = document.getElementById('splom'); var n = 0;"
         "for (var t = 0; t < arguments[0]; ++t) { var s = g.data[t].selectedpoints;"
@@ -160,13 +164,18 @@ def brush(d, report_points, objectives, families):
 
 
 def click_knee(d, knee_trace):
-    """A real mouse click on the knee's star in the scatter matrix's first subplot."""
-    x, y = d.execute_script(
+    """A real mouse click on the knee's star in the scatter matrix's first panel (objective 1
+    against objective 0: axes x and y2), whose traces are the families', the knee's, then the
+    baselines'."""
+    position = d.execute_script(
         "var g = document.getElementById('splom'), L = g._fullLayout, t = g.data[arguments[0]];"
         "var xa = L.xaxis, ya = L.yaxis2, r = g.getBoundingClientRect();"
-        "return [xa._offset + xa.d2p(t.dimensions[0].values[0]) - r.width / 2,"
-        "        ya._offset + ya.d2p(t.dimensions[1].values[0]) - r.height / 2];",
+        "if (t.name !== 'knee' || t.xaxis !== 'x' || t.yaxis !== 'y2') return null;"
+        "return [xa._offset + xa.d2p(t.x[0]) - r.width / 2,"
+        "        ya._offset + ya.d2p(t.y[0]) - r.height / 2];",
         knee_trace)
+    check(position is not None, "trace %d of the scatter matrix is not the knee's in its first panel" % knee_trace)
+    x, y = position
     splom = d.find_element(By.ID, "splom")
     d.execute_script("arguments[0].scrollIntoView({block: 'center'});", splom)
     settle(d)

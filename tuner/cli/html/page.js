@@ -1,7 +1,9 @@
 // The page of `ringtune html`: reads the report's points from #ringtune-data, draws parallel
 // coordinates (gains and objectives) and a scatter matrix (objectives) with plotly.js, links
-// their brushes, and shows a card for a clicked point. When it has drawn, the root element
-// gets data-ringtune-points="N" (N front points drawn); on any script error it gets
+// their brushes, and shows a card for a clicked point. When the scatter matrix has drawn, the
+// root element gets data-ringtune-points="N" (N front points drawn); when the parallel
+// coordinates have drawn after it, data-ringtune-parcoords="N". Each also makes a performance
+// mark (ringtune-points, ringtune-parcoords). On any script error the root element gets
 // data-ringtune-error="message" instead.
 (function () {
   'use strict';
@@ -168,71 +170,104 @@
     };
   }
 
-  // Splom: one trace per family, then the knees and the baselines.
-  function splomDimensions(list) {
-    return objectives.map(function (o, k) {
-      return { label: o.name + (o.unit ? ' (' + o.unit + ')' : ''),
-               values: list.map(function (p) { return p.objectives[k]; }) };
-    });
+  // The scatter matrix: SVG scatter traces on a grid of subplots, one panel per pair of
+  // objectives (x: objective j on axis x<j+1>, y: objective i > j on axis y<i+1>), the lower
+  // triangle. Each panel has one trace per family, then the knees, then the baselines; the
+  // first panel's traces come first. splomTraces[t] lists the points of trace t.
+  var splomTraces, PANEL_PAIRS;
+  function panelPairs() {
+    var pairs = [];
+    for (var i = 1; i < objectives.length; ++i) for (var j = 0; j < i; ++j) pairs.push([j, i]);
+    if (objectives.length === 1) pairs.push([0, 0]);
+    return pairs;
   }
-  var splomTraces;
+  function axisName(k) { return k === 0 ? '' : String(k + 1); }
+  function splomTrace(list, pair, first, base) {
+    var t = {
+      type: 'scatter', mode: 'markers', cliponaxis: false,
+      xaxis: 'x' + axisName(pair[0]), yaxis: 'y' + axisName(pair[1]),
+      x: list.map(function (p) { return p.objectives[pair[0]]; }),
+      y: list.map(function (p) { return p.objectives[pair[1]]; }),
+      showlegend: first, unselected: { marker: { color: FILTERED, opacity: 1 } }
+    };
+    for (var k in base) t[k] = base[k];
+    t.legendgroup = base.name;
+    return t;
+  }
   function splomData() {
-    var data = [];
-    splomTraces = [];
+    var groups = [];
     families.forEach(function (fam, f) {
       var list = P.filter(function (p) { return p.family === f && visible(p); });
-      splomTraces.push(list);
-      data.push({
-        type: 'splom', name: families.length === 1 ? 'front points' : fam.name,
-        dimensions: splomDimensions(list),
+      groups.push({ list: list, base: {
+        name: families.length === 1 ? 'front points' : fam.name,
         customdata: list.map(function (p) { return p.i; }),
         text: list.map(function (p) { return 'id ' + p.id + (p.penalised ? ' (penalised)' : ''); }),
-        hovertemplate: '%{text}<extra>' + (families.length === 1 ? '' : fam.name) + '</extra>',
+        hovertemplate: '%{text}<br>%{xaxis.title.text}: %{x}<br>%{yaxis.title.text}: %{y}<extra>' +
+          (families.length === 1 ? '' : fam.name) + '</extra>',
         marker: {
           size: 6, line: { width: 0 },
           color: list.map(function (p) { return p.penalised && families.length === 1 ? PENALISED : familyColour(f); }),
           symbol: list.map(function (p) { return p.penalised ? 'x' : 'circle'; })
-        },
-        diagonal: { visible: false }, showupperhalf: false
-      });
+        } } });
     });
     var knees = P.filter(function (p) { return p.knee && visible(p); });
-    splomTraces.push(knees);
-    data.push({
-      type: 'splom', name: 'knee', dimensions: splomDimensions(knees),
-      customdata: knees.map(function (p) { return p.i; }),
+    groups.push({ list: knees, base: {
+      name: 'knee', customdata: knees.map(function (p) { return p.i; }),
       text: knees.map(function (p) { return 'knee, id ' + p.id + (families.length > 1 ? ' (' + familyName(p.family) + ')' : ''); }),
       hovertemplate: '%{text}<extra></extra>',
-      marker: { size: 14, symbol: 'star', color: KNEE, line: { width: 1, color: '#fff' } },
-      diagonal: { visible: false }, showupperhalf: false
-    });
+      marker: { size: 14, symbol: 'star', color: KNEE, line: { width: 1, color: '#fff' } } } });
     var bases = families.map(function (fam) { return fam.baseline; });
-    splomTraces.push(bases);
-    data.push({
-      type: 'splom', name: 'baseline', dimensions: splomDimensions(bases),
-      customdata: bases.map(function (b) { return 'baseline:' + b.family; }),
+    groups.push({ list: bases, base: {
+      name: 'baseline', customdata: bases.map(function (b) { return 'baseline:' + b.family; }),
       text: bases.map(function (b) { return 'baseline' + (families.length > 1 ? ' (' + familyName(b.family) + ')' : ''); }),
       hovertemplate: '%{text}<extra></extra>',
-      marker: { size: 12, symbol: 'diamond', color: BASELINE },
-      diagonal: { visible: false }, showupperhalf: false
+      marker: { size: 12, symbol: 'diamond', color: BASELINE } } });
+    var data = [];
+    splomTraces = [];
+    PANEL_PAIRS.forEach(function (pair, k) {
+      groups.forEach(function (g) {
+        splomTraces.push(g.list);
+        data.push(splomTrace(g.list, pair, k === 0, g.base));
+      });
     });
     return data;
   }
   function splomSelected() {
     return splomTraces.map(function (list) {
       var s = [];
-      list.forEach(function (p, j) { if (p.index < 0 || passesParcoords(p)) s.push(j); });
+      list.forEach(function (p, j) {
+        if (p.index < 0 || (passesParcoords(p) && (state.splomSel === null || state.splomSel[p.i]))) s.push(j);
+      });
       return s;
     });
   }
   function splomLayout() {
+    var n = Math.max(1, objectives.length - 1), gap = 0.04;
+    var size = (1 - gap * (n - 1)) / n;
     var layout = { dragmode: 'select', clickmode: 'event', hovermode: 'closest',
-                   margin: { l: 70, r: 10, t: 10, b: 60 }, showlegend: true,
-                   legend: { orientation: 'h', y: 1.04, x: 0 } };
+                   margin: { l: 80, r: 10, t: 10, b: 60 }, showlegend: true,
+                   legend: { orientation: 'v', x: 0.99, xanchor: 'right', y: 0.99, yanchor: 'top',
+                             bgcolor: 'rgba(255,255,255,0.8)', bordercolor: '#ccc', borderwidth: 1 } };
+    var single = objectives.length === 1;
     objectives.forEach(function (o, k) {
-      var suffix = k === 0 ? '' : String(k + 1);
-      layout['xaxis' + suffix] = { type: state.log ? 'log' : 'linear', automargin: true };
-      layout['yaxis' + suffix] = { type: state.log ? 'log' : 'linear', automargin: true };
+      var title = o.name + (o.unit ? ' (' + o.unit + ')' : '');
+      // Column k (x: objective k) and row k (y: objective k, counted from the top from 1).
+      var col = single ? 0 : k, row = single ? 0 : k - 1;
+      var ax = { type: state.log ? 'log' : 'linear', automargin: true, title: { text: title, standoff: 4 },
+                 zeroline: false, showline: true, linecolor: '#999', mirror: true };
+      if (single || k < objectives.length - 1) {
+        var x = JSON.parse(JSON.stringify(ax));
+        x.domain = [col * (size + gap), col * (size + gap) + size];
+        x.anchor = 'y' + axisName(objectives.length - 1);
+        layout['xaxis' + axisName(k)] = x;
+      }
+      if (single || k > 0) {
+        var y = JSON.parse(JSON.stringify(ax));
+        var top = 1 - row * (size + gap);
+        y.domain = [top - size, top];
+        y.anchor = 'x';
+        layout['yaxis' + axisName(k)] = y;
+      }
     });
     return layout;
   }
@@ -249,20 +284,27 @@
   // After a brush: grey the other view's points, recount.
   function linkViews() {
     updateCounter();
-    return Promise.all([
-      Plotly.restyle(pc, { 'line.color': [rowColours()] }, [0]),
-      Plotly.restyle(sp, { selectedpoints: splomSelected() })
-    ]);
+    var done = [Plotly.restyle(sp, { selectedpoints: splomSelected() })];
+    if (pcDrawn) done.push(Plotly.restyle(pc, { 'line.color': [rowColours()] }, [0]));
+    return Promise.all(done);
   }
-  function draw() {
-    updateCounter();
+  var PC_LAYOUT = { margin: { l: 60, r: 60, t: 50, b: 20 } };
+  var PC_CONFIG = { responsive: true, plotGlPixelRatio: 1 };
+  // The parallel coordinates (WebGL) are drawn after the scatter matrix (SVG) has drawn, so
+  // the page shows its points and counter before the slower WebGL view is ready.
+  var pcDrawn = false;
+  function drawParcoords() {
+    return Plotly.react(pc, [parcoordsTrace()], PC_LAYOUT, PC_CONFIG);
+  }
+  function drawSplom() {
     var data = splomData();
     var sel = splomSelected();
     data.forEach(function (t, k) { t.selectedpoints = sel[k]; });
-    return Promise.all([
-      Plotly.react(pc, [parcoordsTrace()], { margin: { l: 60, r: 60, t: 50, b: 20 } }, { responsive: true }),
-      Plotly.react(sp, data, splomLayout(), { responsive: true })
-    ]);
+    return Plotly.react(sp, data, splomLayout(), { responsive: true });
+  }
+  function draw() {
+    updateCounter();
+    return Promise.all(pcDrawn ? [drawParcoords(), drawSplom()] : [drawSplom()]);
   }
 
   function readRanges() {
@@ -464,6 +506,7 @@
     });
     gainDims = gainDimensions();
     AX = axes();
+    PANEL_PAIRS = panelPairs();
   }
 
   function pointOf(customdata) {
@@ -473,33 +516,69 @@
     return P[customdata];
   }
 
+  function onParcoordsRestyle(ev) {
+    var keys = Object.keys((ev && ev[0]) || {});
+    if (!keys.some(function (k) { return k.indexOf('dimensions') === 0; })) return;
+    readRanges();
+    linkViews();
+  }
+  // Draws the parallel coordinates once the browser has painted the scatter matrix; then sets
+  // data-ringtune-parcoords="N" (N front points drawn there) on the root element.
+  function drawParcoordsLater() {
+    return new Promise(function (resolve) {
+      requestAnimationFrame(function () { setTimeout(resolve, 0); });
+    }).then(function () {
+      return drawParcoords();
+    }).then(function () {
+      pcDrawn = true;
+      $('parcoords-wait').hidden = true;
+      pc.on('plotly_restyle', onParcoordsRestyle);
+      if (!root.hasAttribute('data-ringtune-error')) {
+        root.setAttribute('data-ringtune-parcoords-ms', String(Math.round(performance.now() - started)));
+        root.setAttribute('data-ringtune-parcoords', String(rows.length - families.length));
+        performance.mark('ringtune-parcoords');
+      }
+    });
+  }
+
+  // The clicked point's customdata, or a knee's or baseline's whose marker is under the mouse
+  // in the same panel (plotly's hover may pick a nearby dot over the larger star or diamond).
+  function markedUnder(ev) {
+    var pt = ev.points[0], e = ev.event;
+    if (!e || !pt.data || !pt.xaxis || !pt.yaxis) return pt.customdata;
+    var r = sp.getBoundingClientRect();
+    var mx = e.clientX - r.left - pt.xaxis._offset, my = e.clientY - r.top - pt.yaxis._offset;
+    var best = pt.customdata, bestDistance = Infinity;
+    sp.data.forEach(function (t) {
+      if ((t.name !== 'knee' && t.name !== 'baseline') || t.xaxis !== pt.data.xaxis || t.yaxis !== pt.data.yaxis) return;
+      t.x.forEach(function (x, j) {
+        var d = Math.hypot(pt.xaxis.d2p(x) - mx, pt.yaxis.d2p(t.y[j]) - my);
+        if (d <= t.marker.size / 2 + 1 && d < bestDistance) { best = t.customdata[j]; bestDistance = d; }
+      });
+    });
+    return best;
+  }
+
   function main() {
     prepare();
     describe();
     pc = $('parcoords');
     sp = $('splom');
     return draw().then(function () {
-      pc.on('plotly_restyle', function (ev) {
-        var keys = Object.keys((ev && ev[0]) || {});
-        if (!keys.some(function (k) { return k.indexOf('dimensions') === 0; })) return;
-        readRanges();
-        linkViews();
-      });
       sp.on('plotly_selected', function (ev) {
         if (!ev || !ev.points) return;
         state.splomSel = {};
         ev.points.forEach(function (pt) {
           if (typeof pt.customdata === 'number') state.splomSel[pt.customdata] = true;
         });
-        updateCounter();
-        Plotly.restyle(pc, { 'line.color': [rowColours()] }, [0]);
+        linkViews();
       });
       sp.on('plotly_deselect', function () {
         state.splomSel = null;
         linkViews();
       });
       sp.on('plotly_click', function (ev) {
-        if (ev && ev.points && ev.points.length) showCard(pointOf(ev.points[0].customdata));
+        if (ev && ev.points && ev.points.length) showCard(pointOf(markedUnder(ev)));
       });
       $('hide-penalised').addEventListener('change', function (e) {
         state.hidePenalised = e.target.checked;
@@ -516,8 +595,8 @@
       $('reset').addEventListener('click', function () {
         state.ranges = {};
         state.splomSel = null;
-        Plotly.purge(pc);
-        draw();
+        if (pcDrawn) Plotly.purge(pc);
+        draw().then(function () { if (pcDrawn) pc.on('plotly_restyle', onParcoordsRestyle); });
       });
       $('goto').addEventListener('change', function (e) {
         var v = e.target.value.trim();
@@ -528,7 +607,9 @@
       if (!root.hasAttribute('data-ringtune-error')) {
         root.setAttribute('data-ringtune-render-ms', String(Math.round(performance.now() - started)));
         root.setAttribute('data-ringtune-points', String(P.length));
+        performance.mark('ringtune-points');
       }
+      return drawParcoordsLater();
     });
   }
 
