@@ -10,8 +10,9 @@ the page, loads it from file:// with the network off, and checks:
   - "clear the brushes" brings the counter back to every point, and "hide penalised points"
     to the points that settled every scenario, diverged in none and are feasible;
   - a real mouse click on the knee in the scatter matrix opens its card, whose gains are the
-    report's number text bit for bit, whose command `ringtune pick` gives the same doubles, and
-    which draws the knee's embedded trace;
+    report's number text bit for bit, whose command `ringtune pick` gives the same doubles (for
+    the tune report), which lists its per-scenario metrics and draws its embedded trace (for a
+    compare report too, evaluated on its family's config with no mismatch warning);
   - the card of another point (opened through plotly's click event) shows its gains bit for bit.
 It saves a screenshot of each page into --artefacts.
 
@@ -215,6 +216,18 @@ def check_page(d, bin_, work, report, name, artefacts):
     knee = fam["pareto"][int(fam["knee"]["index"])]
     click_knee(d, len(families))
     check_card(d, knee, page + " knee click")
+    # Its per-scenario metrics, one row per scenario of the batch, and its embedded trace
+    # (for a compare report: evaluated on its family's config, matching the report).
+    scenarios = int(r["scenarios"]) if not compare else None
+    rows = d.execute_script("var t = document.querySelector('#card-scenarios table');"
+                            "return t ? t.rows.length - 1 : -1;")
+    check(rows > 0 and (compare or rows == scenarios),
+          "%s: the knee's card has %d per-scenario rows, the report %s scenarios" % (page, rows, scenarios))
+    check(not d.find_element(By.ID, "warning").is_displayed(),
+          "%s: warning %r" % (page, d.find_element(By.ID, "warning").text))
+    n = d.execute_script("var t = document.getElementById('card-trace');"
+                         "return t && t.data ? t.data[0].x.length : -1;")
+    check(0 < n <= 2000, "%s: the knee's card draws %d trace samples" % (page, n))
     if not compare:
         command = d.find_element(By.ID, "card-command").text
         check(command == "ringtune pick %s --point %s" % (report, knee["id"]), "command %r" % command)
@@ -222,9 +235,6 @@ def check_page(d, bin_, work, report, name, artefacts):
         as_doubles = lambda text: [float("inf") if v == "null" else float(v)
                                    for v in (kv.split("=")[1] for kv in text.split(","))]
         check(as_doubles(picked) == as_doubles(gains_text(knee)), "pick gives %r" % picked)
-        n = d.execute_script("var t = document.getElementById('card-trace');"
-                             "return t && t.data ? t.data[0].x.length : -1;")
-        check(0 < n <= 2000, "the knee's card draws %d trace samples" % n)
 
     # Another point (the last of the last family) through plotly's click event.
     other = families[-1]["pareto"][-1]

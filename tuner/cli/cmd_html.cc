@@ -10,7 +10,9 @@
 // form the report was written in), so the card shows them bit for bit. For a Pareto report the
 // command also evaluates every front point and the baseline on the report's config (one
 // Batch) for the card's per-scenario metrics, and simulates the base scenario of the points
-// --traces names for their ring-error and saturation traces.
+// --traces names for their ring-error and saturation traces. For a compare report it does the
+// same per family, on the family's config (FamilyConfig of the report's config), with the
+// traces of each family's knee and baseline.
 #include <fmt/format.h>
 #include <sys/stat.h>
 
@@ -32,6 +34,7 @@
 #include "ringtune/eval/plant.h"
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/objectives/metrics.h"
+#include "ringtune/tune/compare.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
 #include "tuner/cli/html/assets.h"
@@ -201,6 +204,40 @@ nlohmann::json Trace(const Config& config, const Gains& gains) {
   return out;
 }
 
+/// A point's per-scenario rows for its card: per scenario, the kNumMetrics metrics, then
+/// settled and diverged. Counts the point in *mismatched if its evaluation's value of an
+/// objective differs from `reported` (the report's value, objectives order).
+nlohmann::json PerScenario(const Evaluation& e, const std::vector<std::string>& objectives,
+                           const std::vector<double>& reported, long* mismatched) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Metrics& m : e.per_scenario) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int k = 0; k < kNumMetrics; ++k) row.push_back(MetricAt(m, k));
+    row.push_back(m.settled);
+    row.push_back(m.diverged);
+    rows.push_back(row);
+  }
+  for (size_t k = 0; k < objectives.size() && k < reported.size(); ++k) {
+    const int index = TunerMetricIndex(objectives[k]);
+    if (index >= 0 && TunerMetricValue(e, index) != reported[k]) {
+      ++*mismatched;
+      break;
+    }
+  }
+  return rows;
+}
+
+/// The page's warning (also on stderr) when `mismatched` of `total` points evaluate to other
+/// objective values than their report holds.
+std::string MismatchWarning(long mismatched, long total) {
+  const std::string warning = fmt::format(
+      "{} of {} points evaluate to other objective values on the report's config than the "
+      "report holds (a report of another build?); the card's per-scenario metrics are this "
+      "build's", mismatched, total);
+  std::fprintf(stderr, "ringtune: html: warning: %s\n", warning.c_str());
+  return warning;
+}
+
 /// The Pareto report's page data: points, per-scenario metrics and traces.
 nlohmann::json ParetoData(const HtmlOptions& o, const nlohmann::json& doc) {
   const PointReport report = ReadPointReport(o.report);  // checks the report's points
@@ -235,22 +272,7 @@ nlohmann::json ParetoData(const HtmlOptions& o, const nlohmann::json& doc) {
   data["scenarios"] = scenarios;
   long mismatched = 0;
   auto per_scenario = [&](const Evaluation& e, const ReportPoint& p) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (const Metrics& m : e.per_scenario) {
-      nlohmann::json row = nlohmann::json::array();
-      for (int k = 0; k < kNumMetrics; ++k) row.push_back(MetricAt(m, k));
-      row.push_back(m.settled);
-      row.push_back(m.diverged);
-      rows.push_back(row);
-    }
-    for (size_t k = 0; k < objectives.size(); ++k) {
-      const int index = TunerMetricIndex(objectives[k]);
-      if (index >= 0 && TunerMetricValue(e, index) != p.objectives[k]) {
-        ++mismatched;
-        break;
-      }
-    }
-    return rows;
+    return PerScenario(e, objectives, p.objectives, &mismatched);
   };
   for (size_t i = 0; i < report.front.size(); ++i) {
     points[i]["per_scenario"] = per_scenario(evals[i], report.front[i]);
@@ -258,12 +280,7 @@ nlohmann::json ParetoData(const HtmlOptions& o, const nlohmann::json& doc) {
   family["baseline"]["per_scenario"] = per_scenario(evals.back(), report.baseline);
   data["families"][0]["baseline"] = family["baseline"];
   if (mismatched > 0) {
-    const std::string warning = fmt::format(
-        "{} of {} points evaluate to other objective values on the report's config than the "
-        "report holds (a report of another build?); the card's per-scenario metrics are this "
-        "build's", mismatched, list.size());
-    std::fprintf(stderr, "ringtune: html: warning: %s\n", warning.c_str());
-    data["warning"] = warning;
+    data["warning"] = MismatchWarning(mismatched, static_cast<long>(list.size()));
   }
   data["points"] = points;
 
@@ -291,6 +308,7 @@ nlohmann::json ParetoData(const HtmlOptions& o, const nlohmann::json& doc) {
     c.gains = p->gains;
     nlohmann::json t = Trace(c, p->gains);
     t["point"] = p->index < 0 ? nlohmann::json("baseline") : nlohmann::json(p->index);
+    t["family"] = 0;
     t["label"] = p->index < 0 ? std::string("baseline")
                               : fmt::format("id {}{}", p->id, p->knee ? " (knee)" : "");
     traces.push_back(t);
@@ -299,7 +317,19 @@ nlohmann::json ParetoData(const HtmlOptions& o, const nlohmann::json& doc) {
   return data;
 }
 
-/// The compare report's page data: each family's front, baseline and knee.
+/// The family `name` names (CompareFamilyName), or a refusal naming `where`.
+CompareFamily FamilyNamed(const std::string& path, const std::string& name, const std::string& where) {
+  for (const CompareFamily f : {CompareFamily::kGradient, CompareFamily::kDamped,
+                                CompareFamily::kDampedFf, CompareFamily::kGradientFf}) {
+    if (name == CompareFamilyName(f)) return f;
+  }
+  Bad(path, where + ": '" + Clip(name) +
+                "' is not a family of compare.families (gradient, damped, damped_ff, gradient_ff)");
+}
+
+/// The compare report's page data: each family's front, baseline and knee, and, evaluated on
+/// the family's config (FamilyConfig of the report's config), every point's per-scenario
+/// metrics and the base-scenario traces of each family's knee and baseline.
 nlohmann::json CompareData(const HtmlOptions& o, const nlohmann::json& doc,
                            const std::vector<std::string>& objectives) {
   if (o.traces_given) {
@@ -308,20 +338,19 @@ nlohmann::json CompareData(const HtmlOptions& o, const nlohmann::json& doc,
   }
   nlohmann::json data;
   data["kind"] = "compare";
-  // The scenario count of the batch every family ran (the report's config).
-  long scenarios = 0;
+  Config config;
   try {
-    scenarios = static_cast<long>(
-        ResolveScenarios(ParseConfig(At(o.report, doc, "", "config").dump(),
-                                     "report '" + o.report + "' config"))
-            .size());
+    config = ParseConfig(At(o.report, doc, "", "config").dump(), "report '" + o.report + "' config");
   } catch (const ConfigError& e) {
     throw UsageError(std::string("html: ") + e.what());
   }
   const nlohmann::json& families = At(o.report, doc, "", "families");
   if (!families.is_array() || families.empty()) Bad(o.report, "families: not a non-empty array");
+  const int threads = o.threads > 0 ? o.threads : DefaultThreads();
   nlohmann::json fams = nlohmann::json::array();
   nlohmann::json points = nlohmann::json::array();
+  nlohmann::json traces = nlohmann::json::array();
+  long mismatched = 0, evaluated = 0;
   for (size_t f = 0; f < families.size(); ++f) {
     const std::string where = fmt::format("families[{}].", f);
     const nlohmann::json& fam = families[f];
@@ -329,11 +358,20 @@ nlohmann::json CompareData(const HtmlOptions& o, const nlohmann::json& doc,
     const nlohmann::json& name = At(o.report, fam, where, "name");
     if (!name.is_string()) Bad(o.report, where + "name: not a string");
     out["name"] = name;
-    out["scenarios"] = scenarios;
+    const Config family_config =
+        FamilyConfig(config, FamilyNamed(o.report, name.get<std::string>(), where + "name"));
+    const Batch batch(family_config);
+    out["scenarios"] = static_cast<long>(batch.scenarios().size());
+    if (f == 0) {
+      nlohmann::json scenarios = nlohmann::json::array();
+      for (const ScenarioSpec& s : batch.scenarios()) scenarios.push_back(s.name);
+      data["scenarios"] = scenarios;
+    }
     out["gains"] = SearchedGains(o.report, At(o.report, fam, where, "search_space"),
                                  where + "search_space.");
-    out["baseline"] = PagePoint(o.report, At(o.report, fam, where, "baseline"), objectives,
-                                where + "baseline.", static_cast<int>(f), -1);
+    const nlohmann::json& baseline = At(o.report, fam, where, "baseline");
+    out["baseline"] = PagePoint(o.report, baseline, objectives, where + "baseline.",
+                                static_cast<int>(f), -1);
     const nlohmann::json& front = At(o.report, fam, where, "pareto");
     if (!front.is_array()) Bad(o.report, where + "pareto: not an array");
     const nlohmann::json& knee = At(o.report, fam, where, "knee");
@@ -347,16 +385,51 @@ nlohmann::json CompareData(const HtmlOptions& o, const nlohmann::json& doc,
       out["knee"] = k;
     }
     out["hypervolume"] = fam.contains("hypervolume") ? fam.at("hypervolume") : nlohmann::json();
+
+    // The family's points, then its baseline: their gains, evaluated on the family's batch.
+    std::vector<nlohmann::json> page_points;
+    std::vector<Gains> list;
     for (size_t i = 0; i < front.size(); ++i) {
-      points.push_back(PagePoint(o.report, front[i], objectives,
-                                 where + fmt::format("pareto[{}].", i), static_cast<int>(f),
-                                 static_cast<long>(i)));
+      const std::string w = where + fmt::format("pareto[{}].", i);
+      page_points.push_back(PagePoint(o.report, front[i], objectives, w, static_cast<int>(f),
+                                      static_cast<long>(i)));
+      list.push_back(GainsFromJson(At(o.report, front[i], w, "gains"), family_config.gains,
+                                   "report '" + o.report + "' " + w + "gains"));
+    }
+    list.push_back(GainsFromJson(At(o.report, baseline, where + "baseline.", "gains"),
+                                 family_config.gains,
+                                 "report '" + o.report + "' " + where + "baseline.gains"));
+    page_points.push_back(out["baseline"]);
+    const std::vector<Evaluation> evals =
+        EvaluateEach(batch, family_config.aggregation, list, threads);
+    evaluated += static_cast<long>(list.size());
+    for (size_t i = 0; i < page_points.size(); ++i) {
+      std::vector<double> reported;
+      for (const auto& v : page_points[i].at("objectives")) reported.push_back(v.get<double>());
+      page_points[i]["per_scenario"] = PerScenario(evals[i], objectives, reported, &mismatched);
+    }
+    out["baseline"] = page_points.back();
+    page_points.pop_back();
+    for (nlohmann::json& p : page_points) points.push_back(std::move(p));
+
+    // The base-scenario traces of the family's knee and baseline.
+    std::vector<std::pair<nlohmann::json, size_t>> traced;  // (point key, index into list)
+    if (!out["knee"].is_null()) traced.emplace_back(out["knee"], out["knee"].get<size_t>());
+    traced.emplace_back("baseline", list.size() - 1);
+    for (const auto& [key, index] : traced) {
+      Config c = family_config;
+      c.gains = list[index];
+      nlohmann::json t = Trace(c, list[index]);
+      t["point"] = key;
+      t["family"] = static_cast<int>(f);
+      traces.push_back(t);
     }
     fams.push_back(out);
   }
+  if (mismatched > 0) data["warning"] = MismatchWarning(mismatched, evaluated);
   data["families"] = fams;
   data["points"] = points;
-  data["traces"] = nlohmann::json::array();
+  data["traces"] = traces;
   if (doc.contains("hypervolume_verdict")) data["hypervolume_verdict"] = doc.at("hypervolume_verdict");
   return data;
 }

@@ -352,7 +352,10 @@
 
   function traceOf(p) {
     var key = p.index < 0 ? 'baseline' : p.index;
-    for (var i = 0; i < D.traces.length; ++i) if (D.traces[i].point === key) return D.traces[i];
+    for (var i = 0; i < D.traces.length; ++i) {
+      var t = D.traces[i];
+      if (t.point === key && (t.family === undefined ? 0 : t.family) === p.family) return t;
+    }
     return null;
   }
 
@@ -429,7 +432,8 @@
     }
 
     if (p.per_scenario) {
-      card.appendChild(el('h4', {}, 'Per-scenario metrics (this build, on the report\'s config)'));
+      card.appendChild(el('h4', {}, 'Per-scenario metrics (this build, on the ' +
+        (D.kind === 'pareto' ? 'report\'s config)' : 'config of family ' + familyName(p.family) + ')')));
       var head = ['scenario'].concat(D.metrics.map(function (m) { return m.name + (m.unit ? ' (' + m.unit + ')' : ''); }));
       var body = p.per_scenario.map(function (r, s) {
         var cells = [D.scenarios[s]];
@@ -439,7 +443,7 @@
         else if (!settled) cells[0] += ' (not settled)';
         return { cells: cells, cls: settled && !diverged ? '' : 'unsettled' };
       });
-      var wrap = el('div', { 'class': 'scroll' });
+      var wrap = el('div', { 'class': 'scroll', id: 'card-scenarios' });
       wrap.appendChild(table(head, body));
       card.appendChild(wrap);
     }
