@@ -245,7 +245,7 @@
     var n = Math.max(1, objectives.length - 1), gap = 0.04;
     var size = (1 - gap * (n - 1)) / n;
     var layout = { dragmode: 'select', clickmode: 'event', hovermode: 'closest',
-                   margin: { l: 80, r: 10, t: 10, b: 60 }, showlegend: true,
+                   margin: { l: 80, r: 10, t: 10, b: 60 }, showlegend: true, plot_bgcolor: '#eef1f5',
                    legend: { orientation: 'v', x: 0.99, xanchor: 'right', y: 0.99, yanchor: 'top',
                              bgcolor: 'rgba(255,255,255,0.8)', bordercolor: '#ccc', borderwidth: 1 } };
     var single = objectives.length === 1;
@@ -254,7 +254,7 @@
       // Column k (x: objective k) and row k (y: objective k, counted from the top from 1).
       var col = single ? 0 : k, row = single ? 0 : k - 1;
       var ax = { type: state.log ? 'log' : 'linear', automargin: true, title: { text: title, standoff: 4 },
-                 zeroline: false, showline: true, linecolor: '#999', mirror: true };
+                 zeroline: false, gridcolor: '#fff' };
       if (single || k < objectives.length - 1) {
         var x = JSON.parse(JSON.stringify(ax));
         x.domain = [col * (size + gap), col * (size + gap) + size];
