@@ -429,6 +429,9 @@
     } else if (D.kind === 'pareto') {
       card.appendChild(el('p', {}, 'No trace embedded for this point: write the page with --traces ' +
         (p.index < 0 ? 'baseline' : p.id) + ' to draw its base scenario.'));
+    } else {
+      card.appendChild(el('p', {}, 'No trace embedded for this point: the page of a compare report ' +
+        'holds the base-scenario traces of each family\'s knee and baseline.'));
     }
 
     if (p.per_scenario) {
