@@ -3,14 +3,16 @@
 For a tune report and a compare report, written here by the binary under test, the test writes
 the page, loads it from file:// with the network off, and checks:
   - it fetched nothing (every script and the data are inline) and raised no script error;
-  - data-ringtune-points on the root element equals the number of front points in the report;
+  - data-ringtune-points on the root element equals the number of front points in the report,
+    and so does data-ringtune-parcoords (set when the parallel coordinates have drawn);
   - a brush on one objective's axis of the parallel coordinates leaves the counter, and the
     scatter matrix's selection, at the number of points this test counts in the report;
   - "clear the brushes" brings the counter back to every point, and "hide penalised points"
     to the points that settled every scenario, diverged in none and are feasible;
   - a real mouse click on the knee in the scatter matrix opens its card, whose gains are the
-    report's number text bit for bit, whose command `ringtune pick` gives the same doubles, and
-    which draws the knee's embedded trace;
+    report's number text bit for bit, whose command `ringtune pick` gives the same doubles (for
+    the tune report), which lists its per-scenario metrics and draws its embedded trace (for a
+    compare report too, evaluated on its family's config with no mismatch warning);
   - the card of another point (opened through plotly's click event) shows its gains bit for bit.
 It saves a screenshot of each page into --artefacts.
 
@@ -99,14 +101,16 @@ def load(d, page):
     d.get("file://" + os.path.abspath(page))
     deadline = time.time() + 240
     while time.time() < deadline:
-        points, error = d.execute_script(
+        points, parcoords, error = d.execute_script(
             "var r = document.documentElement; return [r.getAttribute('data-ringtune-points'), "
-            "r.getAttribute('data-ringtune-error')];")
-        if points is not None or error is not None:
+            "r.getAttribute('data-ringtune-parcoords'), r.getAttribute('data-ringtune-error')];")
+        if parcoords is not None or error is not None:
             break
         time.sleep(0.25)
     check(error is None, "%s: script error: %s" % (page, error))
     check(points is not None, "%s: data-ringtune-points was not set in 240 s" % page)
+    check(parcoords == points, "%s: the parallel coordinates drew %s points, the scatter matrix %s"
+          % (page, parcoords, points))
     resources = d.execute_script(
         "return performance.getEntriesByType('resource').map(function (e) { return e.name; });")
     check(resources == [], "%s: the page fetched %s" % (page, resources))
@@ -125,7 +129,8 @@ def settle(d):
 
 
 def splom_selected(d, traces):
-    """Points selected (not greyed) in the first `traces` traces of the scatter matrix."""
+    """Points selected (not greyed) in the first `traces` traces of the scatter matrix: the
+    families' in its first panel."""
     return d.execute_script(
         "var g = document.getElementById('splom'); var n = 0;"
         "for (var t = 0; t < arguments[0]; ++t) { var s = g.data[t].selectedpoints;"
@@ -160,13 +165,18 @@ def brush(d, report_points, objectives, families):
 
 
 def click_knee(d, knee_trace):
-    """A real mouse click on the knee's star in the scatter matrix's first subplot."""
-    x, y = d.execute_script(
+    """A real mouse click on the knee's star in the scatter matrix's first panel (objective 1
+    against objective 0: axes x and y2), whose traces are the families', the knee's, then the
+    baselines'."""
+    position = d.execute_script(
         "var g = document.getElementById('splom'), L = g._fullLayout, t = g.data[arguments[0]];"
         "var xa = L.xaxis, ya = L.yaxis2, r = g.getBoundingClientRect();"
-        "return [xa._offset + xa.d2p(t.dimensions[0].values[0]) - r.width / 2,"
-        "        ya._offset + ya.d2p(t.dimensions[1].values[0]) - r.height / 2];",
+        "if (t.name !== 'knee' || t.xaxis !== 'x' || t.yaxis !== 'y2') return null;"
+        "return [xa._offset + xa.d2p(t.x[0]) - r.width / 2,"
+        "        ya._offset + ya.d2p(t.y[0]) - r.height / 2];",
         knee_trace)
+    check(position is not None, "trace %d of the scatter matrix is not the knee's in its first panel" % knee_trace)
+    x, y = position
     splom = d.find_element(By.ID, "splom")
     d.execute_script("arguments[0].scrollIntoView({block: 'center'});", splom)
     settle(d)
@@ -206,6 +216,18 @@ def check_page(d, bin_, work, report, name, artefacts):
     knee = fam["pareto"][int(fam["knee"]["index"])]
     click_knee(d, len(families))
     check_card(d, knee, page + " knee click")
+    # Its per-scenario metrics, one row per scenario of the batch, and its embedded trace
+    # (for a compare report: evaluated on its family's config, matching the report).
+    scenarios = int(r["scenarios"]) if not compare else None
+    rows = d.execute_script("var t = document.querySelector('#card-scenarios table');"
+                            "return t ? t.rows.length - 1 : -1;")
+    check(rows > 0 and (compare or rows == scenarios),
+          "%s: the knee's card has %d per-scenario rows, the report %s scenarios" % (page, rows, scenarios))
+    check(not d.find_element(By.ID, "warning").is_displayed(),
+          "%s: warning %r" % (page, d.find_element(By.ID, "warning").text))
+    n = d.execute_script("var t = document.getElementById('card-trace');"
+                         "return t && t.data ? t.data[0].x.length : -1;")
+    check(0 < n <= 2000, "%s: the knee's card draws %d trace samples" % (page, n))
     if not compare:
         command = d.find_element(By.ID, "card-command").text
         check(command == "ringtune pick %s --point %s" % (report, knee["id"]), "command %r" % command)
@@ -213,9 +235,6 @@ def check_page(d, bin_, work, report, name, artefacts):
         as_doubles = lambda text: [float("inf") if v == "null" else float(v)
                                    for v in (kv.split("=")[1] for kv in text.split(","))]
         check(as_doubles(picked) == as_doubles(gains_text(knee)), "pick gives %r" % picked)
-        n = d.execute_script("var t = document.getElementById('card-trace');"
-                             "return t && t.data ? t.data[0].x.length : -1;")
-        check(0 < n <= 2000, "the knee's card draws %d trace samples" % n)
 
     # Another point (the last of the last family) through plotly's click event.
     other = families[-1]["pareto"][-1]
