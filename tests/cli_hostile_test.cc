@@ -687,6 +687,60 @@ TEST(HostileReportRoundTrip, AMaximisedObjectiveEvaluatedAgainEqualsTheReportsVa
   EXPECT_EQ(h.err.find("other objective values"), std::string::npos) << h.err;
 }
 
+TEST_F(HostileReport, HtmlReadsItsReportOnceBoundedAndRefusesBadFieldsAsUsageErrors) {
+  const std::string report = *dir_ + "/r.json";
+  // Through a pipe: the report is read once, so the page has every front point.
+  const std::string page = *dir_ + "/piped.html", err = *dir_ + "/piped.err";
+  const int raw = std::system(("cat " + report + " | " + RINGTUNE_BIN + " html /dev/stdin --out " +
+                               page + " 2>" + err).c_str());
+  ASSERT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << ReadAll(err);
+  EXPECT_NE(ReadAll(err).find(std::to_string(report_->at("pareto").size()) + " front points"),
+            std::string::npos) << ReadAll(err);
+  // A device with no end is refused at the bound, not read until memory runs out.
+  auto r = RunRingtune("html /dev/zero --out " + *dir_ + "/zero.html");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("html: cannot read REPORT '/dev/zero': larger than the limit of 64 MiB"),
+            std::string::npos) << r.err;
+  // A field of another type is a usage error naming it, not an internal error.
+  r = RunRingtune("html " + Edited([](nlohmann::json* d) { (*d)["schema"] = 1; }) + " --out " +
+                  *dir_ + "/s.html");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("schema is ''"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  // Text that would change how the HTML parser reads the data element is escaped: the data
+  // holds no '<' at all, and the page's own script still follows it.
+  const std::string hostile = Edited([](nlohmann::json* d) {
+    (*d)["config"]["name"] = "<!--<script> </script> <b>";
+  });
+  const std::string out = *dir_ + "/hostile.html";
+  r = RunRingtune("html " + hostile + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = ReadAll(out);
+  const std::string open = "<script type=\"application/json\" id=\"ringtune-data\">";
+  const size_t a = html.find(open);
+  ASSERT_NE(a, std::string::npos);
+  const size_t b = html.find("</script>", a);
+  ASSERT_NE(b, std::string::npos);
+  const std::string data = html.substr(a + open.size(), b - a - open.size());
+  EXPECT_EQ(data.find('<'), std::string::npos);
+  EXPECT_NE(data.find("\\u003c!--\\u003cscript>"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(data).at("report").get<std::string>(), hostile);
+}
+
+TEST(HostileHtml, ACompareReportsPointOfAnotherTypeIsAUsageError) {
+  const std::string dir = ScratchDir("hhtml");
+  const auto c = RunRingtune("compare " + kSmall + " --budget 8 --out " + dir + "/c.json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  nlohmann::json doc = nlohmann::json::parse(ReadAll(dir + "/c.json"));
+  ASSERT_FALSE(doc.at("families")[0].at("pareto").empty());
+  doc["families"][0]["pareto"][0]["feasible"] = "yes";
+  WriteText(dir + "/bad.json", doc.dump());
+  const auto r = RunRingtune("html " + dir + "/bad.json --out " + dir + "/bad.html");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("feasible: \"yes\" must be true or false"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+}
+
 // --- output paths -------------------------------------------------------------------------------
 
 TEST(HostileOutputs, AJournalNameIsNeverAReportAndALockedFileIsNeverReplaced) {

@@ -61,16 +61,23 @@ struct HtmlOptions {
   throw UsageError("html: report '" + path + "': " + what);
 }
 
+/// REPORT's text, read once and bounded (a pipe, a device or an oversized file cannot take
+/// more than kMaxJsonInputBytes of memory).
 std::string ReadText(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-    throw UsageError("html: cannot read REPORT '" + path + "': Is a directory");
+  try {
+    return ReadInputFile(path, "html: cannot read REPORT '" + path + "': ");
+  } catch (const ConfigError& e) {
+    throw UsageError(e.what());
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError("html: cannot read REPORT '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+}
+
+/// `p[key]` when it is a boolean, `fallback` when p has no such key; a refusal otherwise.
+bool BoolOr(const std::string& path, const nlohmann::json& p, const std::string& where,
+            const char* key, bool fallback) {
+  if (!p.contains(key)) return fallback;
+  const nlohmann::json& v = p.at(key);
+  if (!v.is_boolean()) Bad(path, where + key + ": " + Clip(v.dump()) + " must be true or false");
+  return v.get<bool>();
 }
 
 /// REPORT with ".json" replaced by ".html" (or ".html" appended).
@@ -148,8 +155,8 @@ nlohmann::json PagePoint(const std::string& path, const nlohmann::json& p,
   const nlohmann::json& settled = At(path, p, where, "settled");
   if (!settled.is_number_integer()) Bad(path, where + "settled: not an integer");
   out["settled"] = settled;
-  out["feasible"] = p.value("feasible", true);
-  out["dominates_baseline"] = p.value("dominates_baseline", false);
+  out["feasible"] = BoolOr(path, p, where, "feasible", true);
+  out["dominates_baseline"] = BoolOr(path, p, where, "dominates_baseline", false);
   out["violation"] = p.contains("violation") && p.at("violation").is_number() ? p.at("violation")
                                                                               : nlohmann::json(0.0);
   out["flags"] = p.contains("flags") && p.at("flags").is_array() ? p.at("flags")
@@ -240,8 +247,9 @@ std::string MismatchWarning(long mismatched, long total) {
 }
 
 /// The Pareto report's page data: points, per-scenario metrics and traces.
-nlohmann::json ParetoData(const HtmlOptions& o, const nlohmann::json& doc) {
-  const PointReport report = ReadPointReport(o.report);  // checks the report's points
+nlohmann::json ParetoData(const HtmlOptions& o, const std::string& text,
+                          const nlohmann::json& doc) {
+  const PointReport report = ParsePointReport(text, o.report);  // checks the report's points
   const std::vector<std::string>& objectives = report.objectives;
   nlohmann::json data;
   data["kind"] = "pareto";
@@ -435,14 +443,19 @@ nlohmann::json CompareData(const HtmlOptions& o, const nlohmann::json& doc,
   return data;
 }
 
-/// JSON text that is safe inside a <script> element: "</" becomes "<\/" (the same string).
+/// JSON text that is safe inside a <script> element: every "<" (which JSON has only inside
+/// strings) is written "\u003c", the same string, so that no "</script", "<!--" or "<script"
+/// in a name or a description can end the element or change how the HTML parser reads it.
 std::string ScriptSafeJson(const nlohmann::json& j) {
   const std::string text = j.dump(-1, ' ', true);
   std::string out;
   out.reserve(text.size() + 64);
-  for (size_t i = 0; i < text.size(); ++i) {
-    out += text[i];
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  for (const char c : text) {
+    if (c == '<') {
+      out += "\\u003c";
+    } else {
+      out += c;
+    }
   }
   return out;
 }
@@ -492,7 +505,6 @@ int Run(const HtmlOptions& o) {
   CheckWritable(out, {o.report}, "--out");
 
   const std::string text = ReadText(o.report);
-  if (text.size() > kMaxJsonInputBytes) Bad(o.report, "larger than the limit of 64 MiB");
   nlohmann::json doc;
   try {
     doc = ParseJsonText(text, "html: report '" + o.report + "'");
@@ -500,14 +512,16 @@ int Run(const HtmlOptions& o) {
     throw UsageError(e.what());
   }
   if (!doc.is_object()) Bad(o.report, "not a JSON object");
-  const std::string schema = doc.value("schema", "");
+  const std::string schema =
+      doc.contains("schema") && doc.at("schema").is_string() ? doc.at("schema").get<std::string>()
+                                                             : "";
   const std::vector<std::string> objectives =
       schema == "ringtune.compare/1" || schema == "ringtune.pareto/1"
           ? ObjectiveNames(o.report, doc)
           : std::vector<std::string>{};
   nlohmann::json data;
   if (schema == "ringtune.pareto/1") {
-    data = ParetoData(o, doc);
+    data = ParetoData(o, text, doc);
   } else if (schema == "ringtune.compare/1") {
     data = CompareData(o, doc, objectives);
   } else {
