@@ -354,6 +354,7 @@ TEST(CliCompare, KneesHypervolumesWarningsAndSettledCounts) {
   // The gradient family's front piles up at the minimum of the vref_max box (5).
   const auto r = RunRingtune(
       "compare builtin:ci_sanity --budget 30 --threads 2 --set sim.T=20 "
+      "--set tuner.bounds.mu1.min=1 --set tuner.bounds.k2.max=10 "
       "--set 'tuner.drivers=[\"nlopt\"]' --set tuner.scalarization.divisions=1 --out " + dir +
       "/c.json");
   ASSERT_EQ(r.status, 0) << r.err;

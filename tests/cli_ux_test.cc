@@ -307,7 +307,8 @@ TEST(CliMessages, AMistakeGetsOnlyItsOwnMessage) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err,
             "ringtune: 'tnue' is not a ringtune command; did you mean 'tune'? (commands: simulate, "
-            "evaluate, scenarios, tune, plot, html, compare, sanity, pick, config)\n"
+            "evaluate, scenarios, tune, plot, html, compare, sanity, pick, sensitivity, verify, "
+            "config)\n"
             "Run 'ringtune --help' for usage.\n");
   r = RunRingtune("tune --budgte 3");
   EXPECT_EQ(r.status, 2);
