@@ -6,11 +6,13 @@
 #include <array>
 #include <cmath>
 #include <iterator>
+#include <map>
 #include <vector>
 #include <string>
 #include <utility>
 
 #include "ringtune/config/errors.h"
+#include "tuner/tune/contribution_cache.h"
 
 namespace ringtune {
 
@@ -200,35 +202,40 @@ struct AllBut {
   const std::vector<double>& operator[](std::size_t i) const { return all[i < skip ? i : i + 1]; }
 };
 
-/// HypervolumeImprovement() of p over `points` (AllBut), the projections in one flat array.
-double ImprovementOver(const AllBut& points, const std::vector<double>& p,
-                       const std::vector<double>& ref) {
-  const std::size_t d = ref.size();
-  if (p.size() != d) {
-    throw InvalidArgument("HypervolumeImprovement: point of size " +
-                                std::to_string(p.size()) + " with a reference point of size " +
-                                std::to_string(d));
+void CheckSize(const std::vector<double>& q, std::size_t d) {
+  if (q.size() != d) {
+    throw InvalidArgument("HypervolumeImprovement: point of size " + std::to_string(q.size()) +
+                          " with a reference point of size " + std::to_string(d));
   }
+}
+
+/// What MinimalProjections() found: p unused, p weakly dominated by a used point, or the rows.
+enum class Projected { kUnused, kCovered, kRows };
+
+/// The used points projected onto [p, ref] (max(p, q) componentwise), of which only the
+/// non-dominated ones, once each, into *rows (d values a row). Which are kept does not depend on
+/// the order they are found in: they are the minimal elements of the projections, as a set.
+Projected MinimalProjections(const AllBut& points, const std::vector<double>& p,
+                             const std::vector<double>& ref, std::vector<double>* rows) {
+  const std::size_t d = ref.size();
+  CheckSize(p, d);
+  rows->clear();
   bool used = true;
   for (std::size_t i = 0; i < d; ++i) used = used && p[i] < ref[i];
-  if (!used) return 0.0;
+  if (!used) return Projected::kUnused;
   // The used points projected onto [p, ref]; a point that weakly dominates p leaves nothing.
   std::vector<double> projected;  // row a: projected[a * d .. a * d + d)
   projected.reserve(points.size() * d);
   for (std::size_t k = 0; k < points.size(); ++k) {
     const std::vector<double>& q = points[k];
-    if (q.size() != d) {
-      throw InvalidArgument("HypervolumeImprovement: point of size " +
-                                  std::to_string(q.size()) + " with a reference point of size " +
-                                  std::to_string(d));
-    }
+    CheckSize(q, d);
     bool q_used = true, covers = true;
     for (std::size_t i = 0; i < d; ++i) {
       q_used = q_used && q[i] < ref[i];
       covers = covers && q[i] <= p[i];
     }
     if (!q_used) continue;
-    if (covers) return 0.0;
+    if (covers) return Projected::kCovered;
     for (std::size_t i = 0; i < d; ++i) projected.push_back(std::max(p[i], q[i]));
   }
   const std::size_t count = d > 0 ? projected.size() / d : 0;
@@ -293,12 +300,31 @@ double ImprovementOver(const AllBut& points, const std::vector<double>& p,
       if (!dominated) kept_rows.push_back(a);
     }
   }
+  rows->reserve(kept_rows.size() * d);
+  for (std::size_t a : kept_rows) rows->insert(rows->end(), row(a), row(a) + d);
+  return Projected::kRows;
+}
+
+/// The volume of [p, ref] less the hypervolume of MinimalProjections()' rows: p's improvement.
+double ImprovementOfRows(const std::vector<double>& rows, const std::vector<double>& p,
+                         const std::vector<double>& ref) {
+  const std::size_t d = ref.size();
   std::vector<std::vector<double>> kept;
-  kept.reserve(kept_rows.size());
-  for (std::size_t a : kept_rows) kept.emplace_back(row(a), row(a) + d);
+  kept.reserve(d > 0 ? rows.size() / d : 0);
+  for (std::size_t a = 0; a < rows.size(); a += d) {
+    kept.emplace_back(rows.begin() + static_cast<long>(a), rows.begin() + static_cast<long>(a + d));
+  }
   double box = 1.0;
   for (std::size_t i = 0; i < d; ++i) box *= ref[i] - p[i];
   return std::max(0.0, box - Hypervolume(kept, ref));
+}
+
+/// HypervolumeImprovement() of p over `points` (AllBut).
+double ImprovementOver(const AllBut& points, const std::vector<double>& p,
+                       const std::vector<double>& ref) {
+  std::vector<double> rows;
+  if (MinimalProjections(points, p, ref, &rows) != Projected::kRows) return 0.0;
+  return ImprovementOfRows(rows, p, ref);
 }
 
 }  // namespace
@@ -314,6 +340,103 @@ std::vector<double> ExclusiveContributions(const std::vector<std::vector<double>
   for (std::size_t k = 0; k < points.size(); ++k) {
     out[k] = ImprovementOver(AllBut{points, k}, points[k], ref);
   }
+  return out;
+}
+
+std::vector<double> ContributionCache::Contributions(
+    const std::vector<long>& keys, const std::vector<std::vector<double>>& points,
+    const std::vector<double>& ref) {
+  if (keys.size() != points.size()) {
+    throw InvalidArgument("ContributionCache: " + std::to_string(keys.size()) + " keys for " +
+                          std::to_string(points.size()) + " points");
+  }
+  const std::size_t d = ref.size();
+  for (const std::vector<double>& q : points) CheckSize(q, d);
+  std::map<long, std::size_t> index;  // key -> position in points
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (!index.emplace(keys[k], k).second) {
+      throw InvalidArgument("ContributionCache: key " + std::to_string(keys[k]) + " repeated");
+    }
+  }
+  if (ref != ref_) {
+    entries_.clear();
+    ref_ = ref;
+  }
+  auto used = [&](const std::vector<double>& q) {
+    bool u = true;
+    for (std::size_t i = 0; i < d; ++i) u = u && q[i] < ref[i];
+    return u;
+  };
+  // What changed since the last call: the points gone (or moved) and the points new (or moved).
+  std::vector<const std::vector<double>*> gone, added;
+  for (const auto& [key, entry] : entries_) {
+    const auto it = index.find(key);
+    if ((it == index.end() || points[it->second] != entry.point) && used(entry.point)) {
+      gone.push_back(&entry.point);
+    }
+  }
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const auto it = entries_.find(keys[k]);
+    if ((it == entries_.end() || it->second.point != points[k]) && used(points[k])) {
+      added.push_back(&points[k]);
+    }
+  }
+  std::vector<double> projection(d);
+  // Whether row set `rows` (MinimalProjections() of p) holds a row equal to / weakly
+  // dominating `projection`.
+  auto holds = [&](const std::vector<double>& rows, bool equal) {
+    for (std::size_t a = 0; a < rows.size(); a += d) {
+      bool match = true;
+      for (std::size_t i = 0; i < d && match; ++i) {
+        match = equal ? rows[a + i] == projection[i] : rows[a + i] <= projection[i];
+      }
+      if (match) return true;
+    }
+    return false;
+  };
+  std::map<long, Entry> next;
+  std::vector<double> out(points.size(), 0.0);
+  reused_ = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::vector<double>& p = points[k];
+    const auto it = entries_.find(keys[k]);
+    bool valid = it != entries_.end() && it->second.point == p &&
+                 it->second.state != static_cast<int>(Projected::kCovered);
+    if (valid && it->second.state == static_cast<int>(Projected::kRows)) {
+      const std::vector<double>& rows = it->second.rows;
+      // A point gone changes the minimal projections only if its projection was one of them.
+      for (const std::vector<double>* q : gone) {
+        if (!valid) break;
+        for (std::size_t i = 0; i < d; ++i) projection[i] = std::max(p[i], (*q)[i]);
+        valid = !holds(rows, true);
+      }
+      // A new point changes them only if it covers p or its projection is not weakly
+      // dominated by one of them.
+      for (const std::vector<double>* q : added) {
+        if (!valid) break;
+        bool covers = true;
+        for (std::size_t i = 0; i < d; ++i) {
+          covers = covers && (*q)[i] <= p[i];
+          projection[i] = std::max(p[i], (*q)[i]);
+        }
+        valid = !covers && holds(rows, false);
+      }
+    }
+    Entry entry;
+    if (valid) {
+      entry = std::move(it->second);
+      ++reused_;
+    } else {
+      entry.point = p;
+      entry.state = static_cast<int>(MinimalProjections(AllBut{points, k}, p, ref, &entry.rows));
+      entry.value = entry.state == static_cast<int>(Projected::kRows)
+                        ? ImprovementOfRows(entry.rows, p, ref)
+                        : 0.0;
+    }
+    out[k] = entry.value;
+    next.emplace(keys[k], std::move(entry));
+  }
+  entries_ = std::move(next);
   return out;
 }
 

@@ -55,6 +55,7 @@
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/tune/drivers.h"
 #include "ringtune/tune/search_options.h"
+#include "tuner/tune/contribution_cache.h"
 #include "tuner/tune/surrogate.h"
 
 namespace ringtune {
@@ -115,17 +116,20 @@ std::vector<size_t> WorkingFront(const TuningProblem& p, const SearchOptions& o)
 
 /// Indices into the archive's entries of the feasible points inside the reference box, by
 /// exclusive hypervolume contribution (largest first; ties: lower index).
-/// `working`: WorkingFront(p, .).
-std::vector<size_t> RankedParents(const TuningProblem& p, const std::vector<size_t>& working) {
+/// `working`: WorkingFront(p, .); `cache`: the contributions of the last batch's parents.
+std::vector<size_t> RankedParents(const TuningProblem& p, const std::vector<size_t>& working,
+                                  ContributionCache* cache) {
   const auto& entries = p.archive().entries();
   if (!p.archive().has_feasible()) return {};  // the infeasible phase: see LeastViolating
   std::vector<size_t> inside;
+  std::vector<long> ids;
   std::vector<std::vector<double>> pts;
   for (size_t i : working) {
     if (!entries[i].feasible) continue;
     std::vector<double> f = p.Normalized(entries[i].f);
     if (!InReferenceBox(f)) continue;
     inside.push_back(i);
+    ids.push_back(entries[i].id);
     pts.push_back(std::move(f));
   }
   if (pts.size() < 3) {
@@ -144,7 +148,7 @@ std::vector<size_t> RankedParents(const TuningProblem& p, const std::vector<size
     return all;
   }
   const std::vector<double> ref(pts.front().size(), kHypervolumeReference);
-  const std::vector<double> contribution = ExclusiveContributions(pts, ref);
+  const std::vector<double> contribution = cache->Contributions(ids, pts, ref);
   std::vector<size_t> order(pts.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -405,6 +409,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
   int idle = 0;
   std::vector<std::vector<double>> scales;
   std::vector<std::vector<double>> modelled;  // the Screen's history in the model's space
+  ContributionCache contributions;             // the parents' exclusive contributions
   long batches = 0;
   while (made < count) {
     // The parents: the feasible front ranked by contribution or, while no point is feasible,
@@ -414,7 +419,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     const std::vector<size_t> working = WorkingFront(*problem, o);
     std::vector<std::vector<double>> ys;  // the ranked parents, in the search coordinates
     if (feasible_phase) {
-      for (size_t r : RankedParents(*problem, working)) {
+      for (size_t r : RankedParents(*problem, working, &contributions)) {
         ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
       }
     } else {
