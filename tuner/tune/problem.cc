@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <utility>
@@ -315,18 +316,20 @@ ScoredEvaluation TuningProblem::EvaluateWith(const Gains& gains, bool want_resid
   if (r.diverged > 0) entry.flags.push_back("diverged:" + std::to_string(r.diverged));
   if (!r.feasible) entry.flags.push_back("infeasible");
   if (archive_.Insert(entry)) {
-    // Keep the full evaluation of every archived entry (without its residuals), and only those.
-    std::map<long, ScoredEvaluation> kept;
-    for (const ArchiveEntry& e : archive_.entries()) {
-      if (e.id == id) {
-        ScoredEvaluation stored = r;
-        stored.residuals.clear();
-        kept.emplace(id, std::move(stored));
-      } else {
-        kept.emplace(e.id, std::move(front_.at(e.id)));
-      }
+    // Keep the full evaluation of every archived entry (without its residuals), and only
+    // those: the entries the insertion displaced leave, the new one joins.
+    std::vector<long> ids;
+    ids.reserve(archive_.entries().size());
+    for (const ArchiveEntry& e : archive_.entries()) ids.push_back(e.id);
+    std::sort(ids.begin(), ids.end());
+    for (auto it = front_.begin(); it != front_.end();) {
+      it = std::binary_search(ids.begin(), ids.end(), it->first) ? std::next(it) : front_.erase(it);
     }
-    front_.swap(kept);
+    if (std::binary_search(ids.begin(), ids.end(), id)) {
+      ScoredEvaluation stored = r;
+      stored.residuals.clear();
+      front_.emplace(id, std::move(stored));
+    }
   }
   if (on_evaluation) on_evaluation(*this, r);
   return r;

@@ -75,14 +75,20 @@ std::vector<size_t> SpreadSubset(const std::vector<std::vector<double>>& pts, si
   }
   std::vector<char> taken(n, 0);
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  // take(t) also finds, in the same pass, the point farthest from those taken after it.
+  size_t far = n;
   auto take = [&](size_t t) {
     taken[t] = 1;
     out.push_back(t);
+    far = n;
+    const std::vector<double>& pt = pts[t];
     for (size_t i = 0; i < n; ++i) {
       if (taken[i]) continue;
+      const std::vector<double>& pi = pts[i];
       double d2 = 0.0;
-      for (size_t j = 0; j < pts[i].size(); ++j) d2 += (pts[i][j] - pts[t][j]) * (pts[i][j] - pts[t][j]);
+      for (size_t j = 0; j < pi.size(); ++j) d2 += (pi[j] - pt[j]) * (pi[j] - pt[j]);
       nearest[i] = std::min(nearest[i], d2);
+      if (far == n || nearest[i] > nearest[far]) far = i;
     }
   };
   for (size_t j = 0; j < pts.front().size() && out.size() < k; ++j) {
@@ -92,13 +98,7 @@ std::vector<size_t> SpreadSubset(const std::vector<std::vector<double>>& pts, si
     }
     if (!taken[best]) take(best);
   }
-  while (out.size() < k) {
-    size_t far = n;
-    for (size_t i = 0; i < n; ++i) {
-      if (!taken[i] && (far == n || nearest[i] > nearest[far])) far = i;
-    }
-    take(far);
-  }
+  while (out.size() < k) take(far);
   std::sort(out.begin(), out.end());
   return out;
 }
