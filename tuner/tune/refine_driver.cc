@@ -486,6 +486,34 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
       return feasible_phase && st.feasible && can_add ? HypervolumeImprovement(believed, f, ref)
                                                       : 0.0;
     };
+    // An upper bound of the hypervolume a predicted point f adds (gain_of() where it is not 0):
+    // the volume of [f, ref] less that of the largest box one believed point's projection onto
+    // it dominates, with a margin far above the rounding of either. A draw whose bound is below
+    // the gain of the best draw so far cannot beat it, so its own gain is not needed.
+    auto gain_bound = [&](const std::vector<double>& f) {
+      double box = 1.0;
+      for (size_t i = 0; i < f.size(); ++i) box *= ref[i] - f[i];
+      double largest = 0.0;
+      for (const std::vector<double>& q : believed) {
+        bool used = true;
+        double v = 1.0;
+        for (size_t i = 0; i < f.size(); ++i) {
+          used = used && q[i] < ref[i];
+          v *= ref[i] - std::max(f[i], q[i]);
+        }
+        if (used) largest = std::max(largest, v);
+      }
+      return box - largest + 1e-9 * box;
+    };
+    // gain_of(), or 0 where it cannot make `st` better than `best` (see gain_bound).
+    auto gain_against = [&](const Standing& st, const std::vector<double>& f,
+                            const Standing& best) {
+      if (feasible_phase && st.feasible && best.feasible && best.gain > 0.0 &&
+          gain_bound(f) < best.gain) {
+        return 0.0;
+      }
+      return gain_of(st, f);
+    };
     auto predict = [&](const std::vector<double>& y, std::vector<double>* f,
                        double optimism = 0.0, bool with_gain = true) {
       Standing st{};
@@ -545,7 +573,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
         std::vector<double> best, best_f;
         Standing best_st{};
         for (Draw& g : draws) {
-          g.st.gain = gain_of(g.st, g.f);
+          g.st.gain = best.empty() ? gain_of(g.st, g.f) : gain_against(g.st, g.f, best_st);
           if (best.empty() || better(g.st, best_st)) {
             best = g.y;
             best_f = g.f;
@@ -569,7 +597,8 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
         Standing best_st = predict(best, &best_f);
         for (int m = 1; m < screen_draws; ++m) {
           std::vector<double> y = draw_candidate(parent);
-          const Standing st = predict(y, &f);
+          Standing st = predict(y, &f, 0.0, false);
+          st.gain = gain_against(st, f, best_st);
           if (better(st, best_st)) {
             best = std::move(y);
             best_f = f;
