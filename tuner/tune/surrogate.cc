@@ -12,11 +12,6 @@ namespace {
 
 double Cubed(double r) { return r * r * r; }
 
-double Distance(const double* a, const double* b, int d) {
-  double s = 0.0;
-  for (int i = 0; i < d; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(s);
-}
 
 /// row[k] -= f[0] from[0][k], then -= f[1] from[1][k], ..., for k in [begin, end): each
 /// element's subtractions in that order (so the same bits as one source row at a time), four
@@ -83,8 +78,34 @@ bool SolveWith(const std::vector<std::vector<double>>& x, const std::vector<std:
     }
   }
   const double* row = xs.data();
+  // The RBF block, row r's entries beyond the diagonal computed and mirrored (|a - b| and
+  // |b - a| are the same bits; the diagonal is |0|^3 = +0). Each squared distance sums its
+  // coordinates' squares in coordinate order (as Predict() does), over a column of the
+  // transposed points at a time.
+  {
+    std::vector<double> xt(static_cast<size_t>(d) * n), s2(static_cast<size_t>(n));
+    for (int r = 0; r < n; ++r) {
+      for (int i = 0; i < d; ++i) xt[static_cast<size_t>(i) * n + r] = row[r * d + i];
+    }
+    for (int r = 0; r < n; ++r) {
+      double* __restrict sum = s2.data();
+      for (int c = r + 1; c < n; ++c) sum[c] = 0.0;
+      for (int i = 0; i < d; ++i) {
+        const double* __restrict col = &xt[static_cast<size_t>(i) * n];
+        const double xr = col[r];
+        for (int c = r + 1; c < n; ++c) {
+          const double t = xr - col[c];
+          sum[c] += t * t;
+        }
+      }
+      for (int c = r + 1; c < n; ++c) {
+        const double v = Cubed(std::sqrt(sum[c]));
+        at(r, c) = v;
+        at(c, r) = v;
+      }
+    }
+  }
   for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) at(r, c) = Cubed(Distance(row + r * d, row + c * d, d));
     at(r, n) = 1.0;
     at(n, r) = 1.0;
     for (int i = 0; i < d; ++i) {
@@ -102,12 +123,25 @@ bool SolveWith(const std::vector<std::vector<double>>& x, const std::vector<std:
   int stored = lazy ? 0 : extra;
   auto live = [&] { return size + m + stored; };  // the columns that can be nonzero
   // Gaussian elimination with partial pivoting, then back substitution.
+  // The largest |entry|, in eight lanes: the entries are never NaN, so any order gives it.
   double scale = 0.0;
-  for (int r = 0; r < size; ++r) {
-    for (int c = 0; c < size + m; ++c) {
-      const double v = std::fabs(at(r, c));  // fmax(scale, v): the entries are never NaN
-      scale = v > scale ? v : scale;
+  {
+    double lane[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int r = 0; r < size; ++r) {
+      const double* __restrict a_r = &at(r, 0);
+      int c = 0;
+      for (; c + 8 <= size + m; c += 8) {
+        for (int l = 0; l < 8; ++l) {
+          const double v = std::fabs(a_r[c + l]);
+          lane[l] = v > lane[l] ? v : lane[l];
+        }
+      }
+      for (; c < size + m; ++c) {
+        const double v = std::fabs(a_r[c]);
+        scale = v > scale ? v : scale;
+      }
     }
+    for (double v : lane) scale = v > scale ? v : scale;
   }
   const double tiny = 1e-13 * (scale > 0.0 ? scale : 1.0);
   // Blocked by panels of kPanel columns, with every element's sequence of operations that of
@@ -264,6 +298,12 @@ bool RbfSurrogate::Fit(const std::vector<std::vector<double>>& x,
       centers_[static_cast<size_t>(k) * d + i] = scales.empty() ? x[k][i] : scales[i] * x[k][i];
     }
   }
+  centers_t_.resize(centers_.size());
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < d; ++i) {
+      centers_t_[static_cast<size_t>(i) * n + k] = centers_[static_cast<size_t>(k) * d + i];
+    }
+  }
   lambda_.assign(sol.begin(), sol.begin() + static_cast<long>(n) * m);
   tail_.assign(sol.begin() + static_cast<long>(n) * m, sol.end());
   return true;
@@ -337,9 +377,26 @@ void RbfSurrogate::Predict(const double* x_in, double* out) const {
   for (int i = 0; i < d_; ++i) {
     for (int j = 0; j < m_; ++j) out[j] += tail_[static_cast<size_t>(1 + i) * m_ + j] * x[i];
   }
-  for (int k = 0; k < n_; ++k) {
-    const double phi = Cubed(Distance(x, &centers_[static_cast<size_t>(k) * d_], d_));
-    for (int j = 0; j < m_; ++j) out[j] += lambda_[static_cast<size_t>(k) * m_ + j] * phi;
+  // The centres' |x - x_k|^3 a chunk at a time, each squared distance summed in coordinate
+  // order (as the fit's matrix does) over the transposed centres, then added in centre order.
+  constexpr int kChunk = 64;
+  double phi[kChunk];
+  for (int k0 = 0; k0 < n_; k0 += kChunk) {
+    const int len = std::min(kChunk, n_ - k0);
+    for (int c = 0; c < len; ++c) phi[c] = 0.0;
+    for (int i = 0; i < d_; ++i) {
+      const double* __restrict col = &centers_t_[static_cast<size_t>(i) * n_ + k0];
+      const double xi = x[i];
+      for (int c = 0; c < len; ++c) {
+        const double t = xi - col[c];
+        phi[c] += t * t;
+      }
+    }
+    for (int c = 0; c < len; ++c) phi[c] = Cubed(std::sqrt(phi[c]));
+    for (int c = 0; c < len; ++c) {
+      const double* lambda = &lambda_[static_cast<size_t>(k0 + c) * m_];
+      for (int j = 0; j < m_; ++j) out[j] += lambda[j] * phi[c];
+    }
   }
 }
 

@@ -57,7 +57,8 @@ class RbfSurrogate {
  private:
   int n_ = 0, d_ = 0, m_ = 0;
   std::vector<double> scales_;   ///< empty, or d factors of the coordinates
-  std::vector<double> centers_;  ///< n * d, row-major
+  std::vector<double> centers_;    ///< n * d, row-major
+  std::vector<double> centers_t_;  ///< the same, transposed: d * n
   std::vector<double> lambda_;   ///< n * m: the RBF weights of each output
   std::vector<double> tail_;     ///< (d + 1) * m: c_0, then c, of each output
 };
