@@ -36,7 +36,9 @@
 // surrogate_clip) + surrogate_floor), fitted to the surrogate_points evaluations nearest the front (an infeasible one
 // counting as farther by its violation), over the search coordinates scaled to [0, 1] and
 // stretched by that objective's own scale per coordinate, refitted once per batch. The scales
-// are relearned every relearn_every batches by the leave-one-out error (LearnRbfScales) over
+// are relearned at the first batch and then, after batch b, max(relearn_every, b / 2) batches
+// later (a geometric schedule: the scales settle as the training points do, and the relearnings
+// cost a share of the run that falls with the budget), by the leave-one-out error (LearnRbfScales) over
 // the scale_probes training points nearest the front: a gain an objective hardly depends on
 // is shrunk, one it is sharp in is stretched. One more RBF, over the unscaled coordinates,
 // models every constraint's relative excess.
@@ -173,8 +175,8 @@ std::vector<long> LeastViolating(const TuningProblem& p, const SearchOptions& o)
   return ids;
 }
 
-/// The coordinate search's steps (powers of 2) when the scales are relearned (every
-/// SearchOptions::relearn_every batches).
+/// The coordinate search's steps (powers of 2) when the scales are relearned (see the top of
+/// this file for when).
 const std::vector<double> kScaleSteps = {1.0, 0.5, 0.25};
 const std::vector<double> kRescaleSteps = {0.5, 0.25};  ///< from the last batch's scales
 
@@ -410,7 +412,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
   std::vector<std::vector<double>> scales;
   std::vector<std::vector<double>> modelled;  // the Screen's history in the model's space
   ContributionCache contributions;             // the parents' exclusive contributions
-  long batches = 0;
+  long batches = 0, next_relearn = 0;  // the batches so far, and the next to relearn the scales
   while (made < count) {
     // The parents: the feasible front ranked by contribution or, while no point is feasible,
     // the evaluations of the least violation.
@@ -465,8 +467,10 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     // The screen: of screen_draws draws per slot, the one whose predicted objectives add the
     // most hypervolume to the front (with the batch's earlier picks believed), else the one
     // nearest to not being dominated.
-    const Screen screen(*problem, o, working, &scales, &modelled,
-                        batches++ % o.relearn_every == 0);
+    const bool relearn = batches == next_relearn;
+    if (relearn) next_relearn = batches + std::max(o.relearn_every, batches / 2);
+    ++batches;
+    const Screen screen(*problem, o, working, &scales, &modelled, relearn);
     std::vector<std::vector<double>> believed;
     const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
     if (screen.fitted()) {
