@@ -36,9 +36,10 @@
 // surrogate_clip) + surrogate_floor), fitted to the surrogate_points evaluations nearest the front (an infeasible one
 // counting as farther by its violation), over the search coordinates scaled to [0, 1] and
 // stretched by that objective's own scale per coordinate, refitted once per batch. The scales
-// are relearned at the first batch and then, after batch b, max(relearn_every, b / 2) batches
-// later (a geometric schedule: the scales settle as the training points do, and the relearnings
-// cost a share of the run that falls with the budget), by the leave-one-out error (LearnRbfScales) over
+// are relearned every relearn_every batches up to batch 8 relearn_every and then, after batch
+// b, b / 4 batches later (a geometric schedule: the scales settle as the training points do,
+// and the relearnings cost a share of the run that falls with the budget), by the
+// leave-one-out error (LearnRbfScales) over
 // the scale_probes training points nearest the front: a gain an objective hardly depends on
 // is shrunk, one it is sharp in is stretched. One more RBF, over the unscaled coordinates,
 // models every constraint's relative excess.
@@ -468,7 +469,9 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     // most hypervolume to the front (with the batch's earlier picks believed), else the one
     // nearest to not being dominated.
     const bool relearn = batches == next_relearn;
-    if (relearn) next_relearn = batches + std::max(o.relearn_every, batches / 2);
+    if (relearn) {
+      next_relearn = batches + (batches < 8 * o.relearn_every ? o.relearn_every : batches / 4);
+    }
     ++batches;
     const Screen screen(*problem, o, working, &scales, &modelled, relearn);
     std::vector<std::vector<double>> believed;

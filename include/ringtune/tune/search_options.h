@@ -61,9 +61,9 @@ struct SearchOptions {
   /// Training points closer than this (scaled coordinates) to a better one are left out
   /// (finite, >= 0).
   double min_spacing = 1e-4;
-  /// The fewest batches between relearnings of the surrogate's coordinate scales (>= 1: after
-  /// batch b the next relearning is max(relearn_every, b / 2) batches later), and the training
-  /// points (nearest the front) their leave-one-out search uses.
+  /// Batches between relearnings of the surrogate's coordinate scales (>= 1) up to batch
+  /// 8 relearn_every; after a later batch b the next relearning is b / 4 batches later. And the
+  /// training points (nearest the front) their leave-one-out search uses.
   long relearn_every = 4;
   long scale_probes = 100;  ///< training points of the scales' leave-one-out search, >= 1
 
