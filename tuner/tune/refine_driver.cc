@@ -36,7 +36,10 @@
 // surrogate_clip) + surrogate_floor), fitted to the surrogate_points evaluations nearest the front (an infeasible one
 // counting as farther by its violation), over the search coordinates scaled to [0, 1] and
 // stretched by that objective's own scale per coordinate, refitted once per batch. The scales
-// are relearned every relearn_every batches by the leave-one-out error (LearnRbfScales) over
+// are relearned every relearn_every batches up to batch 8 relearn_every and then, after batch
+// b, b / 4 batches later (a geometric schedule: the scales settle as the training points do,
+// and the relearnings cost a share of the run that falls with the budget), by the
+// leave-one-out error (LearnRbfScales) over
 // the scale_probes training points nearest the front: a gain an objective hardly depends on
 // is shrunk, one it is sharp in is stretched. One more RBF, over the unscaled coordinates,
 // models every constraint's relative excess.
@@ -55,6 +58,7 @@
 #include "ringtune/eval/scenarios.h"
 #include "ringtune/tune/drivers.h"
 #include "ringtune/tune/search_options.h"
+#include "tuner/tune/contribution_cache.h"
 #include "tuner/tune/surrogate.h"
 
 namespace ringtune {
@@ -74,14 +78,20 @@ std::vector<size_t> SpreadSubset(const std::vector<std::vector<double>>& pts, si
   }
   std::vector<char> taken(n, 0);
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  // take(t) also finds, in the same pass, the point farthest from those taken after it.
+  size_t far = n;
   auto take = [&](size_t t) {
     taken[t] = 1;
     out.push_back(t);
+    far = n;
+    const std::vector<double>& pt = pts[t];
     for (size_t i = 0; i < n; ++i) {
       if (taken[i]) continue;
+      const std::vector<double>& pi = pts[i];
       double d2 = 0.0;
-      for (size_t j = 0; j < pts[i].size(); ++j) d2 += (pts[i][j] - pts[t][j]) * (pts[i][j] - pts[t][j]);
+      for (size_t j = 0; j < pi.size(); ++j) d2 += (pi[j] - pt[j]) * (pi[j] - pt[j]);
       nearest[i] = std::min(nearest[i], d2);
+      if (far == n || nearest[i] > nearest[far]) far = i;
     }
   };
   for (size_t j = 0; j < pts.front().size() && out.size() < k; ++j) {
@@ -91,13 +101,7 @@ std::vector<size_t> SpreadSubset(const std::vector<std::vector<double>>& pts, si
     }
     if (!taken[best]) take(best);
   }
-  while (out.size() < k) {
-    size_t far = n;
-    for (size_t i = 0; i < n; ++i) {
-      if (!taken[i] && (far == n || nearest[i] > nearest[far])) far = i;
-    }
-    take(far);
-  }
+  while (out.size() < k) take(far);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -115,17 +119,20 @@ std::vector<size_t> WorkingFront(const TuningProblem& p, const SearchOptions& o)
 
 /// Indices into the archive's entries of the feasible points inside the reference box, by
 /// exclusive hypervolume contribution (largest first; ties: lower index).
-/// `working`: WorkingFront(p, .).
-std::vector<size_t> RankedParents(const TuningProblem& p, const std::vector<size_t>& working) {
+/// `working`: WorkingFront(p, .); `cache`: the contributions of the last batch's parents.
+std::vector<size_t> RankedParents(const TuningProblem& p, const std::vector<size_t>& working,
+                                  ContributionCache* cache) {
   const auto& entries = p.archive().entries();
   if (!p.archive().has_feasible()) return {};  // the infeasible phase: see LeastViolating
   std::vector<size_t> inside;
+  std::vector<long> ids;
   std::vector<std::vector<double>> pts;
   for (size_t i : working) {
     if (!entries[i].feasible) continue;
     std::vector<double> f = p.Normalized(entries[i].f);
     if (!InReferenceBox(f)) continue;
     inside.push_back(i);
+    ids.push_back(entries[i].id);
     pts.push_back(std::move(f));
   }
   if (pts.size() < 3) {
@@ -144,7 +151,7 @@ std::vector<size_t> RankedParents(const TuningProblem& p, const std::vector<size
     return all;
   }
   const std::vector<double> ref(pts.front().size(), kHypervolumeReference);
-  const std::vector<double> contribution = ExclusiveContributions(pts, ref);
+  const std::vector<double> contribution = cache->Contributions(ids, pts, ref);
   std::vector<size_t> order(pts.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -169,8 +176,8 @@ std::vector<long> LeastViolating(const TuningProblem& p, const SearchOptions& o)
   return ids;
 }
 
-/// The coordinate search's steps (powers of 2) when the scales are relearned (every
-/// SearchOptions::relearn_every batches).
+/// The coordinate search's steps (powers of 2) when the scales are relearned (see the top of
+/// this file for when).
 const std::vector<double> kScaleSteps = {1.0, 0.5, 0.25};
 const std::vector<double> kRescaleSteps = {0.5, 0.25};  ///< from the last batch's scales
 
@@ -405,7 +412,8 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
   int idle = 0;
   std::vector<std::vector<double>> scales;
   std::vector<std::vector<double>> modelled;  // the Screen's history in the model's space
-  long batches = 0;
+  ContributionCache contributions;             // the parents' exclusive contributions
+  long batches = 0, next_relearn = 0;  // the batches so far, and the next to relearn the scales
   while (made < count) {
     // The parents: the feasible front ranked by contribution or, while no point is feasible,
     // the evaluations of the least violation.
@@ -414,7 +422,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     const std::vector<size_t> working = WorkingFront(*problem, o);
     std::vector<std::vector<double>> ys;  // the ranked parents, in the search coordinates
     if (feasible_phase) {
-      for (size_t r : RankedParents(*problem, working)) {
+      for (size_t r : RankedParents(*problem, working, &contributions)) {
         ys.push_back(space.Encode(problem->front_record(entries[r].id).gains));
       }
     } else {
@@ -460,8 +468,12 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
     // The screen: of screen_draws draws per slot, the one whose predicted objectives add the
     // most hypervolume to the front (with the batch's earlier picks believed), else the one
     // nearest to not being dominated.
-    const Screen screen(*problem, o, working, &scales, &modelled,
-                        batches++ % o.relearn_every == 0);
+    const bool relearn = batches == next_relearn;
+    if (relearn) {
+      next_relearn = batches + (batches < 8 * o.relearn_every ? o.relearn_every : batches / 4);
+    }
+    ++batches;
+    const Screen screen(*problem, o, working, &scales, &modelled, relearn);
     std::vector<std::vector<double>> believed;
     const std::vector<double> ref(problem->scales().size(), kHypervolumeReference);
     if (screen.fitted()) {
@@ -480,6 +492,34 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
       const bool can_add = (believed.empty() || st.margin > 0.0) && InReferenceBox(f);
       return feasible_phase && st.feasible && can_add ? HypervolumeImprovement(believed, f, ref)
                                                       : 0.0;
+    };
+    // An upper bound of the hypervolume a predicted point f adds (gain_of() where it is not 0):
+    // the volume of [f, ref] less that of the largest box one believed point's projection onto
+    // it dominates, with a margin far above the rounding of either. A draw whose bound is below
+    // the gain of the best draw so far cannot beat it, so its own gain is not needed.
+    auto gain_bound = [&](const std::vector<double>& f) {
+      double box = 1.0;
+      for (size_t i = 0; i < f.size(); ++i) box *= ref[i] - f[i];
+      double largest = 0.0;
+      for (const std::vector<double>& q : believed) {
+        bool used = true;
+        double v = 1.0;
+        for (size_t i = 0; i < f.size(); ++i) {
+          used = used && q[i] < ref[i];
+          v *= ref[i] - std::max(f[i], q[i]);
+        }
+        if (used) largest = std::max(largest, v);
+      }
+      return box - largest + 1e-9 * box;
+    };
+    // gain_of(), or 0 where it cannot make `st` better than `best` (see gain_bound).
+    auto gain_against = [&](const Standing& st, const std::vector<double>& f,
+                            const Standing& best) {
+      if (feasible_phase && st.feasible && best.feasible && best.gain > 0.0 &&
+          gain_bound(f) < best.gain) {
+        return 0.0;
+      }
+      return gain_of(st, f);
     };
     auto predict = [&](const std::vector<double>& y, std::vector<double>* f,
                        double optimism = 0.0, bool with_gain = true) {
@@ -540,7 +580,7 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
         std::vector<double> best, best_f;
         Standing best_st{};
         for (Draw& g : draws) {
-          g.st.gain = gain_of(g.st, g.f);
+          g.st.gain = best.empty() ? gain_of(g.st, g.f) : gain_against(g.st, g.f, best_st);
           if (best.empty() || better(g.st, best_st)) {
             best = g.y;
             best_f = g.f;
@@ -564,7 +604,8 @@ DriverResult RunRefine(TuningProblem* problem, long count, std::uint64_t stream,
         Standing best_st = predict(best, &best_f);
         for (int m = 1; m < screen_draws; ++m) {
           std::vector<double> y = draw_candidate(parent);
-          const Standing st = predict(y, &f);
+          Standing st = predict(y, &f, 0.0, false);
+          st.gain = gain_against(st, f, best_st);
           if (better(st, best_st)) {
             best = std::move(y);
             best_f = f;
