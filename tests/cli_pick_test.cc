@@ -339,8 +339,9 @@ TEST(CliPick, FamilyIsRequiredWithACompareReportAndRefusedWithATuneReport) {
   r = RunRingtune("evaluate " + kConfig + " --gains mu1=1 --family gradient");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("it needs --from-report REPORT"), std::string::npos) << r.err;
-  // The repository's comparison has no "scenarios" key: the count comes from its config.
-  const std::string repo = std::string(RINGTUNE_SOURCE_DIR) + "/results/paper_tune-compare.json";
+  // A compare report without a "scenarios" key: the count comes from its config.
+  const std::string repo =
+      std::string(RINGTUNE_SOURCE_DIR) + "/tests/data/reports/compare_without_scenarios.json";
   const nlohmann::json c = nlohmann::json::parse(ReadAll(repo));
   ASSERT_FALSE(c.contains("scenarios"));
   r = RunRingtune("pick " + repo + " --family damped --format json");
