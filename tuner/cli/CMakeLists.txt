@@ -3,29 +3,33 @@
 # (tuner/mpi/) both run them.
 # `ringtune html` inlines the plotly.js bundle pinned in html/package-lock.json, which
 # `npm ci` in html/ installs (.ci/deps.sh runs it). Without it the build cannot write pages.
-set(RINGTUNE_PLOTLY_DIR ${CMAKE_CURRENT_SOURCE_DIR}/html/node_modules/plotly.js-dist-min)
+# The bundle is plotly's gl2d partial bundle: the scatter, scattergl, splom and parcoords
+# traces the page draws, a third of the full bundle's bytes for the browser to parse.
+set(RINGTUNE_PLOTLY_PACKAGE plotly.js-gl2d-dist-min)
+set(RINGTUNE_PLOTLY_DIR ${CMAKE_CURRENT_SOURCE_DIR}/html/node_modules/${RINGTUNE_PLOTLY_PACKAGE})
+set(RINGTUNE_PLOTLY_JS ${RINGTUNE_PLOTLY_DIR}/plotly-gl2d.min.js)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/html/package-lock.json RINGTUNE_PLOTLY_LOCK)
 string(JSON RINGTUNE_PLOTLY_PINNED GET "${RINGTUNE_PLOTLY_LOCK}" packages
-       node_modules/plotly.js-dist-min version)
-if(NOT EXISTS ${RINGTUNE_PLOTLY_DIR}/plotly.min.js OR NOT EXISTS ${RINGTUNE_PLOTLY_DIR}/package.json)
-  message(FATAL_ERROR "plotly.js-dist-min ${RINGTUNE_PLOTLY_PINNED}, which `ringtune html` "
+       node_modules/${RINGTUNE_PLOTLY_PACKAGE} version)
+if(NOT EXISTS ${RINGTUNE_PLOTLY_JS} OR NOT EXISTS ${RINGTUNE_PLOTLY_DIR}/package.json)
+  message(FATAL_ERROR "${RINGTUNE_PLOTLY_PACKAGE} ${RINGTUNE_PLOTLY_PINNED}, which `ringtune html` "
     "inlines, is not installed in ${RINGTUNE_PLOTLY_DIR}: run `npm ci` in "
     "${CMAKE_CURRENT_SOURCE_DIR}/html (bash .ci/deps.sh does it)")
 endif()
-file(READ ${RINGTUNE_PLOTLY_DIR}/package.json RINGTUNE_PLOTLY_PACKAGE)
-string(JSON RINGTUNE_PLOTLY_INSTALLED GET "${RINGTUNE_PLOTLY_PACKAGE}" version)
+file(READ ${RINGTUNE_PLOTLY_DIR}/package.json RINGTUNE_PLOTLY_PACKAGE_JSON)
+string(JSON RINGTUNE_PLOTLY_INSTALLED GET "${RINGTUNE_PLOTLY_PACKAGE_JSON}" version)
 if(NOT RINGTUNE_PLOTLY_INSTALLED STREQUAL RINGTUNE_PLOTLY_PINNED)
-  message(FATAL_ERROR "plotly.js-dist-min ${RINGTUNE_PLOTLY_INSTALLED} is installed in "
+  message(FATAL_ERROR "${RINGTUNE_PLOTLY_PACKAGE} ${RINGTUNE_PLOTLY_INSTALLED} is installed in "
     "${RINGTUNE_PLOTLY_DIR}, but html/package-lock.json pins ${RINGTUNE_PLOTLY_PINNED}: run "
     "`npm ci` in ${CMAKE_CURRENT_SOURCE_DIR}/html")
 endif()
 set(RINGTUNE_HTML_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/html_assets.cc)
-set(RINGTUNE_HTML_INPUTS ${RINGTUNE_PLOTLY_DIR}/plotly.min.js ${RINGTUNE_PLOTLY_DIR}/package.json
+set(RINGTUNE_HTML_INPUTS ${RINGTUNE_PLOTLY_JS} ${RINGTUNE_PLOTLY_DIR}/package.json
   ${CMAKE_CURRENT_SOURCE_DIR}/html/page.html ${CMAKE_CURRENT_SOURCE_DIR}/html/page.css
   ${CMAKE_CURRENT_SOURCE_DIR}/html/page.js)
 add_custom_command(OUTPUT ${RINGTUNE_HTML_ASSETS}
   COMMAND ${CMAKE_COMMAND} -DHTML_DIR=${CMAKE_CURRENT_SOURCE_DIR}/html
-          -DPLOTLY_DIR=${RINGTUNE_PLOTLY_DIR} -DOUTPUT=${RINGTUNE_HTML_ASSETS}
+          -DPLOTLY_DIR=${RINGTUNE_PLOTLY_DIR} -DPLOTLY_JS=${RINGTUNE_PLOTLY_JS} -DOUTPUT=${RINGTUNE_HTML_ASSETS}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/html/embed_html.cmake
   DEPENDS ${RINGTUNE_HTML_INPUTS} ${CMAKE_CURRENT_SOURCE_DIR}/html/embed_html.cmake
   COMMENT "Embedding plotly.js ${RINGTUNE_PLOTLY_PINNED} and the html page")

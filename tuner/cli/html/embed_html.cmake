@@ -1,5 +1,5 @@
 # Writes a C++ source that embeds the page assets of `ringtune html` as raw string literals.
-# Usage: cmake -DHTML_DIR=... -DPLOTLY_DIR=... -DOUTPUT=... -P embed_html.cmake
+# Usage: cmake -DHTML_DIR=... -DPLOTLY_DIR=... -DPLOTLY_JS=... -DOUTPUT=... -P embed_html.cmake
 set(delim "RTHTML")
 function(embed_literal var file)
   file(READ ${file} text)
@@ -11,7 +11,7 @@ function(embed_literal var file)
 endfunction()
 file(READ ${PLOTLY_DIR}/package.json package)
 string(JSON version GET "${package}" version)
-embed_literal(plotly ${PLOTLY_DIR}/plotly.min.js)
+embed_literal(plotly ${PLOTLY_JS})
 embed_literal(body ${HTML_DIR}/page.html)
 embed_literal(css ${HTML_DIR}/page.css)
 embed_literal(js ${HTML_DIR}/page.js)
