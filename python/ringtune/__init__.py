@@ -142,21 +142,7 @@ def read_report(report):
     >>> front = ringtune.read_report("results/paper_tune.json")   # doctest: +SKIP
     >>> front["objectives"][front["knee"]]                        # doctest: +SKIP
     """
-    if isinstance(report, dict):
-        doc = report
-        origin = "report"
-    elif isinstance(report, (str, bytes, _os.PathLike)):
-        origin = _os.fsdecode(report)
-        try:
-            doc = _reports.parse(_reports.read_text(origin), origin)
-        except _reports.ReportError as e:
-            raise ConfigError(str(e)) from None
-    else:
-        raise TypeError("report must be a path or a report dict, not %s" % type(report).__name__)
-    try:
-        schema = _schemas().check(doc, origin, kinds=[_PARETO, _COMPARE])
-    except _reports.ReportError as e:
-        raise ConfigError(str(e)) from None
+    doc, _, schema = _load_report(report, [_PARETO, _COMPARE])
     names = doc["objectives"]
     if schema == _PARETO:
         out = _front(doc, names)
@@ -169,8 +155,10 @@ def read_report(report):
     return {"families": out, "report": doc}
 
 
-def _report_point(report, point):
-    """The report (parsed and schema-checked), the chosen point and its label."""
+def _load_report(report, kinds):
+    """The report (a path, read bounded and parsed, or a dict), checked against the schemas of
+    `kinds`: (doc, origin, schema). ConfigError naming the file and field, TypeError for
+    another type."""
     if isinstance(report, dict):
         doc, origin = report, "report"
     elif isinstance(report, (str, bytes, _os.PathLike)):
@@ -182,9 +170,15 @@ def _report_point(report, point):
     else:
         raise TypeError("report must be a path or a report dict, not %s" % type(report).__name__)
     try:
-        _schemas().check(doc, origin, kinds=[_PARETO])
+        schema = _schemas().check(doc, origin, kinds=kinds)
     except _reports.ReportError as e:
         raise ConfigError(str(e)) from None
+    return doc, origin, schema
+
+
+def _report_point(report, point):
+    """The report (parsed and schema-checked), the chosen point and its label."""
+    doc, origin, _ = _load_report(report, [_PARETO])
     knee = doc.get("knee")
     knee_index = None if knee is None or "index" not in knee else int(knee["index"])
     if point is None or point == "knee":
