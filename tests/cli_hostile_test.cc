@@ -664,6 +664,9 @@ TEST(HostileReportRoundTrip, AMaximisedObjectiveEvaluatedAgainEqualsTheReportsVa
                              "\"settled_fraction\"]' --budget 30 --out " + report);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json doc = nlohmann::json::parse(ReadAll(report));
+  // The batch-level objective has no scenario aggregation: the report names it a fraction.
+  EXPECT_EQ(doc.at("aggregation").at("settled_fraction"), "fraction");
+  EXPECT_EQ(ringtune_test::ValidateJson(report), 0);
   long inexact = 0;
   for (const auto& p : doc.at("pareto")) {
     const double reported = p.at("objectives").at("settled_fraction").get<double>();

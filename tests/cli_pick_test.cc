@@ -350,6 +350,22 @@ TEST(CliPick, FamilyIsRequiredWithACompareReportAndRefusedWithATuneReport) {
   EXPECT_NE(r.err.find("settle the most scenarios (16 of 16)"), std::string::npos) << r.err;
 }
 
+// A compare report's family names are the report's: however long, the refusal that lists them
+// stays one short line.
+TEST(CliPick, TheFamiliesARefusalListsAreClipped) {
+  const std::string dir = ScratchDir("pick-long-families");
+  const std::string name(5000, 'x');
+  WriteText(dir + "/cmp.json", R"({"schema": "ringtune.compare/1", "families": [{"name": ")" +
+                                   name + R"("}, {"name": ")" + name + R"("}]})");
+  for (const std::string& args : {"pick " + dir + "/cmp.json", "pick " + dir + "/cmp.json --family y"}) {
+    SCOPED_TRACE(args);
+    const auto r = RunRingtune(args);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_LT(r.err.size(), 600u) << r.err.size();
+    EXPECT_NE(r.err.find("compare report ("), std::string::npos) << r.err.substr(0, 300);
+  }
+}
+
 TEST(CliPick, RefusesWhatIsNotAParetoReportAndNeverOverwritesItsInput) {
   const std::string dir = ScratchDir("pick-in");
   WriteText(dir + "/cmp.json", R"({"schema": "ringtune.compare/1"})");

@@ -38,8 +38,8 @@ target_link_libraries(ringtune_stdin_fuzzer PRIVATE ringtune::config)
 target_compile_options(ringtune_stdin_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)
 target_link_options(ringtune_stdin_fuzzer PRIVATE -fsanitize=fuzzer)
 
-# The Pareto report reader of pick and --from-report (tuner/cli/pick.cc): every reader of a
-# file ringtune writes and reads back is fuzzed.
+# The report reader of pick, sensitivity, verify and --from-report (tuner/cli/pick.cc), on the
+# reports of tune and sanity.
 add_executable(ringtune_report_fuzzer report_fuzzer.cc)
 target_link_libraries(ringtune_report_fuzzer PRIVATE ringtune_cli)
 target_compile_options(ringtune_report_fuzzer PRIVATE ${RINGTUNE_WARNINGS} -fsanitize=fuzzer)

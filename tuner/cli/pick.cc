@@ -263,6 +263,7 @@ nlohmann::json FamilyReport(PointReport* r, const nlohmann::json& doc, const std
     names += (names.empty() ? "" : ", ") + name.get<std::string>();
     if (name.get<std::string>() == family) f = &families[k];
   }
+  names = Clip(names, 160);  // a refusal stays one readable line whatever the report holds
   if (family.empty()) {
     Bad(*r, "a compare report (families " + (names.empty() ? std::string("none") : names) +
                 "); choose one with --family NAME");

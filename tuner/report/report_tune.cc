@@ -119,7 +119,9 @@ nlohmann::json TuneReportJson(const TuneSummary& s) {
   r["objectives"] = t.objectives;
   nlohmann::json agg = nlohmann::json::object();
   for (const std::string& name : t.objectives) {
-    agg[name] = AggregationName(c.aggregation.For(MetricIndex(name)));
+    // settled_fraction is no scenario metric: the share of the batch that settled.
+    const int m = MetricIndex(name);
+    agg[name] = m < 0 ? std::string("fraction") : AggregationName(c.aggregation.For(m));
   }
   r["aggregation"] = agg;
   nlohmann::json cons = nlohmann::json::array();
