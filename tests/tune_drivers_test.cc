@@ -406,6 +406,48 @@ TEST_F(TunerDriversJournal, ResumeReplaysEveryEvaluation) {
   EXPECT_EQ(LineCount(path_), count + 1);  // nothing appended by a pure replay
 }
 
+TEST_F(TunerDriversJournal, EveryLineIsInTheFileAtOnceAndABatchIsSyncedOnce) {
+  // The gains of the batches: distinct mu1 and k2 inside the bounds.
+  auto gains = [&](int i) {
+    Gains g = config_.tuner.baseline;
+    g.mu1 = 0.02 + 0.005 * i;
+    g.k2 = 0.6 + 0.04 * i;
+    return g;
+  };
+  Journal journal(path_, header_, false);
+  EXPECT_EQ(journal.syncs(), 1);  // the header
+  TuningProblem problem(config_, Front, 2, 1, &journal);
+  problem.Evaluate(config_.tuner.baseline);
+  EXPECT_EQ(journal.syncs(), 2);  // a single evaluation is synced at once
+  EXPECT_FALSE(journal.unsynced());
+
+  std::vector<Gains> batch;
+  for (int i = 0; i < 8; ++i) batch.push_back(gains(i));
+  problem.EvaluateMany(batch);
+  EXPECT_EQ(journal.syncs(), 3);  // one fsync for the batch of 8
+  EXPECT_FALSE(journal.unsynced());
+  EXPECT_EQ(LineCount(path_), 1 + 1 + 8);
+
+  // A batch that runs past the budget: the lines before the stop are synced too.
+  std::vector<Gains> past;
+  for (int i = 8; i < 8 + 200; ++i) past.push_back(gains(i));
+  EXPECT_THROW(problem.EvaluateMany(past), StopRequest);
+  EXPECT_EQ(problem.evaluations(), config_.tuner.budget);
+  EXPECT_EQ(journal.syncs(), 4);
+  EXPECT_FALSE(journal.unsynced());
+  EXPECT_EQ(LineCount(path_), 1 + config_.tuner.budget);
+
+  // An appended line is in the file before any Sync(): a killed run loses none.
+  const std::string other = ScratchDir("journal-append") + "/run.json.journal";
+  Journal j(other, header_, false);
+  j.Append(JournalRecordJson(problem.history().back()));
+  EXPECT_TRUE(j.unsynced());
+  EXPECT_EQ(LineCount(other), 2);
+  j.Sync();
+  EXPECT_FALSE(j.unsynced());
+  EXPECT_EQ(j.syncs(), 2);
+}
+
 TEST_F(TunerDriversJournal, PartialJournalResumesToTheSameResult) {
   long count = 0;
   ParetoArchive full;

@@ -281,6 +281,7 @@ CompareSummary Compare(
         const std::vector<Evaluation> records = all_records(k, texts[k]);
         for (size_t i = replays[k].size(); i < records.size(); ++i)
           journal_of(k)->Append(JournalRecordJson(records[i]));
+        journal_of(k)->Sync();
       }
     }
   }

@@ -264,7 +264,10 @@ Journal::Journal(const std::string& path, const nlohmann::json& header, bool res
     throw IoError("cannot write journal '" + path + "': " + std::strerror(errno));
   }
   fd.fd = -1;  // file_ owns it now; the lock goes with it
-  if (!resume) Append(header);
+  if (!resume) {
+    Append(header);
+    Sync();
+  }
 }
 
 Journal::Journal(const std::string& name, std::vector<Evaluation> replay)
@@ -295,10 +298,19 @@ void Journal::Append(const nlohmann::json& record) {
     return;
   }
   const std::string line = record.dump() + "\n";
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0 ||
-      ::fsync(fileno(file_)) != 0) {
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0) {
     throw IoError("cannot append to journal '" + path_ + "': " + std::strerror(errno));
   }
+  unsynced_ = true;
+}
+
+void Journal::Sync() {
+  if (file_ == nullptr || !unsynced_) return;
+  if (::fsync(fileno(file_)) != 0) {
+    throw IoError("cannot append to journal '" + path_ + "': " + std::strerror(errno));
+  }
+  unsynced_ = false;
+  ++syncs_;
 }
 
 }  // namespace ringtune

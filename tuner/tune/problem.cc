@@ -161,7 +161,13 @@ TuningProblem::GainsKey TuningProblem::KeyOf(const Gains& gains) {
 }
 
 ScoredEvaluation TuningProblem::Evaluate(const Gains& gains, bool want_residuals) {
-  return EvaluateWith(gains, want_residuals, nullptr);
+  ScoredEvaluation r = EvaluateWith(gains, want_residuals, nullptr);
+  SyncJournal();
+  return r;
+}
+
+void TuningProblem::SyncJournal() {
+  if (journal_ != nullptr) journal_->Sync();
 }
 
 std::vector<ScoredEvaluation> TuningProblem::EvaluateMany(const std::vector<Gains>& list) {
@@ -192,10 +198,16 @@ std::vector<ScoredEvaluation> TuningProblem::EvaluateMany(const std::vector<Gain
   std::vector<ScoredEvaluation> out;
   out.reserve(list.size());
   size_t next = 0;
-  for (size_t i = 0; i < list.size(); ++i) {
-    Evaluation* pre = next < todo.size() && todo[next] == i ? &computed[next++] : nullptr;
-    out.push_back(EvaluateWith(list[i], false, pre));
+  try {
+    for (size_t i = 0; i < list.size(); ++i) {
+      Evaluation* pre = next < todo.size() && todo[next] == i ? &computed[next++] : nullptr;
+      out.push_back(EvaluateWith(list[i], false, pre));
+    }
+  } catch (const StopRequest&) {
+    SyncJournal();  // the lines of the batch so far reach the disk before the run ends
+    throw;
   }
+  SyncJournal();  // one fsync for the batch's lines
   return out;
 }
 

@@ -72,9 +72,18 @@ class Journal {
   /// On resume, what was dropped from the journal's end (a torn last line), for a warning; ""
   /// if nothing was.
   const std::string& warning() const { return warning_; }
-  /// Appends `record` (JournalRecordJson()) as one line: written, flushed and fsync'ed
-  /// (IoError on failure), or kept in text() for an in-memory journal.
+  /// Appends `record` (JournalRecordJson()) as one line, written to the file before it
+  /// returns (IoError on failure), so a killed run loses no appended line; or kept in text()
+  /// for an in-memory journal. The line reaches the disk at the next Sync().
   void Append(const nlohmann::json& record);
+  /// fsyncs the lines appended since the last Sync() (none: nothing to do). IoError on
+  /// failure. TuningProblem syncs after each batch of evaluations and each single one, so a
+  /// power loss loses at most the batch in flight.
+  void Sync();
+  /// The fsyncs made so far (the header's included).
+  long syncs() const { return syncs_; }
+  /// Whether lines were appended since the last Sync().
+  bool unsynced() const { return unsynced_; }
   /// An in-memory journal's lines (every Append, in order, each ending in '\n').
   const std::string& text() const { return text_; }
 
@@ -82,6 +91,8 @@ class Journal {
   std::string text_;
   std::string path_;
   std::FILE* file_ = nullptr;
+  bool unsynced_ = false;  ///< lines appended since the last fsync
+  long syncs_ = 0;
   std::vector<Evaluation> replay_;
   std::string warning_;
 };

@@ -197,6 +197,8 @@ class TuningProblem {
   ScoredEvaluation EvaluateWith(const Gains& gains, bool want_residuals, Evaluation* computed);
   /// The stop token, agreed over the distributor's ranks when there is one.
   bool StopRequested();
+  /// Journal::Sync() of the journal, if there is one.
+  void SyncJournal();
 
   const Config config_;  ///< a copy: the problem never refers to its caller's config
   Evaluator evaluator_;
