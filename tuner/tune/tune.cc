@@ -79,13 +79,19 @@ TuneOutcome RunDrivers(TuningProblem* problem, const SearchOptions& options) {
   const long refine_share = std::min(
       problem->remaining(),
       static_cast<long>(std::llround(t.refine * static_cast<double>(t.budget))));
+  // Ceres polishes one point, where the refinement grows the whole front: its share is its
+  // iterations' central differences (2n + 2 evaluations each, and one more set), but at most a
+  // sixteenth of the budget, or one set where that is less and a set fits in a quarter of it.
   const bool ceres_on = t.ceres.enabled && has(DriverKind::kCeres);
+  const long ceres_set = 2L * n + 2;
   const long ceres_share =
-      ceres_on ? std::min(problem->budget() / 4, (2L * n + 2) * (t.ceres.max_iterations + 1)) : 0;
+      ceres_on ? std::min({problem->budget() / 4, ceres_set * (t.ceres.max_iterations + 1),
+                           std::max(ceres_set, problem->budget() / 16)})
+               : 0;
   auto run_ceres = [&]() {
     if (!ceres_on) return true;
     const long share = std::min(ceres_share, problem->remaining());
-    if (share < 2L * n + 2) return true;
+    if (share < ceres_set) return true;
     Gains start = t.baseline;
     const int knee = KneeOf(*problem);
     if (knee >= 0) start = problem->front_record(problem->archive().entries()[knee].id).gains;
