@@ -1,38 +1,46 @@
 # The command line: CLI11, stdout/stderr, progress, signals and plot. The only code that sees
 # CLI11. ringtune_cli holds the commands; the ringtune executable (main.cc) and ringtune-mpi
 # (tuner/mpi/) both run them.
-# `ringtune html` inlines the plotly.js bundle pinned in html/package-lock.json, which
-# `npm ci` in html/ installs (.ci/deps.sh runs it). Without it the build cannot write pages.
-# The bundle is plotly's gl2d partial bundle: the scatter, scattergl, splom and parcoords
-# traces the page draws, a third of the full bundle's bytes for the browser to parse.
-set(RINGTUNE_PLOTLY_PACKAGE plotly.js-gl2d-dist-min)
+# `ringtune html` inlines two packages pinned in html/package-lock.json, which `npm ci` in
+# html/ installs (.ci/deps.sh runs it); without them the build cannot write pages:
+#  - plotly's basic partial bundle: the scatter traces of the scatter matrix and the card's
+#    trace, without the WebGL traces, for fewer bytes for the browser to parse;
+#  - d3's bundle, which draws the parallel coordinates (SVG axes, lines and brushes).
+set(RINGTUNE_PLOTLY_PACKAGE plotly.js-basic-dist-min)
 set(RINGTUNE_PLOTLY_DIR ${CMAKE_CURRENT_SOURCE_DIR}/html/node_modules/${RINGTUNE_PLOTLY_PACKAGE})
-set(RINGTUNE_PLOTLY_JS ${RINGTUNE_PLOTLY_DIR}/plotly-gl2d.min.js)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/html/package-lock.json RINGTUNE_PLOTLY_LOCK)
-string(JSON RINGTUNE_PLOTLY_PINNED GET "${RINGTUNE_PLOTLY_LOCK}" packages
-       node_modules/${RINGTUNE_PLOTLY_PACKAGE} version)
-if(NOT EXISTS ${RINGTUNE_PLOTLY_JS} OR NOT EXISTS ${RINGTUNE_PLOTLY_DIR}/package.json)
-  message(FATAL_ERROR "${RINGTUNE_PLOTLY_PACKAGE} ${RINGTUNE_PLOTLY_PINNED}, which `ringtune html` "
-    "inlines, is not installed in ${RINGTUNE_PLOTLY_DIR}: run `npm ci` in "
-    "${CMAKE_CURRENT_SOURCE_DIR}/html (bash .ci/deps.sh does it)")
-endif()
-file(READ ${RINGTUNE_PLOTLY_DIR}/package.json RINGTUNE_PLOTLY_PACKAGE_JSON)
-string(JSON RINGTUNE_PLOTLY_INSTALLED GET "${RINGTUNE_PLOTLY_PACKAGE_JSON}" version)
-if(NOT RINGTUNE_PLOTLY_INSTALLED STREQUAL RINGTUNE_PLOTLY_PINNED)
-  message(FATAL_ERROR "${RINGTUNE_PLOTLY_PACKAGE} ${RINGTUNE_PLOTLY_INSTALLED} is installed in "
-    "${RINGTUNE_PLOTLY_DIR}, but html/package-lock.json pins ${RINGTUNE_PLOTLY_PINNED}: run "
-    "`npm ci` in ${CMAKE_CURRENT_SOURCE_DIR}/html")
-endif()
+set(RINGTUNE_PLOTLY_JS ${RINGTUNE_PLOTLY_DIR}/plotly-basic.min.js)
+set(RINGTUNE_D3_DIR ${CMAKE_CURRENT_SOURCE_DIR}/html/node_modules/d3)
+set(RINGTUNE_D3_JS ${RINGTUNE_D3_DIR}/dist/d3.min.js)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/html/package-lock.json RINGTUNE_HTML_LOCK)
+# Refuses to configure unless PACKAGE is installed in DIR, with FILE, at the lockfile's version.
+function(ringtune_check_pinned package dir file)
+  string(JSON pinned GET "${RINGTUNE_HTML_LOCK}" packages node_modules/${package} version)
+  if(NOT EXISTS ${file} OR NOT EXISTS ${dir}/package.json)
+    message(FATAL_ERROR "${package} ${pinned}, which `ringtune html` inlines, is not installed in "
+      "${dir}: run `npm ci` in ${CMAKE_CURRENT_SOURCE_DIR}/html (bash .ci/deps.sh does it)")
+  endif()
+  file(READ ${dir}/package.json package_json)
+  string(JSON installed GET "${package_json}" version)
+  if(NOT installed STREQUAL pinned)
+    message(FATAL_ERROR "${package} ${installed} is installed in ${dir}, but "
+      "html/package-lock.json pins ${pinned}: run `npm ci` in ${CMAKE_CURRENT_SOURCE_DIR}/html")
+  endif()
+  set(${package}_PINNED ${pinned} PARENT_SCOPE)
+endfunction()
+ringtune_check_pinned(${RINGTUNE_PLOTLY_PACKAGE} ${RINGTUNE_PLOTLY_DIR} ${RINGTUNE_PLOTLY_JS})
+ringtune_check_pinned(d3 ${RINGTUNE_D3_DIR} ${RINGTUNE_D3_JS})
 set(RINGTUNE_HTML_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/html_assets.cc)
 set(RINGTUNE_HTML_INPUTS ${RINGTUNE_PLOTLY_JS} ${RINGTUNE_PLOTLY_DIR}/package.json
+  ${RINGTUNE_D3_JS} ${RINGTUNE_D3_DIR}/package.json ${RINGTUNE_D3_DIR}/LICENSE
   ${CMAKE_CURRENT_SOURCE_DIR}/html/page.html ${CMAKE_CURRENT_SOURCE_DIR}/html/page.css
   ${CMAKE_CURRENT_SOURCE_DIR}/html/page.js)
 add_custom_command(OUTPUT ${RINGTUNE_HTML_ASSETS}
   COMMAND ${CMAKE_COMMAND} -DHTML_DIR=${CMAKE_CURRENT_SOURCE_DIR}/html
-          -DPLOTLY_DIR=${RINGTUNE_PLOTLY_DIR} -DPLOTLY_JS=${RINGTUNE_PLOTLY_JS} -DOUTPUT=${RINGTUNE_HTML_ASSETS}
+          -DPLOTLY_DIR=${RINGTUNE_PLOTLY_DIR} -DPLOTLY_JS=${RINGTUNE_PLOTLY_JS}
+          -DD3_DIR=${RINGTUNE_D3_DIR} -DD3_JS=${RINGTUNE_D3_JS} -DOUTPUT=${RINGTUNE_HTML_ASSETS}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/html/embed_html.cmake
   DEPENDS ${RINGTUNE_HTML_INPUTS} ${CMAKE_CURRENT_SOURCE_DIR}/html/embed_html.cmake
-  COMMENT "Embedding plotly.js ${RINGTUNE_PLOTLY_PINNED} and the html page")
+  COMMENT "Embedding plotly.js ${${RINGTUNE_PLOTLY_PACKAGE}_PINNED}, d3 ${d3_PINNED} and the html page")
 # The generated literals are long (the bundle is one line): built without the warning flags.
 add_library(ringtune_html_assets OBJECT ${RINGTUNE_HTML_ASSETS})
 target_include_directories(ringtune_html_assets PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,10 +1,10 @@
 // ringtune html REPORT [--out FILE] [--force] [--traces knee,baseline,ID,...] [--threads N]
 //
 // Writes one self-contained HTML page for a Pareto report (tune, sanity --out) or a compare
-// report: the pinned plotly.js bundle, the page's own script and the report's points, all
-// inline, so that the page opens from disk with no network. The page draws parallel
-// coordinates over the gains and objectives and a scatter matrix of the objectives, linked by
-// brushing, and a card per point (tuner/cli/html/page.js).
+// report: the pinned plotly.js and d3 bundles, the page's own script and the report's points,
+// all inline, so that the page opens from disk with no network. The page draws parallel
+// coordinates over the gains and objectives (SVG, with d3) and a scatter matrix of the
+// objectives (plotly), linked by brushing, and a card per point (tuner/cli/html/page.js).
 //
 // Gains are embedded as the report's own number text (nlohmann's shortest round-trip form, the
 // form the report was written in), so the card shows them bit for bit. For a Pareto report the
@@ -546,13 +546,15 @@ int Run(const HtmlOptions& o) {
   if (doc.contains("tool")) data["tool"] = doc.at("tool");
 
   std::string page;
-  page.reserve(std::strlen(kPlotlyJs) + text.size() + (1 << 20));
+  page.reserve(std::strlen(kPlotlyJs) + std::strlen(kD3Js) + text.size() + (1 << 20));
   page += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>ringtune: ";
   page += HtmlEscape(o.report);
   page += "</title>\n<style>\n";
   page += kPageCss;
   page += "</style>\n<script>\n";
   page += InlineScript(kPlotlyJs);
+  page += "\n</script>\n<script>\n";
+  page += InlineScript(kD3Js);
   page += "\n</script>\n</head>\n<body>\n";
   page += kPageBody;
   page += "<script type=\"application/json\" id=\"ringtune-data\">";
@@ -583,8 +585,8 @@ void AddHtmlCommand(CLI::App* app, int* status) {
   cmd->add_option("--threads", o->threads, "Threads for the per-scenario metrics (default: cores)")
       ->check(CLI::Range(1, kMaxThreads));
   cmd->footer(
-      "The page inlines plotly.js (pinned in tuner/cli/html/package-lock.json) and opens from "
-      "disk with no network.");
+      "The page inlines plotly.js and d3 (pinned in tuner/cli/html/package-lock.json) and opens "
+      "from disk with no network.");
   cmd->callback([o, status, traces]() {
     o->traces_given = traces->count() > 0;
     *status = Run(*o);

@@ -1,5 +1,6 @@
 # Writes a C++ source that embeds the page assets of `ringtune html` as raw string literals.
-# Usage: cmake -DHTML_DIR=... -DPLOTLY_DIR=... -DPLOTLY_JS=... -DOUTPUT=... -P embed_html.cmake
+# Usage: cmake -DHTML_DIR=... -DPLOTLY_DIR=... -DPLOTLY_JS=... -DD3_DIR=... -DD3_JS=... -DOUTPUT=...
+#        -P embed_html.cmake
 set(delim "RTHTML")
 function(embed_literal var file)
   file(READ ${file} text)
@@ -12,6 +13,19 @@ endfunction()
 file(READ ${PLOTLY_DIR}/package.json package)
 string(JSON version GET "${package}" version)
 embed_literal(plotly ${PLOTLY_JS})
+# d3's bundle opens with its copyright line only; its ISC licence asks for the permission
+# notice in every copy, so the page's copy opens with d3's LICENSE in a comment.
+file(READ ${D3_DIR}/package.json d3_package)
+string(JSON d3_version GET "${d3_package}" version)
+file(READ ${D3_DIR}/LICENSE d3_license)
+string(FIND "${d3_license}" "*/" at)
+if(NOT at EQUAL -1)
+  message(FATAL_ERROR "${D3_DIR}/LICENSE holds */, which would end its comment in the page")
+endif()
+file(READ ${D3_JS} d3_js)
+file(WRITE ${OUTPUT}.d3.js "/*\nd3 ${d3_version} (https://d3js.org), ISC licence:\n${d3_license}*/\n${d3_js}")
+embed_literal(d3 ${OUTPUT}.d3.js)
+file(REMOVE ${OUTPUT}.d3.js)
 embed_literal(body ${HTML_DIR}/page.html)
 embed_literal(css ${HTML_DIR}/page.css)
 embed_literal(js ${HTML_DIR}/page.js)
@@ -22,6 +36,8 @@ string(APPEND out "const char* const kPageBody = ${body};\n")
 string(APPEND out "const char* const kPageCss = ${css};\n")
 string(APPEND out "const char* const kPageJs = ${js};\n")
 string(APPEND out "const char* const kPlotlyJs = ${plotly};\n")
+string(APPEND out "const char* const kD3Version = \"${d3_version}\";\n")
+string(APPEND out "const char* const kD3Js = ${d3};\n")
 string(APPEND out "}  // namespace ringtune\n")
 file(WRITE ${OUTPUT}.tmp "${out}")
 file(COPY_FILE ${OUTPUT}.tmp ${OUTPUT} ONLY_IF_DIFFERENT)

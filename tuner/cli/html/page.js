@@ -1,6 +1,6 @@
-// The page of `ringtune html`: reads the report's points from #ringtune-data, draws parallel
-// coordinates (gains and objectives) and a scatter matrix (objectives) with plotly.js, links
-// their brushes, and shows a card for a clicked point. When the scatter matrix has drawn, the
+// The page of `ringtune html`: reads the report's points from #ringtune-data, draws a scatter
+// matrix (objectives) with plotly.js and parallel coordinates (gains and objectives, SVG) with
+// d3, links their brushes, and shows a card for a clicked point. When the scatter matrix has drawn, the
 // root element gets data-ringtune-points="N" (N front points drawn); when the parallel
 // coordinates have drawn after it, data-ringtune-parcoords="N". Each also makes a performance
 // mark (ringtune-points, ringtune-parcoords). On any script error the root element gets
@@ -77,31 +77,23 @@
   }
   // A null gain (vref_max: no cap) is drawn at the top of its axis.
   function gainValue(p, d) {
-    if (p.gains[d.name] === 'null') return d.log ? Math.log10(d.max) : d.max;
-    var v = parseFloat(p.gains[d.name]);
-    return d.log ? Math.log10(v) : v;
+    if (p.gains[d.name] === 'null') return d.max;
+    return parseFloat(p.gains[d.name]);
   }
 
-  // The parallel coordinates' axes: label, value of a point, range and ticks.
+  // The parallel coordinates' axes: key, name, the label's second line, the value of a point,
+  // and for a gain its bounds (a log scale where they are log); an objective's axis spans the
+  // values drawn.
   function axes() {
     var list = gainDims.map(function (d) {
-      var a = { key: 'gain:' + d.name,
-                label: d.name + (d.log ? ' (log)' : '') + (d.name === 'vref_max' ? ', null at the top' : ''),
-                value: function (p) { return gainValue(p, d); } };
-      if (d.log) {
-        var lo = Math.log10(d.min), hi = Math.log10(d.max);
-        a.range = [lo, hi];
-        a.tickvals = [];
-        for (var k = Math.ceil(lo); k <= Math.floor(hi); ++k) a.tickvals.push(k);
-        a.ticktext = a.tickvals.map(tick10);
-      } else {
-        a.range = [d.min, d.max];
-      }
-      return a;
+      var note = d.log ? 'log' : 'linear';
+      if (d.name === 'vref_max') note += ', null at the top';
+      return { key: 'gain:' + d.name, name: d.name, note: note, log: d.log, bounds: [d.min, d.max],
+               value: function (p) { return gainValue(p, d); } };
     });
     objectives.forEach(function (o, k) {
-      list.push({ key: 'objective:' + o.name, label: o.name + (o.unit ? ' (' + o.unit + ')' : ''),
-                  value: function (p) { return p.objectives[k]; } });
+      list.push({ key: 'objective:' + o.name, name: o.name, note: o.unit ? '(' + o.unit + ')' : '',
+                  log: false, value: function (p) { return p.objectives[k]; } });
     });
     return list;
   }
@@ -124,50 +116,26 @@
     return visible(p) && passesParcoords(p) && (state.splomSel === null || state.splomSel[p.i]);
   }
 
-  // Parcoords rows: the visible front points, then the knees, then the baselines. Line colours
-  // are categories of a stepped colour scale.
-  // The baseline and the knee come last: parcoords draws higher colour values on top.
-  var CATEGORIES = [FILTERED, PENALISED].concat(FAMILY_COLOURS, [BASELINE, KNEE]);
-  var BASELINE_CATEGORY = CATEGORIES.length - 2, KNEE_CATEGORY = CATEGORIES.length - 1;
-  function category(p) {
-    if (p.knee) return KNEE_CATEGORY;
-    if (p.penalised && families.length === 1) return 1;
-    return 2 + (families.length === 1 ? 0 : p.family % FAMILY_COLOURS.length);
-  }
-  function colourScale() {
-    var n = CATEGORIES.length, scale = [];
-    CATEGORIES.forEach(function (c, k) { scale.push([k / n, c]); scale.push([(k + 1) / n, c]); });
-    return scale;
-  }
+  // The rows of the parallel coordinates: the visible front points, then the baselines.
   var rows;
   function parcoordsRows() {
-    rows = [];
-    P.forEach(function (p) { if (visible(p) && !p.knee) rows.push(p); });
-    P.forEach(function (p) { if (visible(p) && p.knee) rows.push(p); });
-    families.forEach(function (fam) { rows.push(fam.baseline); });
+    rows = P.filter(visible).concat(families.map(function (fam) { return fam.baseline; }));
   }
-  function rowColours() {
-    return rows.map(function (p) {
-      if (p.index < 0) return BASELINE_CATEGORY + 0.5;
-      return (state.splomSel !== null && !state.splomSel[p.i] ? 0 : category(p)) + 0.5;
-    });
+  // How a row's line is drawn: its layer (higher layers are drawn on top: the knee and the
+  // baseline last), colour, width and opacity; penalised points are dashed.
+  var BRUSHED_OUT = '#e3e3e3';
+  function lineStyle(p) {
+    if (p.index < 0) return { layer: 4, colour: BASELINE, width: 2.5, opacity: 1 };
+    if (!passesParcoords(p)) return { layer: 0, colour: BRUSHED_OUT, width: 1, opacity: 0.7 };
+    if (state.splomSel !== null && !state.splomSel[p.i]) return { layer: 1, colour: FILTERED, width: 1, opacity: 0.9 };
+    if (p.knee) return { layer: 5, colour: KNEE, width: 3, opacity: 1 };
+    return { layer: 2, colour: p.penalised && families.length === 1 ? PENALISED : familyColour(p.family),
+             width: 1.2, opacity: 0.75 };
   }
-  function parcoordsTrace() {
-    parcoordsRows();
-    return {
-      type: 'parcoords',
-      line: { color: rowColours(), colorscale: colourScale(), cmin: 0, cmax: CATEGORIES.length,
-              showscale: false },
-      unselected: { line: { color: '#e0e0e0', opacity: 0.5 } },
-      labelangle: -15,
-      dimensions: AX.map(function (a) {
-        var d = { label: a.label, values: rows.map(a.value) };
-        if (a.range) d.range = a.range;
-        if (a.tickvals) { d.tickvals = a.tickvals; d.ticktext = a.ticktext; }
-        if (state.ranges[a.key]) d.constraintrange = state.ranges[a.key];
-        return d;
-      })
-    };
+  function lineTitle(p) {
+    var what = p.index < 0 ? 'baseline' : (p.knee ? 'knee, id ' : 'id ') + p.id;
+    if (families.length > 1) what += ' (' + familyName(p.family) + ')';
+    return what + (p.penalised ? ', penalised' : '') + ': click for its card';
   }
 
   // The scatter matrix: SVG scatter traces on a grid of subplots, one panel per pair of
@@ -284,18 +252,142 @@
   // After a brush: grey the other view's points, recount.
   function linkViews() {
     updateCounter();
-    var done = [Plotly.restyle(sp, { selectedpoints: splomSelected() })];
-    if (pcDrawn) done.push(Plotly.restyle(pc, { 'line.color': [rowColours()] }, [0]));
-    return Promise.all(done);
+    if (pcDrawn) styleLines();
+    return Plotly.restyle(sp, { selectedpoints: splomSelected() });
   }
-  var PC_LAYOUT = { margin: { l: 60, r: 60, t: 50, b: 20 } };
-  var PC_CONFIG = { responsive: true, plotGlPixelRatio: 1 };
-  // The parallel coordinates (WebGL) are drawn after the scatter matrix (SVG) has drawn, so
-  // the page shows its points and counter before the slower WebGL view is ready.
-  var pcDrawn = false;
+
+  // The parallel coordinates: an SVG drawn by d3 in #parcoords, one vertical axis per searched
+  // gain and per objective (d3.axisLeft on a linear or log scale), one path per row, and a
+  // d3.brushY on each axis. A brush keeps the points whose value on its axis lies in its
+  // range (state.ranges[key] = [[lo, hi]], in the axis's units); brushes on several axes keep
+  // the points in all of them.
+  var PC_MARGIN = { top: 44, right: 56, bottom: 14, left: 56 }, PC_LABEL_STEP = 26;
+  var pcDrawn = false, pcAxes = [], pcPaths = null;
+  function axisDomain(a) {
+    if (a.bounds) return a.bounds.slice();
+    var lo = Infinity, hi = -Infinity;
+    rows.forEach(function (p) {
+      var v = a.value(p);
+      if (isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+    });
+    if (!(lo <= hi)) return [0, 1];
+    if (lo === hi) { var pad = lo === 0 ? 1 : Math.abs(lo) * 0.1; return [lo - pad, hi + pad]; }
+    return [lo, hi];
+  }
+  function axisScale(a, height) {
+    var s = (a.log ? d3.scaleLog() : d3.scaleLinear()).domain(axisDomain(a)).range([height, 0]);
+    if (!a.log && !a.bounds) s.nice(6);
+    return s.clamp(true);
+  }
+  // A log axis is ticked at the powers of ten within it (at d3's own ticks if it spans less
+  // than one); a linear one at about six round values.
+  function tickText(t) {
+    var a = Math.abs(t);
+    if (a === 0 || (a >= 1e-3 && a < 1e5)) return Number(t.toPrecision(6)).toString();
+    return t.toExponential().replace('e+', 'e');
+  }
+  function axisOf(v, height) {
+    var axis = d3.axisLeft(v.scale);
+    if (v.a.log) {
+      var dom = v.scale.domain(), ticks = [];
+      for (var k = Math.ceil(Math.log10(dom[0]) - 1e-9); k <= Math.floor(Math.log10(dom[1]) + 1e-9); ++k) ticks.push(Math.pow(10, k));
+      if (ticks.length >= 2) axis.tickValues(ticks).tickFormat(function (t) { return tick10(Math.round(Math.log10(t))); });
+      else axis.ticks(4).tickFormat(tickText);
+    } else {
+      axis.ticks(Math.max(3, Math.round(height / 55))).tickFormat(tickText);
+    }
+    return axis;
+  }
+  function linePath(p) {
+    return 'M' + pcAxes.map(function (v) { return v.x.toFixed(1) + ',' + v.scale(v.a.value(p)).toFixed(1); }).join('L');
+  }
+  // Colours and orders the lines: the brushed-out ones at the back, the knee and the baseline
+  // on top.
+  function styleLines() {
+    pcPaths.each(function (p) {
+      var st = lineStyle(p);
+      p.layer = st.layer;
+      this.setAttribute('stroke', st.colour);
+      this.setAttribute('stroke-width', st.width);
+      this.setAttribute('stroke-opacity', st.opacity);
+      if (p.penalised && st.layer >= 2) this.setAttribute('stroke-dasharray', '5 3');
+      else this.removeAttribute('stroke-dasharray');
+    });
+    pcPaths.sort(function (a, b) { return a.layer - b.layer || a.row - b.row; });
+  }
+  // Shows the range of state.ranges on an axis's brush (or no brush), without an event that
+  // would read the range back from pixels.
+  function showBrush(v) {
+    var r = state.ranges[v.a.key];
+    v.brushG.call(v.brush.move, r ? [v.scale(r[0][1]), v.scale(r[0][0])] : null);
+  }
+  function onBrush(v, ev) {
+    if (!ev.sourceEvent) return;  // moved by showBrush: state.ranges already holds the range
+    if (ev.selection) {
+      state.ranges[v.a.key] = [[v.scale.invert(ev.selection[1]), v.scale.invert(ev.selection[0])]];
+    } else {
+      delete state.ranges[v.a.key];
+    }
+    if (ev.type === 'end') linkViews();
+    else { updateCounter(); styleLines(); }
+  }
+  // Draws the view in margins wide enough for the first and last axis labels, with the labels
+  // on two staggered rows when neighbouring ones would overlap.
   function drawParcoords() {
-    return Plotly.react(pc, [parcoordsTrace()], PC_LAYOUT, PC_CONFIG);
+    var fit = drawParcoordsIn(PC_MARGIN.left, PC_MARGIN.right, false);
+    if (fit.left > PC_MARGIN.left || fit.right > PC_MARGIN.right || fit.stagger) {
+      drawParcoordsIn(Math.max(fit.left, PC_MARGIN.left), Math.max(fit.right, PC_MARGIN.right), fit.stagger);
+    }
+    return Promise.resolve();
   }
+  function drawParcoordsIn(left, right, stagger) {
+    parcoordsRows();
+    rows.forEach(function (p, k) { p.row = k; });
+    var width = Math.max(480, pc.clientWidth), height = pc.clientHeight || 420;
+    var top = PC_MARGIN.top + (stagger ? PC_LABEL_STEP : 0);
+    var innerW = width - left - right, innerH = height - top - PC_MARGIN.bottom;
+    var x = d3.scalePoint().domain(AX.map(function (a) { return a.key; })).range([0, innerW]);
+    pcAxes = AX.map(function (a) { return { a: a, x: x(a.key), scale: axisScale(a, innerH) }; });
+    d3.select(pc).selectAll('*').remove();
+    var svg = d3.select(pc).append('svg').attr('class', 'pc').attr('width', width).attr('height', height);
+    var g = svg.append('g').attr('transform', 'translate(' + left + ',' + top + ')');
+    pcPaths = g.append('g').attr('class', 'pc-lines').selectAll('path').data(rows).join('path')
+      .attr('d', linePath).attr('fill', 'none')
+      .on('click', function (ev, p) { showCard(p); });
+    pcPaths.append('title').text(lineTitle);
+    styleLines();
+    var axisG = g.selectAll('g.pc-axis').data(pcAxes).join('g').attr('class', 'pc-axis')
+      .attr('data-key', function (v) { return v.a.key; })
+      .attr('transform', function (v) { return 'translate(' + v.x.toFixed(1) + ',0)'; });
+    axisG.each(function (v) { d3.select(this).call(axisOf(v, innerH)); });
+    var label = axisG.append('text').attr('class', 'pc-label').attr('text-anchor', 'middle')
+      .attr('y', function (v, k) { return -26 - (stagger && k % 2 === 1 ? PC_LABEL_STEP : 0); });
+    label.append('tspan').attr('x', 0).text(function (v) { return v.a.name; });
+    label.append('tspan').attr('class', 'pc-note').attr('x', 0).attr('dy', '1.2em').text(function (v) { return v.a.note; });
+    axisG.append('g').attr('class', 'pc-brush').each(function (v) {
+      v.brush = d3.brushY().extent([[-11, 0], [11, innerH]])
+        .on('start brush end', function (ev) { onBrush(v, ev); });
+      v.brushG = d3.select(this).call(v.brush);
+      showBrush(v);
+    });
+    var widths = [];
+    label.each(function () { widths.push(this.getBBox().width); });
+    var gap = pcAxes.length > 1 ? pcAxes[1].x - pcAxes[0].x : Infinity, overlap = false;
+    for (var k = 1; k < widths.length; ++k) if ((widths[k - 1] + widths[k]) / 2 + 8 > gap) overlap = true;
+    return { left: Math.ceil(widths[0] / 2) + 4, right: Math.ceil(widths[widths.length - 1] / 2) + 4,
+             stagger: overlap };
+  }
+  // Brushes an axis (a gain's or objective's name) to [lo, hi] in its units, exactly, or
+  // clears its brush (lo null); for a test or the console.
+  function brushAxis(name, lo, hi) {
+    var v = pcAxes.filter(function (w) { return w.a.name === name; })[0];
+    if (!v) throw new Error('no axis ' + JSON.stringify(name) + ' in the parallel coordinates');
+    if (lo === null || lo === undefined) delete state.ranges[v.a.key];
+    else state.ranges[v.a.key] = [[lo, hi]];
+    showBrush(v);
+    return linkViews();
+  }
+
   function drawSplom() {
     var data = splomData();
     var sel = splomSelected();
@@ -305,15 +397,6 @@
   function draw() {
     updateCounter();
     return Promise.all(pcDrawn ? [drawParcoords(), drawSplom()] : [drawSplom()]);
-  }
-
-  function readRanges() {
-    var dims = pc.data[0].dimensions;
-    AX.forEach(function (a, k) {
-      var cr = dims[k].constraintrange;
-      if (cr && cr.length) state.ranges[a.key] = JSON.parse(JSON.stringify(cr));
-      else delete state.ranges[a.key];
-    });
   }
 
   function table(head, body) {
@@ -523,12 +606,6 @@
     return P[customdata];
   }
 
-  function onParcoordsRestyle(ev) {
-    var keys = Object.keys((ev && ev[0]) || {});
-    if (!keys.some(function (k) { return k.indexOf('dimensions') === 0; })) return;
-    readRanges();
-    linkViews();
-  }
   // Draws the parallel coordinates once the browser has painted the scatter matrix; then sets
   // data-ringtune-parcoords="N" (N front points drawn there) on the root element.
   function drawParcoordsLater() {
@@ -539,7 +616,11 @@
     }).then(function () {
       pcDrawn = true;
       $('parcoords-wait').hidden = true;
-      pc.on('plotly_restyle', onParcoordsRestyle);
+      var resizing = null;
+      window.addEventListener('resize', function () {
+        clearTimeout(resizing);
+        resizing = setTimeout(drawParcoords, 150);
+      });
       if (!root.hasAttribute('data-ringtune-error')) {
         root.setAttribute('data-ringtune-parcoords-ms', String(Math.round(performance.now() - started)));
         root.setAttribute('data-ringtune-parcoords', String(rows.length - families.length));
@@ -602,8 +683,7 @@
       $('reset').addEventListener('click', function () {
         state.ranges = {};
         state.splomSel = null;
-        if (pcDrawn) Plotly.purge(pc);
-        draw().then(function () { if (pcDrawn) pc.on('plotly_restyle', onParcoordsRestyle); });
+        draw();
       });
       $('goto').addEventListener('change', function (e) {
         var v = e.target.value.trim();
@@ -620,7 +700,7 @@
     });
   }
 
-  window.ringtunePage = { showCard: function (i) { showCard(P[i]); }, state: state };
+  window.ringtunePage = { showCard: function (i) { showCard(P[i]); }, brush: brushAxis, state: state };
   try {
     main().catch(function (e) { fail(describeError(e)); });
   } catch (e) {
