@@ -5,8 +5,12 @@ the page, loads it from file:// with the network off, and checks:
   - it fetched nothing (every script and the data are inline) and raised no script error;
   - data-ringtune-points on the root element equals the number of front points in the report,
     and so does data-ringtune-parcoords (set when the parallel coordinates have drawn);
-  - a brush on one objective's axis of the parallel coordinates leaves the counter, and the
-    scatter matrix's selection, at the number of points this test counts in the report;
+  - a brush on one objective's axis of the parallel coordinates (through the page's
+    ringtunePage.brush, at exact values) leaves the counter, and the scatter matrix's
+    selection, at the number of points this test counts in the report; a brush on a second
+    objective's axis keeps the points within both ranges;
+  - a real mouse drag along an objective's axis brushes it: the counter and the scatter matrix
+    keep the report's points within the range the page says the brush spans;
   - "clear the brushes" brings the counter back to every point, and "hide penalised points"
     to the points that settled every scenario, diverged in none and are feasible;
   - a real mouse click on the knee in the scatter matrix opens its card, whose gains are the
@@ -138,30 +142,92 @@ def splom_selected(d, traces):
         "return n;", traces)
 
 
-def brush(d, report_points, objectives, families):
-    """Brushes the middle half of the second objective's values and checks both views."""
-    k = 1 if len(objectives) > 1 else 0
-    name = objectives[k]
-    values = sorted(set(float(p["objectives"][name]) for p in report_points))
+def middle_half(report_points, name, among=None):
+    """A range over the middle half of the distinct values of objective `name` (of the points
+    `among`, default all), with its bounds between values."""
+    values = sorted(set(float(p["objectives"][name]) for p in (among or report_points)))
     check(len(values) >= 4, "too few distinct %s values to brush" % name)
     a, b = len(values) // 4, (3 * len(values)) // 4
     lo = (values[a - 1] + values[a]) / 2 if a > 0 else values[0]
     hi = (values[b - 1] + values[b]) / 2
-    expected = sum(1 for p in report_points if lo <= float(p["objectives"][name]) <= hi)
-    check(0 < expected < len(report_points), "the brush [%r, %r] keeps %d" % (lo, hi, expected))
+    return lo, hi
+
+
+def within(report_points, ranges):
+    """The points whose objectives lie in every range of `ranges` (name: (lo, hi))."""
+    return [p for p in report_points
+            if all(lo <= float(p["objectives"][n]) <= hi for n, (lo, hi) in ranges.items())]
+
+
+def page_brush(d, name, lo, hi):
+    """Brushes the parallel coordinates' axis of `name` to [lo, hi] exactly (lo None: clears)."""
     d.execute_async_script(
-        "var done = arguments[2]; var g = document.getElementById('parcoords');"
-        "var name = arguments[0]; var k = g.data[0].dimensions.findIndex(function (x) {"
-        "  return x.label === name || x.label.indexOf(name + ' (') === 0; });"
-        "var u = {}; u['dimensions[' + k + '].constraintrange'] = [[arguments[1][0], arguments[1][1]]];"
-        "Plotly.restyle(g, u, [0]).then(function () { done(); });", name, [lo, hi])
+        "var done = arguments[3]; window.ringtunePage.brush(arguments[0], arguments[1], arguments[2])"
+        ".then(function () { done(); });", name, lo, hi)
     settle(d)
-    check(counter(d) == expected, "brush %s in [%r, %r]: counter %d, the report has %d" %
-          (name, lo, hi, counter(d), expected))
+
+
+def check_views(d, report_points, families, expected, what):
+    check(counter(d) == expected, "%s: counter %d, the report has %d" % (what, counter(d), expected))
     shown = splom_selected(d, families)
-    check(shown == expected, "brush: the scatter matrix keeps %d points, expected %d" % (shown, expected))
+    check(shown == expected, "%s: the scatter matrix keeps %d points, expected %d" % (what, shown, expected))
     text = d.find_element(By.ID, "counter").text
-    check(text.startswith("%d of %d points" % (expected, len(report_points))), "counter text %r" % text)
+    check(text.startswith("%d of %d points" % (expected, len(report_points))), "%s: counter text %r" % (what, text))
+
+
+def brush(d, report_points, objectives, families):
+    """Brushes the middle half of the second objective's values and checks both views; then
+    the middle half of the first objective's values among those points too, which keeps the
+    points within both ranges."""
+    k = 1 if len(objectives) > 1 else 0
+    name = objectives[k]
+    lo, hi = middle_half(report_points, name)
+    kept = within(report_points, {name: (lo, hi)})
+    expected = len(kept)
+    check(0 < expected < len(report_points), "the brush [%r, %r] keeps %d" % (lo, hi, expected))
+    page_brush(d, name, lo, hi)
+    check_views(d, report_points, families, expected, "brush %s in [%r, %r]" % (name, lo, hi))
+    if k == 0:
+        return
+    other = objectives[0]
+    lo2, hi2 = middle_half(report_points, other, kept)
+    both = len(within(report_points, {name: (lo, hi), other: (lo2, hi2)}))
+    alone = len(within(report_points, {other: (lo2, hi2)}))
+    # The intersection differs from either brush alone, so that a page that kept only the last
+    # brush, or the union, fails.
+    check(0 < both < expected and both < alone,
+          "brushes %s and %s keep %d, alone %d and %d: not a test of the intersection" %
+          (name, other, both, expected, alone))
+    page_brush(d, other, lo2, hi2)
+    check_views(d, report_points, families, both, "brushes %s and %s" % (name, other))
+    page_brush(d, other, None, None)
+    check_views(d, report_points, families, expected, "brush %s after clearing %s" % (name, other))
+
+
+def drag_brush(d, report_points, objectives, families):
+    """A real mouse drag along the first objective's axis of the parallel coordinates, from 30 %
+    to 75 % of its height; the page's brush range then keeps, in the counter and the scatter
+    matrix, the report's points within it."""
+    name = objectives[0]
+    overlay = d.find_element(By.CSS_SELECTOR, 'g.pc-axis[data-key="objective:%s"] .overlay' % name)
+    d.execute_script("arguments[0].scrollIntoView({block: 'center'});", overlay)
+    settle(d)
+    height = overlay.size["height"]
+    check(height > 100, "the axis of %s is %d px high" % (name, height))
+    y0, y1 = int(-0.2 * height), int(0.25 * height)  # from the overlay's centre
+    ActionChains(d).move_to_element_with_offset(overlay, 0, y0).click_and_hold().pause(0.2) \
+        .move_by_offset(0, (y1 - y0) // 2).pause(0.1).move_by_offset(0, (y1 - y0) - (y1 - y0) // 2) \
+        .pause(0.2).release().perform()
+    settle(d)
+    r = d.execute_script("var r = window.ringtunePage.state.ranges[arguments[0]];"
+                         "return r ? r[0] : null;", "objective:" + name)
+    check(r is not None, "a drag along the axis of %s left no brush" % name)
+    lo, hi = r
+    check(lo < hi, "the drag's brush on %s is [%r, %r]" % (name, lo, hi))
+    expected = len(within(report_points, {name: (lo, hi)}))
+    check(0 < expected < len(report_points),
+          "the drag's brush on %s [%r, %r] keeps %d of %d" % (name, lo, hi, expected, len(report_points)))
+    check_views(d, report_points, families, expected, "drag on %s over [%r, %r]" % (name, lo, hi))
 
 
 def click_knee(d, knee_trace):
@@ -210,6 +276,11 @@ def check_page(d, bin_, work, report, name, artefacts):
     d.find_element(By.ID, "reset").click()
     settle(d)
     check(counter(d) == len(points), "%s: after clearing, counter %d" % (page, counter(d)))
+    drag_brush(d, points, r["objectives"], len(families))
+    d.save_screenshot(os.path.join(artefacts, name + "-brushed.png"))
+    d.find_element(By.ID, "reset").click()
+    settle(d)
+    check(counter(d) == len(points), "%s: after clearing the drag, counter %d" % (page, counter(d)))
 
     # The knee of the first family, by a real click; its gains, its command and its trace.
     fam = families[0]

@@ -616,11 +616,13 @@
     }).then(function () {
       pcDrawn = true;
       $('parcoords-wait').hidden = true;
-      var resizing = null;
-      window.addEventListener('resize', function () {
+      // Redrawn at the width of its box when that changes (the window, or the card opening).
+      var resizing = null, drawnWidth = pc.clientWidth;
+      new ResizeObserver(function () {
+        if (pc.clientWidth === drawnWidth) return;
         clearTimeout(resizing);
-        resizing = setTimeout(drawParcoords, 150);
-      });
+        resizing = setTimeout(function () { drawnWidth = pc.clientWidth; drawParcoords(); }, 100);
+      }).observe(pc);
       if (!root.hasAttribute('data-ringtune-error')) {
         root.setAttribute('data-ringtune-parcoords-ms', String(Math.round(performance.now() - started)));
         root.setAttribute('data-ringtune-parcoords', String(rows.length - families.length));
