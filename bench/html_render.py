@@ -1,17 +1,21 @@
 """Render time of a `ringtune html` page in headless chromium (Debian's, by selenium).
 
-usage: /usr/bin/python3 bench/html_render.py PAGE.html [--runs N]
+usage: /usr/bin/python3 bench/html_render.py PAGE.html [--runs N] [--swiftshader]
 
 Loads PAGE from file:// with the network off, N times in one browser, and prints for each
 load the number of points drawn and the times from navigation start (which include parsing
-the inline plotly.js) to the page's performance marks
+the inline plotly.js and d3) to the page's performance marks
   - ringtune-points (data-ringtune-points set): the scatter matrix, the counter and the cards
     are ready;
-  - ringtune-parcoords (data-ringtune-parcoords set): the parallel coordinates (WebGL) are
-    drawn too;
+  - ringtune-parcoords (data-ringtune-parcoords set): the parallel coordinates (SVG, drawn
+    with d3) are drawn too, and the browser has painted them;
 and the page script's own times from its start to each (data-ringtune-render-ms,
-data-ringtune-parcoords-ms). The first load in a fresh browser also compiles plotly.js; the
-later loads reuse the browser's compiled code.
+data-ringtune-parcoords-ms). The first load in a fresh browser also compiles plotly.js and d3;
+the later loads reuse the browser's compiled code.
+
+The browser is headless chromium as it starts by default. --swiftshader starts it with
+--enable-unsafe-swiftshader --use-angle=swiftshader, the software GL a page with WebGL needs
+on a machine without a GPU, which composites the frames through that GL.
 """
 import argparse
 import os
@@ -25,10 +29,14 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("page")
     ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--swiftshader", action="store_true",
+                    help="render through SwiftShader's software GL (as a WebGL page needs)")
     a = ap.parse_args()
     o = webdriver.ChromeOptions()
-    for arg in ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
-                "--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--window-size=1600,1300"]:
+    args = ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--window-size=1600,1300"]
+    if a.swiftshader:
+        args += ["--enable-unsafe-swiftshader", "--use-angle=swiftshader"]
+    for arg in args:
         o.add_argument(arg)
     d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
     d.set_network_conditions(offline=True, latency=0, download_throughput=0, upload_throughput=0)

@@ -90,8 +90,8 @@ def gains_text(point):
 
 def browser():
     o = webdriver.ChromeOptions()
-    for a in ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
-              "--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--window-size=1600,1300",
+    # The page draws no WebGL: chromium's default headless rendering serves it.
+    for a in ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--window-size=1600,1300",
               "--disable-background-networking", "--no-first-run"]:
         o.add_argument(a)
     o.binary_location = "/usr/bin/chromium"

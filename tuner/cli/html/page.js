@@ -331,19 +331,36 @@
     if (ev.type === 'end') linkViews();
     else { updateCounter(); styleLines(); }
   }
+  // The axes' labels: a gain's or objective's name, and under it the axis's scale or unit.
+  function addLabels(axisG, stagger) {
+    var label = axisG.append('text').attr('class', 'pc-label').attr('text-anchor', 'middle')
+      .attr('y', function (v, k) { return -26 - (stagger && k % 2 === 1 ? PC_LABEL_STEP : 0); });
+    label.append('tspan').attr('x', 0).text(function (v) { return v.a.name; });
+    label.append('tspan').attr('class', 'pc-note').attr('x', 0).attr('dy', '1.2em').text(function (v) { return v.a.note; });
+    return label;
+  }
+  // The widths of the axes' labels in pixels, measured once in a hidden SVG.
+  var labelWidths = null;
+  function measureLabels() {
+    var svg = d3.select(pc).append('svg').attr('class', 'pc').style('visibility', 'hidden');
+    var widths = [];
+    addLabels(svg.selectAll('g').data(AX.map(function (a) { return { a: a }; })).join('g'), false)
+      .each(function () { widths.push(this.getBBox().width); });
+    svg.remove();
+    return widths;
+  }
   // Draws the view in margins wide enough for the first and last axis labels, with the labels
   // on two staggered rows when neighbouring ones would overlap.
   function drawParcoords() {
-    var fit = drawParcoordsIn(PC_MARGIN.left, PC_MARGIN.right, false);
-    if (fit.left > PC_MARGIN.left || fit.right > PC_MARGIN.right || fit.stagger) {
-      drawParcoordsIn(Math.max(fit.left, PC_MARGIN.left), Math.max(fit.right, PC_MARGIN.right), fit.stagger);
-    }
-    return Promise.resolve();
-  }
-  function drawParcoordsIn(left, right, stagger) {
+    if (!labelWidths) labelWidths = measureLabels();
+    var w = labelWidths, n = w.length;
+    var width = Math.max(480, pc.clientWidth), height = pc.clientHeight || 420;
+    var left = Math.max(PC_MARGIN.left, Math.ceil(w[0] / 2) + 4);
+    var right = Math.max(PC_MARGIN.right, Math.ceil(w[n - 1] / 2) + 4);
+    var gap = n > 1 ? (width - left - right) / (n - 1) : Infinity, stagger = false;
+    for (var k = 1; k < n; ++k) if ((w[k - 1] + w[k]) / 2 + 8 > gap) stagger = true;
     parcoordsRows();
     rows.forEach(function (p, k) { p.row = k; });
-    var width = Math.max(480, pc.clientWidth), height = pc.clientHeight || 420;
     var top = PC_MARGIN.top + (stagger ? PC_LABEL_STEP : 0);
     var innerW = width - left - right, innerH = height - top - PC_MARGIN.bottom;
     var x = d3.scalePoint().domain(AX.map(function (a) { return a.key; })).range([0, innerW]);
@@ -360,22 +377,14 @@
       .attr('data-key', function (v) { return v.a.key; })
       .attr('transform', function (v) { return 'translate(' + v.x.toFixed(1) + ',0)'; });
     axisG.each(function (v) { d3.select(this).call(axisOf(v, innerH)); });
-    var label = axisG.append('text').attr('class', 'pc-label').attr('text-anchor', 'middle')
-      .attr('y', function (v, k) { return -26 - (stagger && k % 2 === 1 ? PC_LABEL_STEP : 0); });
-    label.append('tspan').attr('x', 0).text(function (v) { return v.a.name; });
-    label.append('tspan').attr('class', 'pc-note').attr('x', 0).attr('dy', '1.2em').text(function (v) { return v.a.note; });
+    addLabels(axisG, stagger);
     axisG.append('g').attr('class', 'pc-brush').each(function (v) {
       v.brush = d3.brushY().extent([[-11, 0], [11, innerH]])
         .on('start brush end', function (ev) { onBrush(v, ev); });
       v.brushG = d3.select(this).call(v.brush);
       showBrush(v);
     });
-    var widths = [];
-    label.each(function () { widths.push(this.getBBox().width); });
-    var gap = pcAxes.length > 1 ? pcAxes[1].x - pcAxes[0].x : Infinity, overlap = false;
-    for (var k = 1; k < widths.length; ++k) if ((widths[k - 1] + widths[k]) / 2 + 8 > gap) overlap = true;
-    return { left: Math.ceil(widths[0] / 2) + 4, right: Math.ceil(widths[widths.length - 1] / 2) + 4,
-             stagger: overlap };
+    return Promise.resolve();
   }
   // Brushes an axis (a gain's or objective's name) to [lo, hi] in its units, exactly, or
   // clears its brush (lo null); for a test or the console.
@@ -606,14 +615,19 @@
     return P[customdata];
   }
 
-  // Draws the parallel coordinates once the browser has painted the scatter matrix; then sets
-  // data-ringtune-parcoords="N" (N front points drawn there) on the root element.
-  function drawParcoordsLater() {
+  // The next task after the browser's next frame (its style, layout and paint).
+  function afterPaint() {
     return new Promise(function (resolve) {
       requestAnimationFrame(function () { setTimeout(resolve, 0); });
-    }).then(function () {
+    });
+  }
+  // Draws the parallel coordinates once the browser has painted the scatter matrix; once it has
+  // painted them too, sets data-ringtune-parcoords="N" (N front points drawn there) on the root
+  // element.
+  function drawParcoordsLater() {
+    return afterPaint().then(function () {
       return drawParcoords();
-    }).then(function () {
+    }).then(afterPaint).then(function () {
       pcDrawn = true;
       $('parcoords-wait').hidden = true;
       // Redrawn at the width of its box when that changes (the window, or the card opening).
