@@ -13,6 +13,8 @@ the page, loads it from file:// with the network off, and checks:
     keep the report's points within the range the page says the brush spans;
   - "clear the brushes" brings the counter back to every point, and "hide penalised points"
     to the points that settled every scenario, diverged in none and are feasible;
+  - "log axes for the objectives" makes an objective's parallel axis log where every value
+    drawn (the front's and the baselines') is above zero, and leaves the others linear;
   - a real mouse click on the knee in the scatter matrix opens its card, whose gains are the
     report's number text bit for bit, whose command `ringtune pick` gives the same doubles (for
     the tune report), which lists its per-scenario metrics and draws its embedded trace (for a
@@ -261,6 +263,27 @@ def check_card(d, point, what):
     check(shown == gains_text(point), "%s: card gains %r, report %r" % (what, shown, gains_text(point)))
 
 
+def check_log_axes(d, families, objectives):
+    """Checks the log-axes box: the objectives' parallel axes whose values are all above zero
+    become log (their label says so), the others stay linear; the counter stays."""
+    before = counter(d)
+    d.find_element(By.ID, "log-axes").click()
+    settle(d)
+    positives = 0
+    for name in objectives:
+        values = [float(p["objectives"][name]) for f in families for p in f["pareto"]]
+        values += [float(f["baseline"]["objectives"][name]) for f in families]
+        note = d.find_element(By.CSS_SELECTOR, 'g.pc-axis[data-key="objective:%s"] .pc-note' % name).text
+        positive = min(values) > 0
+        positives += positive
+        check(note.endswith("log") == positive,
+              "log axes: the axis of %s (least value %r) is labelled %r" % (name, min(values), note))
+    check(positives > 0, "no objective has only positive values: the log axes are not tested")
+    check(counter(d) == before, "log axes: counter %d, before %d" % (counter(d), before))
+    d.find_element(By.ID, "log-axes").click()
+    settle(d)
+
+
 def check_page(d, bin_, work, report, name, artefacts):
     r = raw_report(os.path.join(work, report))
     compare = r["schema"] == "ringtune.compare/1"
@@ -323,6 +346,7 @@ def check_page(d, bin_, work, report, name, artefacts):
         check(counter(d) == settled_ok, "hide penalised: counter %d, expected %d" % (counter(d), settled_ok))
         d.find_element(By.ID, "hide-penalised").click()
         settle(d)
+    check_log_axes(d, families, [str(o) for o in r["objectives"]])
     # Scroll the card into view for the screenshot; keep the page for the artefact.
     d.save_screenshot(os.path.join(artefacts, name + ".png"))
     print("%s: %d points, brush, clicks and card checked; screenshot %s" %

@@ -274,13 +274,23 @@
     if (lo === hi) { var pad = lo === 0 ? 1 : Math.abs(lo) * 0.1; return [lo - pad, hi + pad]; }
     return [lo, hi];
   }
-  function axisScale(a, height) {
-    var s = (a.log ? d3.scaleLog() : d3.scaleLinear()).domain(axisDomain(a)).range([height, 0]);
-    if (!a.log && !a.bounds) s.nice(6);
+  // An axis is log if its gain's bounds are log, or, with the log-axes box checked, if it is an
+  // objective's whose values drawn are all above zero.
+  function axisIsLog(a) {
+    if (a.bounds || !state.log) return a.log;
+    var d = axisDomain(a);
+    return d[0] > 0;
+  }
+  function axisNote(v) {
+    return v.a.note + (v.log && !v.a.bounds ? (v.a.note ? ', ' : '') + 'log' : '');
+  }
+  function axisScale(v, height) {
+    var s = (v.log ? d3.scaleLog() : d3.scaleLinear()).domain(axisDomain(v.a)).range([height, 0]);
+    if (!v.log && !v.a.bounds) s.nice(6);
     return s.clamp(true);
   }
-  // A log axis is ticked at the powers of ten within it (at d3's own ticks if it spans less
-  // than one); a linear one at about six round values.
+  // A log axis is ticked at the powers of ten within it (at d3's own ticks, labelled where d3
+  // labels them, if it spans less than one); a linear one at about six round values.
   function tickText(t) {
     var a = Math.abs(t);
     if (a === 0 || (a >= 1e-3 && a < 1e5)) return Number(t.toPrecision(6)).toString();
@@ -288,11 +298,14 @@
   }
   function axisOf(v, height) {
     var axis = d3.axisLeft(v.scale);
-    if (v.a.log) {
+    if (v.log) {
       var dom = v.scale.domain(), ticks = [];
       for (var k = Math.ceil(Math.log10(dom[0]) - 1e-9); k <= Math.floor(Math.log10(dom[1]) + 1e-9); ++k) ticks.push(Math.pow(10, k));
       if (ticks.length >= 2) axis.tickValues(ticks).tickFormat(function (t) { return tick10(Math.round(Math.log10(t))); });
-      else axis.ticks(4).tickFormat(tickText);
+      else {
+        var shown = v.scale.tickFormat(4);
+        axis.ticks(4).tickFormat(function (t) { return shown(t) === '' ? '' : tickText(t); });
+      }
     } else {
       axis.ticks(Math.max(3, Math.round(height / 55))).tickFormat(tickText);
     }
@@ -336,15 +349,14 @@
     var label = axisG.append('text').attr('class', 'pc-label').attr('text-anchor', 'middle')
       .attr('y', function (v, k) { return -26 - (stagger && k % 2 === 1 ? PC_LABEL_STEP : 0); });
     label.append('tspan').attr('x', 0).text(function (v) { return v.a.name; });
-    label.append('tspan').attr('class', 'pc-note').attr('x', 0).attr('dy', '1.2em').text(function (v) { return v.a.note; });
+    label.append('tspan').attr('class', 'pc-note').attr('x', 0).attr('dy', '1.2em').text(axisNote);
     return label;
   }
-  // The widths of the axes' labels in pixels, measured once in a hidden SVG.
-  var labelWidths = null;
+  // The widths of the axes' labels in pixels, measured in a hidden SVG.
   function measureLabels() {
     var svg = d3.select(pc).append('svg').attr('class', 'pc').style('visibility', 'hidden');
     var widths = [];
-    addLabels(svg.selectAll('g').data(AX.map(function (a) { return { a: a }; })).join('g'), false)
+    addLabels(svg.selectAll('g').data(AX.map(function (a) { return { a: a, log: axisIsLog(a) }; })).join('g'), false)
       .each(function () { widths.push(this.getBBox().width); });
     svg.remove();
     return widths;
@@ -352,19 +364,22 @@
   // Draws the view in margins wide enough for the first and last axis labels, with the labels
   // on two staggered rows when neighbouring ones would overlap.
   function drawParcoords() {
-    if (!labelWidths) labelWidths = measureLabels();
-    var w = labelWidths, n = w.length;
+    parcoordsRows();
+    rows.forEach(function (p, k) { p.row = k; });
+    var w = measureLabels(), n = w.length;
     var width = Math.max(480, pc.clientWidth), height = pc.clientHeight || 420;
     var left = Math.max(PC_MARGIN.left, Math.ceil(w[0] / 2) + 4);
     var right = Math.max(PC_MARGIN.right, Math.ceil(w[n - 1] / 2) + 4);
     var gap = n > 1 ? (width - left - right) / (n - 1) : Infinity, stagger = false;
     for (var k = 1; k < n; ++k) if ((w[k - 1] + w[k]) / 2 + 8 > gap) stagger = true;
-    parcoordsRows();
-    rows.forEach(function (p, k) { p.row = k; });
     var top = PC_MARGIN.top + (stagger ? PC_LABEL_STEP : 0);
     var innerW = width - left - right, innerH = height - top - PC_MARGIN.bottom;
     var x = d3.scalePoint().domain(AX.map(function (a) { return a.key; })).range([0, innerW]);
-    pcAxes = AX.map(function (a) { return { a: a, x: x(a.key), scale: axisScale(a, innerH) }; });
+    pcAxes = AX.map(function (a) {
+      var v = { a: a, x: x(a.key), log: axisIsLog(a) };
+      v.scale = axisScale(v, innerH);
+      return v;
+    });
     d3.select(pc).selectAll('*').remove();
     var svg = d3.select(pc).append('svg').attr('class', 'pc').attr('width', width).attr('height', height);
     var g = svg.append('g').attr('transform', 'translate(' + left + ',' + top + ')');
@@ -695,6 +710,7 @@
           if (/^[xy]axis\d*$/.test(k)) update[k + '.type'] = state.log ? 'log' : 'linear';
         });
         Plotly.relayout(sp, update);
+        if (pcDrawn) drawParcoords();
       });
       $('reset').addEventListener('click', function () {
         state.ranges = {};
