@@ -21,7 +21,7 @@ PACKAGES=(
   clang libclang-rt-14-dev libomp-dev  # fuzz: clang, libFuzzer, LLVM OpenMP (tests/fuzz)
   libopenmpi-dev openmpi-bin  # ringtune-mpi (tuner/mpi/) and its tests, mpirun
   doxygen                # docs target: the C++ API reference (docs/Doxyfile.in)
-  nodejs                 # ringtune html: npm installs the pinned plotly.js (tuner/cli/html/)
+  nodejs                 # ringtune html: npm installs the pinned plotly.js and d3 (tuner/cli/html/)
   chromium chromium-driver python3-selenium  # tests (label browser): the html page in a real browser
 )
 # A nodejs that bundles npm (and so conflicts with Debian's npm package) is kept as it is.
@@ -31,6 +31,6 @@ export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${PACKAGES[@]}"
 
-# The charting library `ringtune html` inlines into its pages, at the version of the lockfile.
+# The charting libraries `ringtune html` inlines into its pages, at the versions of the lockfile.
 # The build embeds it and refuses to configure without it.
 (cd "$(dirname "$0")/../tuner/cli/html" && npm ci --no-audit --no-fund --loglevel=error)
