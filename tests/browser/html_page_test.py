@@ -9,6 +9,8 @@ the page, loads it from file:// with the network off, and checks:
     ringtunePage.brush, at exact values) leaves the counter, and the scatter matrix's
     selection, at the number of points this test counts in the report; a brush on a second
     objective's axis keeps the points within both ranges;
+  - a selection in the scatter matrix greys the other points' lines in the parallel
+    coordinates, and the counter says how many remain;
   - a real mouse drag along an objective's axis brushes it: the counter and the scatter matrix
     keep the report's points within the range the page says the brush spans;
   - "clear the brushes" brings the counter back to every point, and "hide penalised points"
@@ -169,10 +171,25 @@ def page_brush(d, name, lo, hi):
     settle(d)
 
 
+def parcoords_kept(d):
+    """Front points whose lines the parallel coordinates draw in colour (not greyed by a brush
+    of either view), and the number of lines they draw."""
+    return d.execute_script(
+        "var rows = d3.selectAll('#parcoords .pc-lines path'), n = 0;"
+        "rows.each(function (p) { var c = this.getAttribute('stroke');"
+        "  if (p.index >= 0 && c !== '#d9d9d9' && c !== '#e3e3e3') ++n; });"
+        "return [n, rows.size()];")
+
+
 def check_views(d, report_points, families, expected, what):
     check(counter(d) == expected, "%s: counter %d, the report has %d" % (what, counter(d), expected))
     shown = splom_selected(d, families)
     check(shown == expected, "%s: the scatter matrix keeps %d points, expected %d" % (what, shown, expected))
+    kept, lines = parcoords_kept(d)
+    check(kept == expected, "%s: the parallel coordinates keep %d lines, expected %d" % (what, kept, expected))
+    check(lines == len(report_points) + families,
+          "%s: the parallel coordinates draw %d lines, for %d points and %d baselines" %
+          (what, lines, len(report_points), families))
     text = d.find_element(By.ID, "counter").text
     check(text.startswith("%d of %d points" % (expected, len(report_points))), "%s: counter text %r" % (what, text))
 
@@ -204,6 +221,24 @@ def brush(d, report_points, objectives, families):
     check_views(d, report_points, families, both, "brushes %s and %s" % (name, other))
     page_brush(d, other, None, None)
     check_views(d, report_points, families, expected, "brush %s after clearing %s" % (name, other))
+
+
+def splom_select(d, report_points, families):
+    """A selection in the scatter matrix (plotly's selected event, of every third point) greys
+    the other points' lines in the parallel coordinates; a deselect restores them."""
+    chosen = list(range(0, len(report_points), 3))
+    d.execute_script("document.getElementById('splom').emit('plotly_selected', {points: "
+                     "arguments[0].map(function (i) { return {customdata: i}; })});", chosen)
+    settle(d)
+    check(counter(d) == len(chosen), "scatter-matrix selection: counter %d, selected %d" % (counter(d), len(chosen)))
+    kept, _ = parcoords_kept(d)
+    check(kept == len(chosen), "scatter-matrix selection: the parallel coordinates keep %d lines, "
+          "selected %d" % (kept, len(chosen)))
+    d.execute_script("document.getElementById('splom').emit('plotly_deselect');")
+    settle(d)
+    check(counter(d) == len(report_points), "after a deselect, counter %d" % counter(d))
+    check(parcoords_kept(d)[0] == len(report_points), "after a deselect, the parallel coordinates "
+          "keep %d lines" % parcoords_kept(d)[0])
 
 
 def drag_brush(d, report_points, objectives, families):
@@ -299,6 +334,7 @@ def check_page(d, bin_, work, report, name, artefacts):
     d.find_element(By.ID, "reset").click()
     settle(d)
     check(counter(d) == len(points), "%s: after clearing, counter %d" % (page, counter(d)))
+    splom_select(d, points, len(families))
     drag_brush(d, points, r["objectives"], len(families))
     d.save_screenshot(os.path.join(artefacts, name + "-brushed.png"))
     d.find_element(By.ID, "reset").click()
