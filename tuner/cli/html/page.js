@@ -261,7 +261,7 @@
   // d3.brushY on each axis. A brush keeps the points whose value on its axis lies in its
   // range (state.ranges[key] = [[lo, hi]], in the axis's units); brushes on several axes keep
   // the points in all of them.
-  var PC_MARGIN = { top: 44, right: 56, bottom: 14, left: 56 }, PC_LABEL_STEP = 26;
+  var PC_MARGIN = { top: 44, right: 56, bottom: 30, left: 56 }, PC_LABEL_STEP = 26;
   var pcDrawn = false, pcAxes = [], pcPaths = null;
   function axisDomain(a) {
     if (a.bounds) return a.bounds.slice();
@@ -333,6 +333,13 @@
   function showBrush(v) {
     var r = state.ranges[v.a.key];
     v.brushG.call(v.brush.move, r ? [v.scale(r[0][1]), v.scale(r[0][0])] : null);
+    showRange(v);
+  }
+  // Under a brushed axis: the brush's range, to three significant digits.
+  function showRange(v) {
+    var r = state.ranges[v.a.key];
+    var three = function (x) { return tickText(Number(x.toPrecision(3))); };
+    v.rangeText.text(r ? three(r[0][0]) + ' to ' + three(r[0][1]) : '');
   }
   function onBrush(v, ev) {
     if (!ev.sourceEvent) return;  // moved by showBrush: state.ranges already holds the range
@@ -341,6 +348,7 @@
     } else {
       delete state.ranges[v.a.key];
     }
+    showRange(v);
     if (ev.type === 'end') linkViews();
     else { updateCounter(); styleLines(); }
   }
@@ -393,6 +401,8 @@
       .attr('transform', function (v) { return 'translate(' + v.x.toFixed(1) + ',0)'; });
     axisG.each(function (v) { d3.select(this).call(axisOf(v, innerH)); });
     addLabels(axisG, stagger);
+    axisG.append('text').attr('class', 'pc-range').attr('text-anchor', 'middle').attr('y', innerH + 22)
+      .each(function (v) { v.rangeText = d3.select(this); });
     axisG.append('g').attr('class', 'pc-brush').each(function (v) {
       v.brush = d3.brushY().extent([[-11, 0], [11, innerH]])
         .on('start brush end', function (ev) { onBrush(v, ev); });
