@@ -1,10 +1,11 @@
 // The page of `ringtune html`: reads the report's points from #ringtune-data, draws a scatter
 // matrix (objectives) with plotly.js and parallel coordinates (gains and objectives, SVG) with
-// d3, links their brushes, and shows a card for a clicked point. When the scatter matrix has drawn, the
-// root element gets data-ringtune-points="N" (N front points drawn); when the parallel
-// coordinates have drawn after it, data-ringtune-parcoords="N". Each also makes a performance
-// mark (ringtune-points, ringtune-parcoords). On any script error the root element gets
-// data-ringtune-error="message" instead.
+// d3, links their brushes, and shows a card for a clicked point. When the scatter matrix has
+// drawn, the root element gets data-ringtune-points="N" (N front points drawn); when the
+// parallel coordinates have drawn after it and the browser has painted them,
+// data-ringtune-parcoords="N". Each also makes a performance mark (ringtune-points,
+// ringtune-parcoords). On any script error the root element gets data-ringtune-error="message"
+// instead.
 (function () {
   'use strict';
   var root = document.documentElement;
@@ -289,20 +290,23 @@
     if (!v.log && !v.a.bounds) s.nice(6);
     return s.clamp(true);
   }
-  // A log axis is ticked at the powers of ten within it (at d3's own ticks, labelled where d3
-  // labels them, if it spans less than one); a linear one at about six round values.
+  // A tick's text: up to six significant digits, in exponent form below 1e-3 and from 1e5.
   function tickText(t) {
     var a = Math.abs(t);
     if (a === 0 || (a >= 1e-3 && a < 1e5)) return Number(t.toPrecision(6)).toString();
     return t.toExponential().replace('e+', 'e');
   }
+  // A log axis is ticked at the powers of ten within it (at d3's own ticks, labelled where d3
+  // labels them, if it spans less than one); a linear one at about six round values.
   function axisOf(v, height) {
     var axis = d3.axisLeft(v.scale);
     if (v.log) {
       var dom = v.scale.domain(), ticks = [];
-      for (var k = Math.ceil(Math.log10(dom[0]) - 1e-9); k <= Math.floor(Math.log10(dom[1]) + 1e-9); ++k) ticks.push(Math.pow(10, k));
-      if (ticks.length >= 2) axis.tickValues(ticks).tickFormat(function (t) { return tick10(Math.round(Math.log10(t))); });
-      else {
+      var first = Math.ceil(Math.log10(dom[0]) - 1e-9), last = Math.floor(Math.log10(dom[1]) + 1e-9);
+      for (var k = first; k <= last; ++k) ticks.push(Math.pow(10, k));
+      if (ticks.length >= 2) {
+        axis.tickValues(ticks).tickFormat(function (t) { return tick10(Math.round(Math.log10(t))); });
+      } else {
         var shown = v.scale.tickFormat(4);
         axis.ticks(4).tickFormat(function (t) { return shown(t) === '' ? '' : tickText(t); });
       }
