@@ -37,3 +37,9 @@ TEST(TunerDriversConstraintReport, InfeasiblePointsAreFlaggedWhenNoneIsFeasible)
 
 }  // namespace
 }  // namespace ringtune
+
+TEST(MarkupEscape, EntitiesForTheFiveMarkupCharactersAndNoControlCharacters) {
+  EXPECT_EQ(ringtune::MarkupEscape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&apos;");
+  EXPECT_EQ(ringtune::MarkupEscape(std::string("x\x01y\x1f\tz\n\r")), "x?y?\tz\n\r");
+  EXPECT_EQ(ringtune::MarkupEscape("r\xc3\xa9sultat.json"), "r\xc3\xa9sultat.json");  // UTF-8 kept
+}

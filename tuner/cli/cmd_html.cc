@@ -33,6 +33,7 @@
 #include "ringtune/eval/batch.h"
 #include "ringtune/eval/plant.h"
 #include "ringtune/eval/scenarios.h"
+#include "ringtune/report/report.h"
 #include "ringtune/objectives/metrics.h"
 #include "ringtune/tune/compare.h"
 #include "ringtune/tune/problem.h"
@@ -460,20 +461,6 @@ std::string ScriptSafeJson(const nlohmann::json& j) {
   return out;
 }
 
-std::string HtmlEscape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 /// Script text with every "</script" (any case) written "<\/script", which a script reads the
 /// same (in a string, a regular expression or a comment) and the HTML parser does not end at.
 std::string InlineScript(const char* text) {
@@ -548,7 +535,7 @@ int Run(const HtmlOptions& o) {
   std::string page;
   page.reserve(std::strlen(kPlotlyJs) + std::strlen(kD3Js) + text.size() + (1 << 20));
   page += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>ringtune: ";
-  page += HtmlEscape(o.report);
+  page += MarkupEscape(o.report);
   page += "</title>\n<style>\n";
   page += kPageCss;
   page += "</style>\n<script>\n";

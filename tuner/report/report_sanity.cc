@@ -63,9 +63,42 @@ nlohmann::json SanityReportJson(const SanitySummary& s) {
   return r;
 }
 
-namespace {
+std::string SanityJunitXml(const SanitySummary& s, const std::string& suite) {
+  long failures = 0, skipped = 0;
+  for (const SanityCheck& c : s.checks) {
+    failures += (!c.passed && !c.warning && !c.skipped) ? 1 : 0;
+    skipped += c.skipped ? 1 : 0;
+  }
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x += fmt::format("<testsuites name=\"ringtune sanity\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
+                   "time=\"{:.3f}\">\n",
+                   s.checks.size(), failures, s.tune.wall_time_s);
+  x += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
+                   "skipped=\"{}\" time=\"{:.3f}\">\n",
+                   MarkupEscape(suite), s.checks.size(), failures, skipped, s.tune.wall_time_s);
+  for (const SanityCheck& c : s.checks) {
+    const std::string margin =
+        std::isfinite(c.margin) ? fmt::format("; margin {} {}", HumanNumber(c.margin), c.unit) : "";
+    x += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"0\"", MarkupEscape(suite),
+                     MarkupEscape(c.name));
+    if (c.skipped) {
+      x += ">\n      <skipped message=\"" + MarkupEscape(c.detail) + "\"/>\n";
+    } else if (c.passed) {
+      x += ">\n      <system-out>" + MarkupEscape(c.detail + margin) + "</system-out>\n";
+    } else if (c.warning) {
+      x += ">\n      <system-out>" + MarkupEscape("warning: " + c.detail + margin) +
+           "</system-out>\n";
+    } else {
+      x += ">\n      <failure message=\"" + MarkupEscape(c.detail + margin) + "\" type=\"" +
+           MarkupEscape(c.name) + "\">" + MarkupEscape(c.detail + margin) + "</failure>\n";
+    }
+    x += "    </testcase>\n";
+  }
+  x += "  </testsuite>\n</testsuites>\n";
+  return x;
+}
 
-std::string XmlEscape(const std::string& text) {
+std::string MarkupEscape(const std::string& text) {
   std::string out;
   for (unsigned char c : text) {
     switch (c) {
@@ -84,43 +117,6 @@ std::string XmlEscape(const std::string& text) {
     }
   }
   return out;
-}
-
-}  // namespace
-
-std::string SanityJunitXml(const SanitySummary& s, const std::string& suite) {
-  long failures = 0, skipped = 0;
-  for (const SanityCheck& c : s.checks) {
-    failures += (!c.passed && !c.warning && !c.skipped) ? 1 : 0;
-    skipped += c.skipped ? 1 : 0;
-  }
-  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x += fmt::format("<testsuites name=\"ringtune sanity\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
-                   "time=\"{:.3f}\">\n",
-                   s.checks.size(), failures, s.tune.wall_time_s);
-  x += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" "
-                   "skipped=\"{}\" time=\"{:.3f}\">\n",
-                   XmlEscape(suite), s.checks.size(), failures, skipped, s.tune.wall_time_s);
-  for (const SanityCheck& c : s.checks) {
-    const std::string margin =
-        std::isfinite(c.margin) ? fmt::format("; margin {} {}", HumanNumber(c.margin), c.unit) : "";
-    x += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"0\"", XmlEscape(suite),
-                     XmlEscape(c.name));
-    if (c.skipped) {
-      x += ">\n      <skipped message=\"" + XmlEscape(c.detail) + "\"/>\n";
-    } else if (c.passed) {
-      x += ">\n      <system-out>" + XmlEscape(c.detail + margin) + "</system-out>\n";
-    } else if (c.warning) {
-      x += ">\n      <system-out>" + XmlEscape("warning: " + c.detail + margin) +
-           "</system-out>\n";
-    } else {
-      x += ">\n      <failure message=\"" + XmlEscape(c.detail + margin) + "\" type=\"" +
-           XmlEscape(c.name) + "\">" + XmlEscape(c.detail + margin) + "</failure>\n";
-    }
-    x += "    </testcase>\n";
-  }
-  x += "  </testsuite>\n</testsuites>\n";
-  return x;
 }
 
 }  // namespace ringtune

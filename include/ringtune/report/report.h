@@ -60,6 +60,9 @@ nlohmann::json SanityBlockJson(const SanitySummary& summary);
 /// failed check has a \<failure\>, a warning-only one passes with the warning in
 /// \<system-out\>).
 std::string SanityJunitXml(const SanitySummary& summary, const std::string& suite);
+/// `text` for XML or HTML character data and attribute values: & < > " ' as entities, and each
+/// control character but tab, newline and carriage return (which XML 1.0 does not allow) as '?'.
+std::string MarkupEscape(const std::string& text);
 
 // --- text ----------------------------------------------------------------------------------
 
