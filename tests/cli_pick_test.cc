@@ -32,14 +32,7 @@ const std::string kConfig = "builtin:ci_sanity --set sim.T=20";
 
 /// One small tune shared by the tests of this file (written once per test binary run).
 const std::string& Report() {
-  static const std::string path = [] {
-    const std::string dir = ScratchDir("pick");
-    const std::string out = dir + "/r.json";
-    const auto r = RunRingtune("tune " + kConfig + " --budget 30 --threads 2 --out " + out);
-    EXPECT_EQ(r.status, 0) << r.err;
-    return out;
-  }();
-  return path;
+  return ringtune_test::TuneReportOnce("pick", kConfig + " --budget 30 --threads 2");
 }
 
 nlohmann::json ReportJson() { return nlohmann::json::parse(ReadAll(Report())); }

@@ -29,13 +29,7 @@ const std::string kConfig = "builtin:ci_sanity";
 
 /// One small tune shared by the tests of this file.
 const std::string& Report() {
-  static const std::string path = [] {
-    const std::string out = ScratchDir("sens") + "/r.json";
-    const auto r = RunRingtune("tune " + kConfig + " --budget 40 --threads 2 --out " + out);
-    EXPECT_EQ(r.status, 0) << r.err;
-    return out;
-  }();
-  return path;
+  return ringtune_test::TuneReportOnce("sens", kConfig + " --budget 40 --threads 2");
 }
 
 nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(ReadAll(path)); }

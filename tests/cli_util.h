@@ -54,6 +54,19 @@ inline CommandResult RunRingtune(const std::string& args, const std::string& std
   return r;
 }
 
+/// The report of `ringtune tune ARGS --out DIR/r.json` (DIR = ScratchDir(name)), tuned once
+/// per test binary and name and shared by the tests that read it; a failed tune fails the test
+/// that asked first.
+inline const std::string& TuneReportOnce(const std::string& name, const std::string& args) {
+  static std::map<std::string, std::string> paths;
+  const auto known = paths.find(name);
+  if (known != paths.end()) return known->second;
+  const std::string out = ScratchDir(name) + "/r.json";
+  const CommandResult r = RunRingtune("tune " + args + " --out " + out);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return paths.emplace(name, out).first->second;
+}
+
 inline void WriteText(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
