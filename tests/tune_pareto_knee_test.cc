@@ -1,5 +1,6 @@
 // Tests of tune/pareto.h's normalisation, simplex-lattice weights, augmented Chebyshev
 // scalarisation and knee rule.
+#include "ringtune/tune/tune.h"
 #include "ringtune/config/errors.h"
 #include "ringtune/tune/pareto.h"
 
@@ -190,3 +191,30 @@ TEST(ParetoKneeTest, KneeOfNormalisedArchive) {
 
 }  // namespace
 }  // namespace ringtune
+
+TEST(KneeCandidates, TheFeasibleThatSettleTheMostAndOfThoseTheOnesThatDominateIfAnyDo) {
+  //                          0      1     2     3      4     5
+  const std::vector<bool> feasible = {true, true, false, true, true, true};
+  const std::vector<long> settled = {5, 6, 7, 6, 6, 4};  // 2 settles 7 but is infeasible
+  std::vector<bool> dominates = {true, false, true, true, false, true};
+  auto of = [&] {
+    return ringtune::KneeCandidatesOf(
+        feasible.size(), [&](size_t i) { return feasible[i]; }, [&](size_t i) { return settled[i]; },
+        [&](size_t i) { return dominates[i]; });
+  };
+  ringtune::KneeCandidates c = of();
+  EXPECT_EQ(c.feasible, 5u);
+  EXPECT_EQ(c.most_settled, 6);
+  EXPECT_EQ(c.settle_most, 3u);  // 1, 3 and 4
+  EXPECT_TRUE(c.any_dominates);
+  EXPECT_EQ(c.index, (std::vector<size_t>{3}));
+  dominates[3] = false;  // none of 1, 3, 4 dominates: all three stay
+  c = of();
+  EXPECT_FALSE(c.any_dominates);
+  EXPECT_EQ(c.index, (std::vector<size_t>{1, 3, 4}));
+  const ringtune::KneeCandidates none = ringtune::KneeCandidatesOf(
+      3, [](size_t) { return false; }, [](size_t) { return 1L; }, [](size_t) { return true; });
+  EXPECT_EQ(none.feasible, 0u);
+  EXPECT_EQ(none.most_settled, -1);
+  EXPECT_TRUE(none.index.empty());
+}

@@ -22,6 +22,7 @@
 #include "ringtune/objectives/metrics.h"
 #include "ringtune/report/report.h"
 #include "ringtune/tune/problem.h"
+#include "ringtune/tune/tune.h"
 #include "tuner/cli/cli.h"
 #include "tuner/cli/commands.h"
 #include "tuner/cli/pick.h"
@@ -145,34 +146,17 @@ double NormalisedDistance(const PointReport& r, const ReportPoint& p) {
 /// Why the knee is the knee: the report's rule, and the candidates it left.
 void ExplainKnee(const PointReport& r, const ReportPoint& knee) {
   if (!r.knee_rule.empty()) std::fprintf(stderr, "pick: knee rule: %s\n", r.knee_rule.c_str());
-  long most = -1;
-  size_t feasible = 0;
-  for (const ReportPoint& p : r.front) {
-    if (!p.feasible) continue;
-    ++feasible;
-    most = std::max(most, p.settled);
-  }
+  const KneeCandidates c = KneeCandidatesOf(
+      r.front.size(), [&](size_t i) { return r.front[i].feasible; },
+      [&](size_t i) { return r.front[i].settled; },
+      [&](size_t i) { return r.front[i].dominates_baseline; });
   std::vector<const ReportPoint*> candidates;
-  bool any_dominates = false;
-  for (const ReportPoint& p : r.front) {
-    if (p.feasible && p.settled == most) {
-      candidates.push_back(&p);
-      any_dominates = any_dominates || p.dominates_baseline;
-    }
-  }
-  const size_t settled_most = candidates.size();
-  if (any_dominates) {
-    std::vector<const ReportPoint*> kept;
-    for (const ReportPoint* p : candidates) {
-      if (p->dominates_baseline) kept.push_back(p);
-    }
-    candidates = kept;
-  }
+  for (size_t i : c.index) candidates.push_back(&r.front[i]);
   std::string why = fmt::format(
       "pick: why this point: {} of the {} front points are feasible, {} of those settle the "
       "most scenarios ({} of {})",
-      feasible, r.front.size(), settled_most, most, r.scenarios);
-  if (any_dominates) {
+      c.feasible, r.front.size(), c.settle_most, c.most_settled, r.scenarios);
+  if (c.any_dominates) {
     why += fmt::format(", {} of those dominate the baseline", candidates.size());
   } else {
     why += ", none of those dominates the baseline";

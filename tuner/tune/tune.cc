@@ -246,30 +246,38 @@ std::vector<long> AdaptiveShares(const std::vector<double>& gains, long left, lo
   return shares;
 }
 
+KneeCandidates KneeCandidatesOf(size_t n, const std::function<bool(size_t)>& feasible,
+                                const std::function<long(size_t)>& settled,
+                                const std::function<bool(size_t)>& dominates) {
+  KneeCandidates c;
+  for (size_t i = 0; i < n; ++i) {
+    if (!feasible(i)) continue;
+    ++c.feasible;
+    c.most_settled = std::max(c.most_settled, settled(i));
+  }
+  std::vector<size_t> settle_most;
+  for (size_t i = 0; i < n; ++i) {
+    if (!feasible(i) || settled(i) != c.most_settled) continue;
+    settle_most.push_back(i);
+    c.any_dominates = c.any_dominates || dominates(i);
+  }
+  c.settle_most = settle_most.size();
+  for (size_t i : settle_most) {
+    if (!c.any_dominates || dominates(i)) c.index.push_back(i);
+  }
+  return c;
+}
+
 int KneeOf(const TuningProblem& problem) {
   const auto& entries = problem.archive().entries();
-  long most_settled = -1;
-  for (const ArchiveEntry& e : entries) {
-    if (e.feasible) most_settled = std::max(most_settled, problem.front_record(e.id).settled);
-  }
-  // Of those, the ones that dominate the baseline, if any do.
-  auto candidate = [&](const ArchiveEntry& e) {
-    return e.feasible && problem.front_record(e.id).settled == most_settled;
-  };
-  bool any_dominates = false;
-  for (const ArchiveEntry& e : entries) {
-    any_dominates = any_dominates || (candidate(e) && Dominates(e.f, problem.baseline().objectives));
-  }
+  const KneeCandidates c = KneeCandidatesOf(
+      entries.size(), [&](size_t i) { return entries[i].feasible; },
+      [&](size_t i) { return problem.front_record(entries[i].id).settled; },
+      [&](size_t i) { return Dominates(entries[i].f, problem.baseline().objectives); });
   std::vector<std::vector<double>> pts;
-  std::vector<int> index;
-  for (size_t i = 0; i < entries.size(); ++i) {
-    if (!candidate(entries[i])) continue;
-    if (any_dominates && !Dominates(entries[i].f, problem.baseline().objectives)) continue;
-    pts.push_back(problem.Normalized(entries[i].f));
-    index.push_back(static_cast<int>(i));
-  }
+  for (size_t i : c.index) pts.push_back(problem.Normalized(entries[i].f));
   const int k = KneeIndex(pts);
-  return k < 0 ? -1 : index[k];
+  return k < 0 ? -1 : static_cast<int>(c.index[k]);
 }
 
 std::vector<std::string> BoundWarnings(const SearchSpace& space, const TuneSummary& s) {

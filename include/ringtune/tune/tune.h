@@ -146,6 +146,22 @@ std::vector<long> AdaptiveShares(const std::vector<double>& gains, long left, lo
 /// feasible. Index into the archive's entries.
 int KneeOf(const TuningProblem& problem);
 
+/// The knee rule's candidates among `n` front points: the feasible ones with the most settled
+/// scenarios and, of those, the ones that dominate the baseline if any do. KneeOf() takes the
+/// nearest of them to the ideal point; `pick` explains its choice with the counts.
+struct KneeCandidates {
+  std::vector<size_t> index;   ///< the candidates, ascending
+  size_t feasible = 0;         ///< the feasible points
+  long most_settled = -1;      ///< the most scenarios a feasible point settles (-1: none is)
+  size_t settle_most = 0;      ///< the feasible points that settle most_settled
+  bool any_dominates = false;  ///< whether one of those dominates the baseline
+};
+/// KneeCandidates of points 0..n-1 given by `feasible`, `settled` and `dominates` (of the
+/// baseline, on every objective).
+KneeCandidates KneeCandidatesOf(size_t n, const std::function<bool(size_t)>& feasible,
+                                const std::function<long(size_t)>& settled,
+                                const std::function<bool(size_t)>& dominates);
+
 /// A searched coordinate within this share of its range (in the search coordinates) of a bound
 /// is "on" that bound.
 constexpr double kOnBoundTolerance = 1e-3;
