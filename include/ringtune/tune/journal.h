@@ -36,8 +36,8 @@ std::vector<Evaluation> ParseJournalText(const std::string& text, const nlohmann
 std::vector<Evaluation> ParseJournalRecords(const std::string& records, const nlohmann::json& header,
                                             const std::string& name);
 
-/// One JSON line per finished evaluation, flushed (and fsync'ed) as it is written. A truncated
-/// last line (a kill mid-write) is dropped on replay.
+/// One JSON line per finished evaluation, written to the file as it finishes (and fsync'ed per
+/// batch, Journal::Sync). A truncated last line (a kill mid-write) is dropped on replay.
 /// The journal line of a finished evaluation: {"id", "gains", "aggregate", "settled",
 /// "diverged"[, "residuals"]}.
 nlohmann::json JournalRecordJson(const Evaluation& e);
