@@ -820,13 +820,15 @@ TEST(HostileOutputs, ForceRemovesTheReportOfTheRunItReplaces) {
   ASSERT_EQ(RunRingtune("tune " + kSmall + " --budget 6 --out " + out).status, 0);
   struct stat st {};
   ASSERT_EQ(stat(out.c_str(), &st), 0);
-  // The --force run is killed once its new journal holds only its header.
+  // The --force run holds before its first evaluation (RINGTUNE_TEST_HOLD_AFTER=0) and is
+  // killed there once its new journal holds only its header and the old report is gone, or
+  // after 60 s: a run that keeps the old report fails below.
   const std::string journal = out + ".journal";
   const std::string cmd =
       "--version >/dev/null; (RINGTUNE_TEST_HOLD_AFTER=0 " + std::string(RINGTUNE_BIN) + " tune " +
       kSmall + " --budget 6 --out " + out + " --force >/dev/null 2>&1 & pid=$!; " +
-      "i=0; while [ \"$(wc -l <" + journal + ")\" -ne 1 ] && [ $i -lt 3000 ]; do sleep 0.02; " +
-      "i=$((i+1)); done; kill -9 $pid; wait $pid)";
+      "i=0; while { [ \"$(wc -l <" + journal + ")\" -ne 1 ] || [ -e " + out + " ]; } && " +
+      "[ $i -lt 3000 ]; do sleep 0.02; i=$((i+1)); done; kill -9 $pid; wait $pid)";
   RunRingtune(cmd);
   ASSERT_EQ(Lines(ReadAll(journal)).size(), 1u) << ReadAll(journal);
   EXPECT_NE(stat(out.c_str(), &st), 0) << "the finished report of the replaced run is still there";
