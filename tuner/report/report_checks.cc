@@ -22,6 +22,17 @@ nlohmann::json PointJson(const CheckedPoint& from, const Gains& gains) {
           {"gains", GainsJson(gains)}};
 }
 
+/// The keys a sensitivity and a verify report open with: schema, tool, the report read and the
+/// point checked.
+nlohmann::json CheckReportHead(const char* schema, const CheckedPoint& from, const Gains& gains) {
+  nlohmann::json out;
+  out["schema"] = schema;
+  out["tool"] = ToolJson();
+  out["report"] = from.report;
+  out["point"] = PointJson(from, gains);
+  return out;
+}
+
 nlohmann::json ByObjective(const std::vector<std::string>& names, const std::vector<double>& v) {
   nlohmann::json out = nlohmann::json::object();
   for (size_t i = 0; i < names.size(); ++i) out[names[i]] = Number(v[i]);
@@ -88,11 +99,7 @@ std::string UnitOf(const std::string& name) {
 }  // namespace
 
 nlohmann::json SensitivityReportJson(const SensitivityResult& r, const CheckedPoint& from) {
-  nlohmann::json out;
-  out["schema"] = "ringtune.sensitivity/1";
-  out["tool"] = ToolJson();
-  out["report"] = from.report;
-  out["point"] = PointJson(from, r.point);
+  nlohmann::json out = CheckReportHead("ringtune.sensitivity/1", from, r.point);
   out["objectives"] = r.objectives;
   out["scenarios"] = r.scenarios;
   out["settled"] = r.settled;
@@ -212,11 +219,7 @@ std::string SensitivityText(const SensitivityResult& r, const CheckedPoint& from
 }
 
 nlohmann::json VerifyReportJson(const VerifyResult& r, const CheckedPoint& from) {
-  nlohmann::json out;
-  out["schema"] = "ringtune.verify/1";
-  out["tool"] = ToolJson();
-  out["report"] = from.report;
-  out["point"] = PointJson(from, r.point);
+  nlohmann::json out = CheckReportHead("ringtune.verify/1", from, r.point);
   out["baseline"] = GainsJson(r.baseline);
   out["scenarios"] = r.scenarios;
   out["seed"] = r.seed;
