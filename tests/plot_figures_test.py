@@ -25,6 +25,17 @@ def check(ok, what):
         failures.append(what)
 
 
+def plot_edited(tmp, name, edited):
+    """plot_pareto of the report `edited`, written as TMP/NAME.json, into the new TMP/NAME:
+    the layout it returns and the figures' directory."""
+    path = os.path.join(tmp, name + ".json")
+    with open(path, "w") as f:
+        json.dump(edited, f)
+    out = os.path.join(tmp, name)
+    os.makedirs(out)
+    return rp.plot_pareto(path, out), out
+
+
 with tempfile.TemporaryDirectory() as tmp:
     report = os.path.join(tmp, "r.json")
     subprocess.run([RINGTUNE, "tune", "builtin:paper_tune", "--budget", "60", "--threads", "2",
@@ -38,12 +49,7 @@ with tempfile.TemporaryDirectory() as tmp:
     settled = copy.deepcopy(doc)
     for p in settled["pareto"]:
         p["settled"] = n
-    path = os.path.join(tmp, "settled.json")
-    with open(path, "w") as f:
-        json.dump(settled, f)
-    out = os.path.join(tmp, "a")
-    os.makedirs(out)
-    layout = rp.plot_pareto(path, out)
+    layout, out = plot_edited(tmp, "settled", settled)
     par = layout["parallel"]
     for g in ["mu1", "mu2", "k", "k2", "k3"]:
         check((g in par["log_axes"]) == bounds[g]["log"],
@@ -68,12 +74,7 @@ with tempfile.TemporaryDirectory() as tmp:
         victim = 0 if victim != 0 else 1
     outlier["pareto"][victim]["objectives"]["settling_time"] = 5000.0
     outlier["pareto"][victim]["settled"] = n - 1
-    path = os.path.join(tmp, "outlier.json")
-    with open(path, "w") as f:
-        json.dump(outlier, f)
-    out = os.path.join(tmp, "b")
-    os.makedirs(out)
-    layout = rp.plot_pareto(path, out)
+    layout, out = plot_edited(tmp, "outlier", outlier)
     others = [p["objectives"]["settling_time"] for i, p in enumerate(outlier["pareto"]) if i != victim]
     others.append(outlier["baseline"]["objectives"]["settling_time"])
     for pair in layout["pairs"]["pairs"]:
